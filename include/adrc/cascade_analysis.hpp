@@ -1,0 +1,65 @@
+// adrc/cascade_analysis.hpp — linear analysis of the cascade (17)/(21) for choosing kp2, kd2.
+//
+// Assumptions (phase "no compensation", §5 schedule t < 20 s): the spring is engaged
+// (DZ(Δx) = Δx ∓ d/2, slope 1), the observers are in their sliding mode so x̃4 = x4 and
+// ẽ4 = e4 = x2 − ẋ1r, and Γ̃ = Ψ̃ = 0. Then, for regulation (r = 0) and with
+// κ = k2/m2, β2 = b2/m2, β1 = b1/m1, K = (k1+k2)/m1 + kp2, the loop is linear:
+//   x1r = −(kp1·x3 + kd1·x4)/κ
+//   ẍ1  = −K·(x1 − x1r) − β1·x2 − kd2·(x2 − ẋ1r)      (from (6), (36) with Ψ̃ = 0)
+//   ẍ3  =  κ·(x1 − x3) − β2·x4                           (from (8), engaged)
+// and its characteristic polynomial is
+//   (s² + β2·s + κ)(s² + (β1 + kd2)·s + K) + (kd2·s + K)(kd1·s + kp1).
+// ẋ1r depends on ẋ4, so the loop is written in the state (x1, x2, x3, x4) with
+// ẋ1r = −(kp1·x4 + kd1·ẍ3)/κ substituted. The uncoupled designs are (18) and (23):
+//   outer  s² + (β2 + kd1)s + (κ + kp1),   inner  s² + (β1 + kd2)s + K.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Eigenvalues>
+#include <complex>
+
+#include "adrc/controller.hpp"
+#include "adrc/plant.hpp"
+
+namespace adrc {
+
+struct CascadePoles {
+  Eigen::Vector4cd closed_loop;  ///< eigenvalues of the linear cascade above [1/s]
+  Eigen::Vector2cd outer;        ///< roots of (18)
+  Eigen::Vector2cd inner;        ///< roots of (23)
+  double max_real() const { return closed_loop.real().maxCoeff(); }
+};
+
+/// The 4×4 state matrix of the linear cascade (x1, x2, x3, x4).
+inline Eigen::Matrix4d cascade_matrix(const PlantParameters<double>& p, const ControllerGains<double>& g) {
+  p.validate();
+  g.validate();
+  const double kap = p.k2 / p.m2, b2 = p.b2 / p.m2, b1 = p.b1 / p.m1;
+  const double K = (p.k1 + p.k2) / p.m1 + g.kp2;
+  // Rows of ẍ3 = κx1 − κx3 − β2x4 as a linear form in (x1, x2, x3, x4).
+  const Eigen::RowVector4d x3dd(kap, 0.0, -kap, -b2);
+  const Eigen::RowVector4d x1r = Eigen::RowVector4d(0.0, 0.0, -g.kp1, -g.kd1) / kap;
+  const Eigen::RowVector4d x1r_dot = (Eigen::RowVector4d(0.0, 0.0, 0.0, -g.kp1) - g.kd1 * x3dd) / kap;
+  const Eigen::RowVector4d x1(1.0, 0.0, 0.0, 0.0), x2(0.0, 1.0, 0.0, 0.0);
+  Eigen::Matrix4d A = Eigen::Matrix4d::Zero();
+  A(0, 1) = 1.0;
+  A.row(1) = -K * (x1 - x1r) - b1 * x2 - g.kd2 * (x2 - x1r_dot);
+  A(2, 3) = 1.0;
+  A.row(3) = x3dd;
+  return A;
+}
+
+inline Eigen::Vector2cd quadratic_roots(double b, double c) {
+  const std::complex<double> disc = std::sqrt(std::complex<double>(b * b - 4 * c));
+  return Eigen::Vector2cd((-b + disc) / 2.0, (-b - disc) / 2.0);
+}
+
+inline CascadePoles cascade_poles(const PlantParameters<double>& p, const ControllerGains<double>& g) {
+  CascadePoles r;
+  r.closed_loop = Eigen::EigenSolver<Eigen::Matrix4d>(cascade_matrix(p, g)).eigenvalues();
+  r.outer = quadratic_roots(p.b2 / p.m2 + g.kd1, p.k2 / p.m2 + g.kp1);
+  r.inner = quadratic_roots(p.b1 / p.m1 + g.kd2, (p.k1 + p.k2) / p.m1 + g.kp2);
+  return r;
+}
+
+}  // namespace adrc

@@ -1,0 +1,129 @@
+// adrc/controller.hpp — the cascaded ADRC output-feedback controller, eqs. (35)–(36).
+//
+// Outer stage (underactuated subsystem (15)): m1's position is the virtual input,
+//   x1r = m2/k2·( k2/m2·r + b2/m2·ṙ + r̈ − Γ̃ − kp1·e1 − kd1·ẽ2 )                         (35)
+//   e1 = x3 − r [m] (measured), ẽ2 = x̃4 − ṙ [m/s] (x̃4 from observer (28)).
+// Inner stage (actuated subsystem (20)): u makes x1 track x1r,
+//   u = m1/ka·( −k2/m1·x3 + (k1+k2)/m1·x1r − Ψ̃ − kp2·e3 − kd2·ẽ4 )                       (36)
+//   e3 = x1 − x1r [m] (measured), ẽ4 [m/s] from observer (27). u in [V].
+// Γ̃, Ψ̃ [m/s²] are the filtered injections of (28), (27) (eqs. (32)–(34)); each enters only
+// when its compensation switch is on (the paper: Γ̃ from t = 20 s, Ψ̃ from t = 40 s).
+// All model coefficients are the nominal plant parameters.
+//
+// With exact Γ, Ψ, x4 and e4 these laws give the error dynamics
+//   ë1 = −(k2/m2 + kp1)·e1 − (b2/m2 + kd1)·ė1 + k2/m2·e3                   (18), (25)
+//   ë3 = −((k1+k2)/m1 + kp2)·e3 − (b1/m1 + kd2)·ė3                          (23)
+// (see adrc/ideal_controller.hpp). Defaults: kp1 = 158.8 [1/s²], kd1 = 3.76 [1/s] read from
+// (39); kp2, kd2 are not in the paper; our choice and its stability analysis are in
+// docs/model.md, "Choice of kp2 and kd2".
+#pragma once
+
+#include "adrc/detail/scalar.hpp"
+#include "adrc/detail/validation.hpp"
+#include "adrc/plant.hpp"
+#include "adrc/reference.hpp"
+
+namespace adrc {
+
+template <typename Scalar = double>
+struct ControllerGains {
+  Scalar kp1 = Scalar(158.8);  ///< outer proportional gain [1/s²], >= 0 (eq. (39))
+  Scalar kd1 = Scalar(3.76);   ///< outer derivative gain [1/s], >= 0 (eq. (39))
+  Scalar kp2 = Scalar(7533.0);  ///< inner proportional gain [1/s²], >= 0 (ours: ωn2 = 5·ωn1, ζ2 = 1)
+  Scalar kd2 = Scalar(174.7);   ///< inner derivative gain [1/s], >= 0 (ours: ωn2 = 5·ωn1, ζ2 = 1)
+
+  void validate() const {
+    constexpr const char* w = "ControllerGains";
+    detail::require_nonnegative(w, "kp1", kp1, "gain kp1 [1/s^2]");
+    detail::require_nonnegative(w, "kd1", kd1, "gain kd1 [1/s]");
+    detail::require_nonnegative(w, "kp2", kp2, "gain kp2 [1/s^2]");
+    detail::require_nonnegative(w, "kd2", kd2, "gain kd2 [1/s]");
+  }
+
+  template <typename T>
+  ControllerGains<T> cast() const {
+    auto v = [](const Scalar& x) { return T(detail::value_of(x)); };
+    return {v(kp1), v(kd1), v(kp2), v(kd2)};
+  }
+};
+
+/// Which estimated disturbance is fed forward.
+struct Compensation {
+  bool gamma = false;  ///< add Γ̃ in x1r (35)
+  bool psi = false;    ///< add Ψ̃ in u (36)
+};
+
+/// What the controller reads in one evaluation.
+template <typename Scalar = double>
+struct ControllerInput {
+  ReferenceSample<Scalar> ref{};  ///< r, ṙ, r̈
+  Scalar y1 = Scalar(0);          ///< measured x1 [m]
+  Scalar y2 = Scalar(0);          ///< measured x3 [m]
+  Scalar x4_hat = Scalar(0);      ///< x̃4 from (28) [m/s]
+  Scalar e4_hat = Scalar(0);      ///< ẽ4 from (27) [m/s]
+  Scalar gamma_hat = Scalar(0);   ///< Γ̃ [m/s²]
+  Scalar psi_hat = Scalar(0);     ///< Ψ̃ [m/s²]
+};
+
+template <typename Scalar = double>
+struct ControllerOutput {
+  Scalar x1r;     ///< virtual reference (35) [m]
+  Scalar e1;      ///< x3 − r [m]
+  Scalar e2_hat;  ///< x̃4 − ṙ [m/s]
+  Scalar e3;      ///< x1 − x1r [m]
+  Scalar u;       ///< control (36) [V]
+};
+
+template <typename Scalar = double>
+class CascadedController {
+ public:
+  explicit CascadedController(const PlantParameters<Scalar>& nominal = {},
+                              const ControllerGains<Scalar>& gains = {})
+      : p_(nominal), g_(gains) {
+    p_.validate();
+    g_.validate();
+  }
+
+  const ControllerGains<Scalar>& gains() const { return g_; }
+  const PlantParameters<Scalar>& nominal() const { return p_; }
+
+  /// Eq. (35).
+  Scalar virtual_reference(const ReferenceSample<Scalar>& ref, const Scalar& e1,
+                           const Scalar& e2_hat, const Scalar& gamma_hat) const {
+    return p_.m2 / p_.k2 *
+           (p_.k2 / p_.m2 * ref.r + p_.b2 / p_.m2 * ref.rd + ref.rdd - gamma_hat - g_.kp1 * e1 -
+            g_.kd1 * e2_hat);
+  }
+
+  /// Eq. (36).
+  Scalar control(const Scalar& y2, const Scalar& x1r, const Scalar& e3, const Scalar& e4_hat,
+                 const Scalar& psi_hat) const {
+    return p_.m1 / p_.ka *
+           (-p_.k2 / p_.m1 * y2 + (p_.k1 + p_.k2) / p_.m1 * x1r - psi_hat - g_.kp2 * e3 -
+            g_.kd2 * e4_hat);
+  }
+
+  /// Both stages for one set of measurements and estimates.
+  ControllerOutput<Scalar> compute(const ControllerInput<Scalar>& in, Compensation comp) const {
+    ControllerOutput<Scalar> out;
+    out.e1 = in.y2 - in.ref.r;
+    out.e2_hat = in.x4_hat - in.ref.rd;
+    out.x1r = virtual_reference(in.ref, out.e1, out.e2_hat, comp.gamma ? in.gamma_hat : Scalar(0));
+    out.e3 = in.y1 - out.x1r;
+    out.u = control(in.y2, out.x1r, out.e3, in.e4_hat, comp.psi ? in.psi_hat : Scalar(0));
+    return out;
+  }
+
+  template <typename T>
+  CascadedController<T> cast() const {
+    return CascadedController<T>(p_.template cast<T>(), g_.template cast<T>());
+  }
+
+ private:
+  PlantParameters<Scalar> p_;
+  ControllerGains<Scalar> g_;
+};
+
+using CascadedControllerd = CascadedController<double>;
+
+}  // namespace adrc

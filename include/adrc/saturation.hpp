@@ -1,0 +1,120 @@
+// adrc/saturation.hpp — the smooth backlash model of eqs. (3)–(4), and exact references.
+//
+// Units: Δx = x3 − x1 [m], d = backlash length [m], ρ [1/m].
+//
+// Eq. (4), taken literally (this is `paper_sat`):
+//     Sat(Δx, d) = 1/(2ρ) · ( log cosh a − log cosh b ),  a = ρ(Δx − d/2),  b = ρ(Δx + d/2),
+// with ρ = 10/d by default. Note its sign: Sat → −d/2 as Δx → +∞ and Sat'(0) = −tanh(ρd/2)
+// (= −tanh 5 for the default ρ). So Sat = −sat, where sat is a smoothed clamp to [−d/2, d/2].
+// With this sign eqs. (6), (8) and (37) describe a spring with a dead zone of width d:
+//     force on m2 = −k2·DZ(Δx),  force on m1 = +k2·DZ(Δx),  DZ(Δx) = Δx − sat(Δx) = Δx + Sat(Δx).
+// See docs/model.md, "Sign conventions".
+//
+// Numerics: log cosh z overflows in double for |z| ≳ 710 (float: ≳ 89), and ρ·Δx is that large
+// as soon as |Δx| ≳ 71·d. We use the exact identity
+//     log cosh z = |z| + log1p(exp(−2|z|)) − log 2,
+// in which exp never overflows; the two −log 2 cancel in eq. (4), and the two |·| terms are
+// combined analytically (see paper_sat). The result is finite for every finite Δx (tested up to
+// |Δx|/d = 1e6 and at ±max()).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+#include "adrc/detail/scalar.hpp"
+#include "adrc/detail/validation.hpp"
+
+namespace adrc {
+
+/// Exact saturation: clamp(z, −d/2, d/2) [m].
+template <typename Scalar>
+Scalar exact_saturation(const Scalar& z, const Scalar& d) {
+  const Scalar h = d / Scalar(2);
+  if (z > h) return h;
+  if (z < -h) return -h;
+  return z;
+}
+
+/// Exact dead zone of total width d: z − clamp(z, −d/2, d/2) [m].
+template <typename Scalar>
+Scalar exact_dead_zone(const Scalar& z, const Scalar& d) {
+  return z - exact_saturation(z, d);
+}
+
+/// The smooth backlash nonlinearity of eqs. (3)–(4) for one backlash length d.
+///
+/// Invariants: d > 0 [m], ρ > 0 [1/m] (ρ = 10/d unless given).
+template <typename Scalar = double>
+class SmoothBacklash {
+ public:
+  /// @param d    backlash length [m], > 0 and finite.
+  /// @param rho  smoothness [1/m], > 0 and finite; 0 selects the paper's ρ = 10/d.
+  explicit SmoothBacklash(Scalar d = Scalar(0.001), Scalar rho = Scalar(0)) : d_(d), rho_(rho) {
+    detail::require_positive("SmoothBacklash", "d", d_, "backlash length [m]");
+    if (detail::value_of(rho_) == 0.0) rho_ = Scalar(10) / d_;
+    detail::require_positive("SmoothBacklash", "rho", rho_, "smoothness rho [1/m]");
+  }
+
+  Scalar d() const { return d_; }
+  Scalar rho() const { return rho_; }
+
+  /// Eq. (4) exactly as printed: Sat(Δx, d) [m]. Odd, bounded by d/2, slope −tanh(ρd/2) at 0.
+  ///
+  /// Evaluated for z = ρ|Δx| ≥ 0, h = ρd/2, with log cosh w = |w| + log1p(e^{−2|w|}) − log 2:
+  ///   log cosh(z − h) − log cosh(z + h) = −2·min(z, h) + log1p(e^{−2|z−h|}) − log1p(e^{−2(z+h)}),
+  /// which has no large cancelling terms (accurate also at |Δx|/d = 1e6 in float) and stays
+  /// finite when ρ|Δx| overflows to +inf (both exponentials are then 0).
+  Scalar paper_sat(const Scalar& dx) const {
+    using std::abs;
+    using std::exp;
+    const bool negative = dx < Scalar(0);
+    const Scalar z = negative ? Scalar(-rho_ * dx) : Scalar(rho_ * dx);
+    const Scalar h = rho_ * d_ / Scalar(2);
+    const Scalar m = z < h ? z : h;
+    const Scalar e1 = exp(Scalar(-2) * abs(Scalar(z - h)));
+    const Scalar e2 = exp(Scalar(-2) * (z + h));
+    const Scalar v = (Scalar(-2) * m + detail::log1p(e1) - detail::log1p(e2)) / (Scalar(2) * rho_);
+    return negative ? Scalar(-v) : v;
+  }
+
+  /// d Sat/dΔx of eq. (4) [–]: (tanh a − tanh b)/2, in [−tanh(ρd/2), 0).
+  Scalar paper_sat_derivative(const Scalar& dx) const {
+    using std::tanh;
+    const Scalar h = d_ / Scalar(2);
+    return (tanh(rho_ * (dx - h)) - tanh(rho_ * (dx + h))) / Scalar(2);
+  }
+
+  /// d² Sat/dΔx² of eq. (4) [1/m]: ρ/2 · (sech² a − sech² b).
+  Scalar paper_sat_second_derivative(const Scalar& dx) const {
+    using std::tanh;
+    const Scalar h = d_ / Scalar(2);
+    const Scalar ta = tanh(rho_ * (dx - h));
+    const Scalar tb = tanh(rho_ * (dx + h));
+    return rho_ / Scalar(2) * ((Scalar(1) - ta * ta) - (Scalar(1) - tb * tb));
+  }
+
+  /// Smooth saturation sat(Δx) = −Sat(Δx, d) [m]: → ±d/2 as Δx → ±∞.
+  Scalar sat(const Scalar& dx) const { return -paper_sat(dx); }
+
+  /// Smooth dead zone DZ(Δx) = Δx + Sat(Δx, d) [m]: the spring-2 deflection of eqs. (6), (8).
+  Scalar dead_zone(const Scalar& dx) const { return dx + paper_sat(dx); }
+
+  /// d DZ/dΔx = 1 + Sat'(Δx) [–], in (1 − tanh(ρd/2), 1].
+  Scalar dead_zone_derivative(const Scalar& dx) const {
+    return Scalar(1) + paper_sat_derivative(dx);
+  }
+
+  template <typename T>
+  SmoothBacklash<T> cast() const {
+    return SmoothBacklash<T>(T(detail::value_of(d_)), T(detail::value_of(rho_)));
+  }
+
+ private:
+  Scalar d_;
+  Scalar rho_;
+};
+
+using SmoothBacklashd = SmoothBacklash<double>;
+using SmoothBacklashf = SmoothBacklash<float>;
+
+}  // namespace adrc

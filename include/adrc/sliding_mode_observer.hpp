@@ -1,0 +1,96 @@
+// adrc/sliding_mode_observer.hpp — the second-order sliding-mode observer of eqs. (27), (28).
+//
+// One class for both observers. For a measured position-like output y [m] of a system
+//     ẏ = v,   v̇ = f_known − a·v + w(t)     (w unknown, bounded)
+// the observer with state ŝ = (ŷ, v̂) is
+//     dŷ/dt = v̂ + l1·e + λ·|e|^{1/2}·φ(e)
+//     dv̂/dt = f_known − a·v̂ + l2·e + c·φ(e),          e = y − ŷ,
+// where φ is the switching function (adrc/switching.hpp). λ = 0 gives the paper's observer;
+// λ > 0 gives the classic super-twisting observer (Levant/Davila) in the same class.
+// Error dynamics (29)–(31): with z = (y − ŷ, v − v̂) the sliding mode z = 0 is reached when c
+// dominates |w|, and then the equivalent value of c·φ(e) equals w (eqs. (32), (33)). The
+// injection signal c·φ(e) [m/s²] is therefore what the Butterworth filter (34) consumes.
+//
+// Instances (gains with units):
+//   (27) y = e3, v = e4, a = b1/m1 [1/s], l1 = c1 [1/s], l2 = c2 [1/s²], c = c3 [m/s²],
+//        f_known = −(k1+k2)/m1·e3 + k2/m1·x3 − (k1+k2)/m1·x1r + ka/m1·u; w = Ψ.
+//   (28) y = x3, v = x4, a = b2/m2, l1 = c4, l2 = c5, c = c6,
+//        f_known = k2/m2·x1 − k2/m2·x3; w = Γ.
+// (The units of c1..c6 follow from e in m: l1 [1/s], l2 [1/s²], c [m/s²], λ [m^{1/2}/s].)
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+
+#include "adrc/detail/scalar.hpp"
+#include "adrc/detail/validation.hpp"
+#include "adrc/switching.hpp"
+
+namespace adrc {
+
+template <typename Scalar = double>
+struct SlidingModeObserverParameters {
+  Scalar damping = Scalar(0);  ///< a [1/s], >= 0: the known damping of the observed velocity
+  Scalar l1 = Scalar(50);      ///< linear injection into dŷ/dt [1/s], >= 0  (c1 or c4)
+  Scalar l2 = Scalar(1);       ///< linear injection into dv̂/dt [1/s²], >= 0  (c2 or c5)
+  Scalar c = Scalar(10);       ///< discontinuous gain [m/s²], >= 0          (c3 or c6)
+  Scalar lambda = Scalar(0);   ///< super-twisting gain [m^{1/2}/s], >= 0; paper: 0
+  SwitchingFunction<Scalar> phi{};
+
+  void validate() const {
+    constexpr const char* w = "SlidingModeObserverParameters";
+    detail::require_nonnegative(w, "damping", damping, "known damping a [1/s]");
+    detail::require_nonnegative(w, "l1", l1, "linear gain l1 [1/s]");
+    detail::require_nonnegative(w, "l2", l2, "linear gain l2 [1/s^2]");
+    detail::require_nonnegative(w, "c", c, "discontinuous gain c [m/s^2]");
+    detail::require_nonnegative(w, "lambda", lambda, "super-twisting gain lambda [m^0.5/s]");
+    phi.validate();
+  }
+
+  template <typename T>
+  SlidingModeObserverParameters<T> cast() const {
+    auto v = [](const Scalar& x) { return T(detail::value_of(x)); };
+    return {v(damping), v(l1), v(l2), v(c), v(lambda), phi.template cast<T>()};
+  }
+};
+
+template <typename Scalar = double>
+class SlidingModeObserver {
+ public:
+  static constexpr int kStates = 2;
+  using State = Eigen::Matrix<Scalar, 2, 1>;  ///< (ŷ [m], v̂ [m/s])
+
+  explicit SlidingModeObserver(const SlidingModeObserverParameters<Scalar>& p = {}) : p_(p) {
+    p_.validate();
+  }
+
+  const SlidingModeObserverParameters<Scalar>& parameters() const { return p_; }
+
+  /// The discontinuous injection c·φ(y − ŷ) [m/s²] — the input of the equivalent-control filter.
+  Scalar injection(const State& s, const Scalar& y) const { return p_.c * p_.phi(y - s(0)); }
+
+  /// dŝ/dt for measurement y [m] and known drift f_known [m/s²].
+  State derivative(const State& s, const Scalar& y, const Scalar& f_known) const {
+    using std::abs;
+    using std::sqrt;
+    const Scalar e = y - s(0);
+    const Scalar ph = p_.phi(e);
+    State ds;
+    ds(0) = s(1) + p_.l1 * e;
+    if (p_.lambda != Scalar(0)) ds(0) += p_.lambda * sqrt(abs(e)) * ph;
+    ds(1) = f_known - p_.damping * s(1) + p_.l2 * e + p_.c * ph;
+    return ds;
+  }
+
+  template <typename T>
+  SlidingModeObserver<T> cast() const {
+    return SlidingModeObserver<T>(p_.template cast<T>());
+  }
+
+ private:
+  SlidingModeObserverParameters<Scalar> p_;
+};
+
+using SlidingModeObserverd = SlidingModeObserver<double>;
+
+}  // namespace adrc

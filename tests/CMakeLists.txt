@@ -1,0 +1,22 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test binary per header, as tests/<name>_test.cpp.
+set(ADRC_CORE_TESTS
+  saturation play_operator plant butterworth sliding_mode_observer reference controller
+  validation autodiff cascade_analysis)
+foreach(name IN LISTS ADRC_CORE_TESTS)
+  add_executable(${name}_test ${name}_test.cpp)
+  target_link_libraries(${name}_test PRIVATE adrc::adrc GTest::gtest_main adrc_warnings)
+  gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
+endforeach()
+
+# Packaging: install the tree and build a consumer project against it with find_package.
+add_test(NAME packaging.find_package_consumer
+  COMMAND ${CMAKE_COMMAND}
+    -DADRC_BINARY_DIR=${PROJECT_BINARY_DIR}
+    -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer-work
+    -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+set_tests_properties(packaging.find_package_consumer PROPERTIES LABELS packaging TIMEOUT 300)

@@ -1,0 +1,86 @@
+// Every core header instantiated with Eigen::AutoDiffScalar; AutoDiff derivatives checked
+// against the analytic derivative of eq. (4) and against finite differences of the closed loop.
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <unsupported/Eigen/AutoDiff>
+#include <cmath>
+#include <random>
+
+#include "adrc/adrc.hpp"
+#include "eigen_gtest.hpp"
+
+namespace {
+
+using AD1 = Eigen::AutoDiffScalar<Eigen::Matrix<double, 1, 1>>;
+using AD12 = Eigen::AutoDiffScalar<Eigen::Matrix<double, 12, 1>>;
+
+// Explicit instantiation: every class template compiles with AutoDiff.
+}  // namespace
+template class adrc::SmoothBacklash<AD1>;
+template class adrc::PlayOperator<AD1>;
+template class adrc::TwoMassPlant<AD1>;
+template class adrc::SlidingModeObserver<AD1>;
+template class adrc::ButterworthLowPass2<AD1>;
+template class adrc::DiscreteButterworthLowPass2<AD1>;
+template class adrc::CascadedController<AD1>;
+template class adrc::IdealController<AD1>;
+template class adrc::SineReference<AD1>;
+template class adrc::PulseReference<AD1>;
+template class adrc::SmoothPulseReference<AD1>;
+template class adrc::ClosedLoop<AD12>;
+
+namespace {
+
+TEST(AutoDiff, SmoothSaturationDerivativeAndLog1p) {
+  const adrc::SmoothBacklash<AD1> bl(AD1(0.001));
+  for (double x : {-0.003, -0.0005, 0.0, 0.0002, 0.0049, 1e3}) {
+    const AD1 dx(x, Eigen::Matrix<double, 1, 1>(1.0));
+    const AD1 s = bl.paper_sat(dx);
+    EXPECT_NEAR(s.derivatives()(0), adrc::SmoothBacklash<double>(0.001).paper_sat_derivative(x), 1e-12)
+        << "x=" << x;
+    EXPECT_TRUE(std::isfinite(s.value()));
+  }
+  const AD1 y(0.25, Eigen::Matrix<double, 1, 1>(1.0));
+  EXPECT_NEAR(adrc::detail::log1p(y).derivatives()(0), 1.0 / 1.25, 1e-15);
+}
+
+TEST(AutoDiff, ClosedLoopJacobianMatchesFiniteDifferences) {
+  adrc::ClosedLoopConfig<double> cfg;
+  // ε comparable to the random state scale, so that the tanh is exercised in its curved part.
+  cfg.phi = {adrc::Switching::Tanh, 1e-3};
+  const adrc::ClosedLoop<double> loop(cfg);
+  const adrc::ClosedLoop<AD12> ad = loop.cast<AD12>();
+  std::mt19937 rng(11);
+  std::normal_distribution<double> N(0.0, 1.0);
+  for (int trial = 0; trial < 5; ++trial) {
+    Eigen::Matrix<double, 12, 1> X;
+    for (int i = 0; i < 12; ++i) X(i) = 1e-3 * N(rng);
+    const double t = 45.0;  // both compensations on: every coupling is active
+    Eigen::Matrix<AD12, 12, 1> Xa;
+    for (int i = 0; i < 12; ++i) Xa(i) = AD12(X(i), 12, i);
+    const auto fa = ad.derivative(AD12(t), Xa);
+    Eigen::Matrix<double, 12, 12> J, Jfd;
+    for (int i = 0; i < 12; ++i) J.row(i) = fa(i).derivatives().transpose();
+    for (int j = 0; j < 12; ++j) {
+      const double h = 1e-8;
+      Eigen::Matrix<double, 12, 1> Xp = X, Xm = X;
+      Xp(j) += h;
+      Xm(j) -= h;
+      Jfd.col(j) = (loop.derivative(t, Xp) - loop.derivative(t, Xm)) / (2 * h);
+    }
+    // Central differences: truncation ≈ h²/6·|f'''| (< 1e-6 here), round-off ≈ 1e-16·|f|/h,
+    // which scales with the row: tolerance 1e-6 relative to the entry and to the row's largest.
+    Eigen::Matrix<double, 12, 12> tol;
+    for (int i = 0; i < 12; ++i)
+      tol.row(i) = (1e-6 * J.row(i).cwiseAbs().array() + 1e-6 * J.row(i).cwiseAbs().maxCoeff() + 1e-9).matrix();
+    for (int i = 0; i < 12; ++i)
+      for (int j = 0; j < 12; ++j)
+        EXPECT_NEAR(J(i, j), Jfd(i, j), tol(i, j)) << "seed 11 trial " << trial << " entry (" << i
+                                                    << ", " << j << ")";
+    EXPECT_EIGEN_NEAR(fa.unaryExpr([](const AD12& v) { return v.value(); }),
+                      loop.derivative(t, X), 1e-12);
+  }
+}
+
+}  // namespace

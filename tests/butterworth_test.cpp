@@ -1,0 +1,117 @@
+// Tests of adrc/butterworth.hpp against the analytic properties of eq. (34).
+#include "adrc/butterworth.hpp"
+
+#include <gtest/gtest.h>
+
+#include <complex>
+#include <cmath>
+
+#include "eigen_gtest.hpp"
+
+namespace {
+
+using adrc::ButterworthLowPass2;
+using adrc::ButterworthParameters;
+using adrc::DiscreteButterworthLowPass2;
+using adrc::Discretization;
+
+template <typename T>
+class ButterworthTest : public ::testing::Test {};
+using Scalars = ::testing::Types<float, double>;
+TYPED_TEST_SUITE(ButterworthTest, Scalars);
+
+// H(jω) = C (jωI − A)⁻¹ B from the state-space matrices.
+template <typename S>
+std::complex<double> continuous_response(const ButterworthLowPass2<S>& f, double w) {
+  const Eigen::Matrix2cd A = f.A().template cast<double>().template cast<std::complex<double>>();
+  const Eigen::Vector2cd B = f.B().template cast<double>().template cast<std::complex<double>>();
+  const Eigen::Matrix2cd M = std::complex<double>(0, w) * Eigen::Matrix2cd::Identity() - A;
+  return (M.inverse() * B)(0);
+}
+
+TYPED_TEST(ButterworthTest, DcGainOneAndMinus3dBAtCutoff) {
+  using S = TypeParam;
+  const ButterworthLowPass2<S> f(ButterworthParameters<S>{S(50)});
+  const double tol = std::is_same_v<S, float> ? 1e-6 : 1e-12;
+  EXPECT_NEAR(std::abs(continuous_response(f, 0.0)), 1.0, tol);
+  EXPECT_NEAR(std::abs(continuous_response(f, 50.0)), 1.0 / std::sqrt(2.0), tol);
+  // Butterworth: |H|² = 1/(1 + (ω/ωc)⁴) everywhere.
+  for (double w : {5.0, 20.0, 100.0, 400.0})
+    EXPECT_NEAR(std::norm(continuous_response(f, w)), 1.0 / (1.0 + std::pow(w / 50.0, 4)), tol);
+}
+
+TEST(Butterworth, StepResponseMatchesAnalyticForm) {
+  // With ζ = 1/√2: y(t) = 1 − e^{−σt}(cos σt + sin σt), σ = ωc/√2. RK4 at 1e-5 s.
+  const double wc = 50.0, sigma = wc / std::sqrt(2.0), h = 1e-5;
+  const ButterworthLowPass2<double> f(ButterworthParameters<double>{wc});
+  Eigen::Vector2d q = Eigen::Vector2d::Zero();
+  for (int k = 1; k <= 20000; ++k) {
+    const auto k1 = f.derivative(q, 1.0);
+    const auto k2 = f.derivative(q + h / 2 * k1, 1.0);
+    const auto k3 = f.derivative(q + h / 2 * k2, 1.0);
+    const auto k4 = f.derivative(q + h * k3, 1.0);
+    q += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+    if (k % 1000 == 0) {
+      const double t = k * h;
+      const double y = 1 - std::exp(-sigma * t) * (std::cos(sigma * t) + std::sin(sigma * t));
+      EXPECT_NEAR(ButterworthLowPass2<double>::output(q), y, 1e-12) << "t=" << t;
+    }
+  }
+}
+
+TEST(Butterworth, ZohIsExactForHeldInputs) {
+  // Discrete ZOH step response equals the analytic continuous one at the sample instants.
+  const double wc = 50.0, sigma = wc / std::sqrt(2.0);
+  for (double ts : {1e-5, 1e-3, 4.42e-3, 0.05}) {
+    const DiscreteButterworthLowPass2<double> f({wc}, ts);
+    Eigen::Vector2d q = Eigen::Vector2d::Zero();
+    for (int k = 1; k <= 200; ++k) {
+      q = f.next(q, 1.0);
+      const double t = k * ts;
+      const double y = 1 - std::exp(-sigma * t) * (std::cos(sigma * t) + std::sin(sigma * t));
+      ASSERT_NEAR(f.output(q, 1.0), y, 1e-12) << "ts=" << ts << " k=" << k;
+    }
+  }
+}
+
+TEST(Butterworth, DiscreteFormsMatchContinuousAtSmallStep) {
+  const ButterworthLowPass2<double> c({50.0});
+  const double ts = 1e-5;
+  const Eigen::Matrix2d I = Eigen::Matrix2d::Identity();
+  const DiscreteButterworthLowPass2<double> zoh({50.0}, ts);
+  // Ad = I + A·Ts + A²Ts²/2 + O(Ts³), Bd = (I·Ts + A·Ts²/2)·B + O(Ts³); with ‖A‖ ≈ 2500 the
+  // remainders are below (Ts‖A‖)³/6 ≈ 2.6e-6 and Ts·(Ts‖A‖)²/6·ωc² ≈ 2.6e-6.
+  const Eigen::Matrix2d A = c.A();
+  EXPECT_EIGEN_NEAR(zoh.Ad(), I + A * ts + A * A * (ts * ts / 2), 3e-6);
+  EXPECT_EIGEN_NEAR(zoh.Bd(), (I * ts + A * (ts * ts / 2)) * c.B(), 3e-6);
+  const DiscreteButterworthLowPass2<double> tus({50.0}, ts, Discretization::TustinPrewarped);
+  EXPECT_EIGEN_NEAR(tus.Ad(), zoh.Ad(), 1e-8);
+}
+
+TEST(Butterworth, TustinPrewarpedMatchesAtCutoffAndDc) {
+  const double wc = 50.0;
+  for (double ts : {1e-4, 4.42e-3, 0.02}) {
+    const DiscreteButterworthLowPass2<double> f({wc}, ts, Discretization::TustinPrewarped);
+    auto H = [&](double w) {
+      const std::complex<double> z = std::exp(std::complex<double>(0, w * ts));
+      const Eigen::Matrix2cd M = z * Eigen::Matrix2cd::Identity() - f.Ad().cast<std::complex<double>>();
+      return (f.Cd().cast<std::complex<double>>() * M.inverse() * f.Bd().cast<std::complex<double>>())(0) +
+             f.Dd();
+    };
+    EXPECT_NEAR(std::abs(H(0.0)), 1.0, 1e-10) << ts;
+    EXPECT_NEAR(std::abs(H(wc)), 1.0 / std::sqrt(2.0), 1e-10) << ts;
+  }
+}
+
+TEST(Butterworth, RejectsBadParameters) {
+  EXPECT_THROW(ButterworthLowPass2<double>({0.0}), adrc::invalid_argument);
+  try {
+    DiscreteButterworthLowPass2<double>({50.0}, -1e-3);
+    FAIL();
+  } catch (const adrc::invalid_argument& e) {
+    EXPECT_STREQ(e.what(),
+                 "DiscreteButterworthLowPass2.ts = -0.001: sample time [s] must be > 0 and finite");
+  }
+}
+
+}  // namespace

@@ -1,0 +1,54 @@
+// Tests of adrc/cascade_analysis.hpp: the state matrix's eigenvalues are the roots of the
+// hand-derived characteristic polynomial, and the default gains are stable.
+#include "adrc/cascade_analysis.hpp"
+
+#include <gtest/gtest.h>
+
+#include <complex>
+
+namespace {
+
+// Coefficients of ∏(s − λi), highest power first.
+Eigen::Matrix<double, 5, 1> poly_from_roots(const Eigen::Vector4cd& r) {
+  Eigen::Matrix<std::complex<double>, 5, 1> c = Eigen::Matrix<std::complex<double>, 5, 1>::Zero();
+  c(0) = 1.0;
+  for (int k = 0; k < 4; ++k)
+    for (int i = k + 1; i >= 1; --i) c(i) -= r(k) * c(i - 1);
+  return c.real();
+}
+
+TEST(CascadeAnalysis, EigenvaluesAreRootsOfTheHandDerivedPolynomial) {
+  const adrc::PlantParameters<double> p;
+  for (auto [kp2, kd2] : {std::pair{7533.0, 174.7}, {400.0, 5.0}, {0.0, 20.0}}) {
+    adrc::ControllerGains<double> g;
+    g.kp2 = kp2;
+    g.kd2 = kd2;
+    const double kap = p.k2 / p.m2, b2 = p.b2 / p.m2, b1 = p.b1 / p.m1;
+    const double K = (p.k1 + p.k2) / p.m1 + kp2;
+    // (s² + β2 s + κ)(s² + (β1+kd2) s + K) + (kd2 s + K)(kd1 s + kp1)
+    const double a1 = b1 + kd2;
+    Eigen::Matrix<double, 5, 1> expect;
+    expect << 1.0, a1 + b2, K + b2 * a1 + kap + kd2 * g.kd1, b2 * K + kap * a1 + kd2 * g.kp1 + K * g.kd1,
+        kap * K + K * g.kp1;
+    const auto got = poly_from_roots(adrc::cascade_poles(p, g).closed_loop);
+    for (int i = 0; i < 5; ++i) EXPECT_NEAR(got(i), expect(i), 1e-9 * std::abs(expect(i)) + 1e-9) << i;
+  }
+}
+
+TEST(CascadeAnalysis, DefaultsAreStableAndInnerIsFiveTimesFaster) {
+  const adrc::PlantParameters<double> p;
+  const adrc::ControllerGains<double> g;
+  const auto r = adrc::cascade_poles(p, g);
+  EXPECT_LT(r.max_real(), 0.0);
+  // ωn = √(λ1·λ2), ζ = −(λ1 + λ2)/(2ωn) for each quadratic.
+  const double wn_outer = std::sqrt(std::abs(r.outer(0) * r.outer(1)));
+  const double wn_inner = std::sqrt(std::abs(r.inner(0) * r.inner(1)));
+  EXPECT_NEAR(wn_inner / wn_outer, 5.0, 0.001);
+  EXPECT_NEAR(-(r.inner(0) + r.inner(1)).real() / (2 * wn_inner), 1.0, 1e-3);
+  // kd2 = 0 is never stable for this cascade (see docs/model.md).
+  adrc::ControllerGains<double> g0;
+  g0.kd2 = 0.0;
+  EXPECT_GT(adrc::cascade_poles(p, g0).max_real(), 0.0);
+}
+
+}  // namespace

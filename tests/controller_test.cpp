@@ -1,0 +1,144 @@
+// Tests of adrc/controller.hpp (eqs. (35)–(36) by hand) and adrc/ideal_controller.hpp
+// (the error dynamics (18)/(25) and (23), checked by finite differences along a trajectory).
+#include "adrc/controller.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "adrc/ideal_controller.hpp"
+
+namespace {
+
+using adrc::CascadedController;
+using adrc::ControllerGains;
+using adrc::PlantParameters;
+
+TEST(CascadedController, LawsMatchEq35And36ByHand) {
+  const CascadedController<double> c;  // nominal plant, default gains
+  adrc::ControllerInput<double> in;
+  in.ref = {0.004, 0.009, -0.004, 0, 0};
+  in.y1 = 0.006;
+  in.y2 = 0.0035;
+  in.x4_hat = 0.011;
+  in.e4_hat = -0.02;
+  in.gamma_hat = 0.07;
+  in.psi_hat = -0.3;
+  const auto o = c.compute(in, {true, true});
+  const double e1 = 0.0035 - 0.004, e2 = 0.011 - 0.009;
+  const double k2m2 = 77.81 / 0.49, b2m2 = 1.84 / 0.49;
+  const double x1r = (k2m2 * 0.004 + b2m2 * 0.009 - 0.004 - 0.07 - 158.8 * e1 - 3.76 * e2) / k2m2;
+  EXPECT_NEAR(o.e1, e1, 1e-15);
+  EXPECT_NEAR(o.e2_hat, e2, 1e-15);
+  EXPECT_NEAR(o.x1r, x1r, 1e-14);
+  const double e3 = 0.006 - x1r;
+  EXPECT_NEAR(o.e3, e3, 1e-14);
+  const double u = 0.49 / 1.19 *
+                   (-77.81 / 0.49 * 0.0035 + 199.42 / 0.49 * x1r + 0.3 - 7533.0 * e3 - 174.7 * -0.02);
+  EXPECT_NEAR(o.u, u, 1e-12);
+  // Switches: without compensation Γ̃ and Ψ̃ have no effect.
+  const auto off = c.compute(in, {false, false});
+  EXPECT_NEAR(off.x1r, x1r + 0.07 / k2m2, 1e-14);
+  in.gamma_hat = in.psi_hat = 123.0;
+  EXPECT_DOUBLE_EQ(c.compute(in, {false, false}).u, off.u);
+}
+
+TEST(CascadedController, MatchesEq39NumbersForX1r) {
+  // (39) with the sign of (35): x1r = (158.8 r + 3.76 ṙ + r̈ − Γ̃ − 158.8 e1 − 3.76 ẽ2)/158.8.
+  const CascadedController<double> c;
+  const adrc::ReferenceSample<double> r{0.01, 0.0, -0.01, 0, 0};
+  const double v = c.virtual_reference(r, 0.001, 0.002, 0.05);
+  EXPECT_NEAR(v, (158.8 * 0.01 + 3.76 * 0.0 - 0.01 - 0.05 - 158.8 * 0.001 - 3.76 * 0.002) / 158.8,
+              2e-5 * std::abs(v));
+}
+
+// Ideal closed loop: true plant + IdealController, RK4 with step h. Returns samples of
+// (t, e1, e3) and checks the error dynamics by central second differences.
+void check_ideal_error_dynamics(const PlantParameters<double>& nominal,
+                                const PlantParameters<double>& truth,
+                                const adrc::TwoMassPlant<double>::State& x0) {
+  const adrc::TwoMassPlant<double> plant(nominal, truth);
+  const ControllerGains<double> g;
+  const adrc::IdealController<double> ideal(plant, g);
+  const adrc::SineReference<double> ref;
+  auto f = [&](double t, const adrc::TwoMassPlant<double>::State& x) {
+    return plant.derivative(x, ideal.compute(x, ref(t)).u);
+  };
+  const double h = 1e-5;
+  const int stride = 2;  // finite-difference step H = 2e-5 s
+  const double H = h * stride;
+  std::vector<double> e1, e3, de1, de3, x1, x3;
+  adrc::TwoMassPlant<double>::State x = x0;
+  double t = 0;
+  for (int k = 0; k <= 3000; ++k) {
+    if (k % stride == 0) {
+      const auto o = ideal.compute(x, ref(t));
+      e1.push_back(o.e1);
+      e3.push_back(o.e3);
+      de1.push_back(o.e2);  // ė1 = x4 − ṙ
+      de3.push_back(o.e4);  // ė3 = x2 − ẋ1r
+      x1.push_back(x(0));
+      x3.push_back(x(2));
+    }
+    const auto k1 = f(t, x);
+    const auto k2 = f(t + h / 2, x + h / 2 * k1);
+    const auto k3 = f(t + h / 2, x + h / 2 * k2);
+    const auto k4 = f(t + h, x + h * k3);
+    x += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+    t += h;
+  }
+  const double a1 = nominal.k2 / nominal.m2 + g.kp1, b1 = nominal.b2 / nominal.m2 + g.kd1;
+  const double a3 = (nominal.k1 + nominal.k2) / nominal.m1 + g.kp2, b3 = nominal.b1 / nominal.m1 + g.kd2;
+  // Fourth-order central differences (truncation O(H⁴), negligible here).
+  auto d1 = [&](const std::vector<double>& e, size_t i) {
+    return (-e[i + 2] + 8 * e[i + 1] - 8 * e[i - 1] + e[i - 2]) / (12 * H);
+  };
+  auto d2 = [&](const std::vector<double>& e, size_t i) {
+    return (-e[i + 2] + 16 * e[i + 1] - 30 * e[i] + 16 * e[i - 1] - e[i - 2]) / (12 * H * H);
+  };
+  for (size_t i = 2; i + 2 < e1.size(); ++i) {
+    ASSERT_GT(std::abs(x3[i] - x1[i]), truth.d) << "left the engaged region";
+    // ė from the controller's closed form agrees with the trajectory:
+    EXPECT_NEAR(de3[i], d1(e3, i), 1e-7 + 1e-6 * std::abs(de3[i]));
+    EXPECT_NEAR(de1[i], d1(e1, i), 1e-7 + 1e-6 * std::abs(de1[i]));
+    const double dd1 = d2(e1, i);
+    const double dd3 = d2(e3, i);
+    // (25): ë1 = −(k2/m2 + kp1) e1 − (b2/m2 + kd1) ė1 + k2/m2 e3   [(18) when e3 = 0]
+    const double rhs1 = -a1 * e1[i] - b1 * de1[i] + nominal.k2 / nominal.m2 * e3[i];
+    // (23): ë3 = −((k1+k2)/m1 + kp2) e3 − (b1/m1 + kd2) ė3
+    const double rhs3 = -a3 * e3[i] - b3 * de3[i];
+    EXPECT_NEAR(dd1, rhs1, 1e-4 + 1e-4 * std::abs(rhs1)) << "i=" << i;
+    EXPECT_NEAR(dd3, rhs3, 1e-4 + 1e-4 * std::abs(rhs3)) << "i=" << i;
+  }
+  // The check is not vacuous: e3 starts far from 0 and decays.
+  EXPECT_GT(std::abs(e3.front()), 1e-3);
+}
+
+TEST(IdealController, ErrorDynamicsAreEq25And23) {
+  PlantParameters<double> p;
+  // x3 − x1 = −0.02 = −20 d: the spring is engaged throughout the 30 ms window.
+  check_ideal_error_dynamics(p, p, {0.02, 0.0, 0.0, 0.0});
+}
+
+TEST(IdealController, ErrorDynamicsHoldUnderParameterMismatch) {
+  PlantParameters<double> nominal, truth;
+  truth.m2 = 0.55;
+  truth.k2 = 70.0;
+  truth.b1 = 2.0;
+  truth.ka = 1.1;
+  check_ideal_error_dynamics(nominal, truth, {0.02, 0.0, 0.0, 0.0});
+}
+
+TEST(IdealController, NeedsLargeControlInsideTheGap) {
+  // Inside the gap the coupling x1 → x3 is DZ'(0) = 1 − tanh 5 ≈ 9.1e-5 (see header).
+  const PlantParameters<double> p;
+  const adrc::TwoMassPlant<double> plant(p);
+  const adrc::IdealController<double> ideal(plant);
+  const auto in_gap = ideal.compute({0.0, 0.0, 0.0, 0.001}, {});
+  const auto engaged = ideal.compute({0.0, 0.0, 0.01, 0.001}, {});
+  EXPECT_NEAR(in_gap.solvability, 1 - std::tanh(5.0), 1e-12);  // 9.08e-5
+  EXPECT_NEAR(engaged.solvability, 1.0, 1e-12);
+}
+
+}  // namespace
