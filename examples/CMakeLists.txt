@@ -3,3 +3,14 @@ add_executable(gain_analysis gain_analysis.cpp)
 target_link_libraries(gain_analysis PRIVATE adrc::adrc adrc_warnings)
 add_test(NAME example.gain_analysis COMMAND gain_analysis)
 set_tests_properties(example.gain_analysis PROPERTIES LABELS example)
+
+if(TARGET adrc_sim)
+  # One program per paper run; each is also a ctest smoke test on a shortened horizon.
+  foreach(ex fig08_tracking_d0001 fig09_tracking_d001 fig11_regulation_d0001 fig13_regulation_d001)
+    add_executable(${ex} ${ex}.cpp)
+    target_link_libraries(${ex} PRIVATE adrc::sim adrc_warnings)
+    add_test(NAME example.${ex}.smoke
+             COMMAND ${ex} --t-final 2 --out ${CMAKE_CURRENT_BINARY_DIR}/smoke)
+    set_tests_properties(example.${ex}.smoke PROPERTIES LABELS example)
+  endforeach()
+endif()

@@ -1,0 +1,255 @@
+// adrc/sim/cvode_integrator.hpp — a move-only RAII wrapper of SUNDIALS 6.x CVODE (BDF, dense).
+//
+// Integrates ẏ = f(t, y), y ∈ Rⁿ, with the variable-order BDF method, Newton iteration and a
+// dense direct linear solver, using either a user Jacobian ∂f/∂y or CVODE's difference
+// quotients. It owns, and frees in reverse order of creation,
+//   SUNContext → N_Vector (serial) → SUNMatrix (dense) → SUNLinearSolver (dense) → CVODE memory.
+// Every SUNDIALS return code is checked; a failure throws adrc::solver_error carrying the
+// function name, CVodeGetReturnFlagName(flag) and t. CVODE's own error messages are captured
+// (never printed) and appended to the exception text. An exception thrown by f or the
+// Jacobian is caught at the C boundary (the callback returns −1, unrecoverable) and rethrown
+// once CVode() has returned.
+//
+// Known-time discontinuities (events) are handled by the caller: integrate to the event with
+// set_stop_time(), then reinit() there (CVodeReInit), as adrc/sim/simulate.hpp does.
+#pragma once
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <Eigen/Core>
+#include <cstdlib>
+#include <exception>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "adrc/detail/validation.hpp"
+#include "adrc/exceptions.hpp"
+
+namespace adrc::sim {
+
+struct CvodeOptions {
+  double rtol = 1e-8;         ///< relative tolerance, > 0
+  double atol_scale = 1.0;    ///< multiplies the per-state absolute tolerances, > 0
+  double max_step = 0.0;      ///< [s], >= 0; 0 = no limit
+  long max_num_steps = 10'000'000;  ///< per call to advance(), > 0
+  int max_order = 5;          ///< BDF order limit, 1..5
+  bool stability_limit_detection = true;  ///< CVodeSetStabLimDet (BDF orders 3–5)
+
+  void validate() const {
+    detail::require_positive("CvodeOptions", "rtol", rtol, "relative tolerance");
+    detail::require_positive("CvodeOptions", "atol_scale", atol_scale, "absolute tolerance scale");
+    detail::require_nonnegative("CvodeOptions", "max_step", max_step, "maximum step [s]");
+    if (max_num_steps <= 0)
+      detail::fail("CvodeOptions", "max_num_steps", double(max_num_steps), "step limit", "> 0");
+    if (max_order < 1 || max_order > 5)
+      detail::fail("CvodeOptions", "max_order", max_order, "BDF order", "in 1..5");
+  }
+};
+
+/// Counters every SUNDIALS example prints (CVodeGet*).
+struct SolverStats {
+  long steps = 0, rhs_evals = 0, jac_evals = 0, lin_solver_setups = 0, error_test_fails = 0,
+       nonlin_iters = 0, nonlin_conv_fails = 0, reinits = 0;
+  double last_step = 0.0;  ///< [s]
+
+  SolverStats& operator+=(const SolverStats& o) {
+    steps += o.steps;
+    rhs_evals += o.rhs_evals;
+    jac_evals += o.jac_evals;
+    lin_solver_setups += o.lin_solver_setups;
+    error_test_fails += o.error_test_fails;
+    nonlin_iters += o.nonlin_iters;
+    nonlin_conv_fails += o.nonlin_conv_fails;
+    reinits += o.reinits;
+    last_step = o.last_step;
+    return *this;
+  }
+};
+
+class CvodeIntegrator {
+ public:
+  using Vector = Eigen::VectorXd;
+  using Rhs = std::function<void(double t, const double* y, double* ydot)>;
+  /// Writes ∂f/∂y column-major into J (n×n).
+  using Jacobian = std::function<void(double t, const double* y, double* J)>;
+
+  /// @param atol per-state absolute tolerances (scaled by options.atol_scale), each > 0.
+  /// @param jac  optional analytic Jacobian; empty = CVODE difference quotients.
+  CvodeIntegrator(Rhs f, Jacobian jac, double t0, const Vector& y0, const Vector& atol,
+                  const CvodeOptions& options = {})
+      : impl_(std::make_unique<Impl>()) {
+    options.validate();
+    const auto n = y0.size();
+    if (n <= 0 || atol.size() != n)
+      detail::fail("CvodeIntegrator", "atol.size()", double(atol.size()),
+                   "number of absolute tolerances", "equal to y0.size() > 0");
+    for (Eigen::Index i = 0; i < n; ++i) {
+      if (!std::isfinite(y0(i)))
+        detail::fail("CvodeIntegrator", ("y0[" + std::to_string(i) + "]").c_str(), y0(i),
+                     "initial state", "finite");
+      if (!(atol(i) > 0 && std::isfinite(atol(i))))
+        detail::fail("CvodeIntegrator", ("atol[" + std::to_string(i) + "]").c_str(), atol(i),
+                     "absolute tolerance", "> 0 and finite");
+    }
+    Impl& m = *impl_;
+    m.f = std::move(f);
+    m.jac = std::move(jac);
+    m.n = n;
+    m.t = t0;
+    check(SUNContext_Create(nullptr, &m.ctx), "SUNContext_Create");
+    m.y = N_VNew_Serial(static_cast<sunindextype>(n), m.ctx);
+    if (!m.y) throw solver_error("N_VNew_Serial", "NULL", t0);
+    m.atol = N_VNew_Serial(static_cast<sunindextype>(n), m.ctx);
+    if (!m.atol) throw solver_error("N_VNew_Serial", "NULL", t0);
+    Eigen::Map<Vector>(N_VGetArrayPointer(m.y), n) = y0;
+    Eigen::Map<Vector>(N_VGetArrayPointer(m.atol), n) = atol * options.atol_scale;
+    m.A = SUNDenseMatrix(static_cast<sunindextype>(n), static_cast<sunindextype>(n), m.ctx);
+    if (!m.A) throw solver_error("SUNDenseMatrix", "NULL", t0);
+    m.LS = SUNLinSol_Dense(m.y, m.A, m.ctx);
+    if (!m.LS) throw solver_error("SUNLinSol_Dense", "NULL", t0);
+    m.mem = CVodeCreate(CV_BDF, m.ctx);
+    if (!m.mem) throw solver_error("CVodeCreate", "NULL", t0);
+    check(CVodeSetErrHandlerFn(m.mem, &Impl::error_handler, &m), "CVodeSetErrHandlerFn");
+    check(CVodeInit(m.mem, &Impl::rhs, t0, m.y), "CVodeInit");
+    check(CVodeSetUserData(m.mem, &m), "CVodeSetUserData");
+    check(CVodeSVtolerances(m.mem, options.rtol, m.atol), "CVodeSVtolerances");
+    check(CVodeSetLinearSolver(m.mem, m.LS, m.A), "CVodeSetLinearSolver");
+    if (m.jac) check(CVodeSetJacFn(m.mem, &Impl::jacobian), "CVodeSetJacFn");
+    if (options.max_step > 0) check(CVodeSetMaxStep(m.mem, options.max_step), "CVodeSetMaxStep");
+    check(CVodeSetMaxNumSteps(m.mem, options.max_num_steps), "CVodeSetMaxNumSteps");
+    check(CVodeSetMaxOrd(m.mem, options.max_order), "CVodeSetMaxOrd");
+    check(CVodeSetStabLimDet(m.mem, options.stability_limit_detection ? SUNTRUE : SUNFALSE),
+          "CVodeSetStabLimDet");
+  }
+
+  CvodeIntegrator(CvodeIntegrator&&) noexcept = default;
+  CvodeIntegrator& operator=(CvodeIntegrator&&) noexcept = default;
+  CvodeIntegrator(const CvodeIntegrator&) = delete;
+  CvodeIntegrator& operator=(const CvodeIntegrator&) = delete;
+  ~CvodeIntegrator() = default;
+
+  /// Integrates to tout (CV_NORMAL: interpolated at tout) and returns y(tout).
+  Eigen::Map<const Vector> advance(double tout) {
+    Impl& m = *impl_;
+    double tret = m.t;
+    m.last_message.clear();
+    const int flag = CVode(m.mem, tout, m.y, &tret, CV_NORMAL);
+    m.t = tret;
+    if (m.pending) {
+      std::exception_ptr e = m.pending;
+      m.pending = nullptr;
+      std::rethrow_exception(e);
+    }
+    if (flag < 0) throw_flag("CVode", flag, tret);
+    return state();
+  }
+
+  /// Never step past t_stop (the next event). CVodeSetStopTime.
+  void set_stop_time(double t_stop) {
+    check(CVodeSetStopTime(impl_->mem, t_stop), "CVodeSetStopTime");
+  }
+
+  /// Restarts the integration at (t0, y0) keeping all options (CVodeReInit).
+  void reinit(double t0, const Vector& y0) {
+    Impl& m = *impl_;
+    Eigen::Map<Vector>(N_VGetArrayPointer(m.y), m.n) = y0;
+    check(CVodeReInit(m.mem, t0, m.y), "CVodeReInit");
+    m.t = t0;
+    ++m.reinits;
+  }
+
+  Eigen::Map<const Vector> state() const {
+    return Eigen::Map<const Vector>(N_VGetArrayPointer(impl_->y), impl_->n);
+  }
+  double time() const { return impl_->t; }
+
+  SolverStats stats() const {
+    const Impl& m = *impl_;
+    SolverStats s;
+    check(CVodeGetNumSteps(m.mem, &s.steps), "CVodeGetNumSteps");
+    check(CVodeGetNumRhsEvals(m.mem, &s.rhs_evals), "CVodeGetNumRhsEvals");
+    check(CVodeGetNumJacEvals(m.mem, &s.jac_evals), "CVodeGetNumJacEvals");
+    check(CVodeGetNumLinSolvSetups(m.mem, &s.lin_solver_setups), "CVodeGetNumLinSolvSetups");
+    check(CVodeGetNumErrTestFails(m.mem, &s.error_test_fails), "CVodeGetNumErrTestFails");
+    check(CVodeGetNumNonlinSolvIters(m.mem, &s.nonlin_iters), "CVodeGetNumNonlinSolvIters");
+    check(CVodeGetNumNonlinSolvConvFails(m.mem, &s.nonlin_conv_fails),
+          "CVodeGetNumNonlinSolvConvFails");
+    check(CVodeGetLastStep(m.mem, &s.last_step), "CVodeGetLastStep");
+    s.reinits = m.reinits;
+    return s;
+  }
+
+ private:
+  struct Impl {
+    Rhs f;
+    Jacobian jac;
+    Eigen::Index n = 0;
+    double t = 0.0;
+    long reinits = 0;
+    std::exception_ptr pending;
+    std::string last_message;
+    SUNContext ctx = nullptr;
+    N_Vector y = nullptr;
+    N_Vector atol = nullptr;
+    SUNMatrix A = nullptr;
+    SUNLinearSolver LS = nullptr;
+    void* mem = nullptr;
+
+    ~Impl() {  // reverse order of creation
+      if (mem) CVodeFree(&mem);
+      if (LS) SUNLinSolFree(LS);
+      if (A) SUNMatDestroy(A);
+      if (atol) N_VDestroy(atol);
+      if (y) N_VDestroy(y);
+      if (ctx) SUNContext_Free(&ctx);
+    }
+
+    static int rhs(realtype t, N_Vector y, N_Vector ydot, void* user) {
+      auto* m = static_cast<Impl*>(user);
+      try {
+        m->f(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+        return 0;
+      } catch (...) {
+        m->pending = std::current_exception();
+        return -1;
+      }
+    }
+    static int jacobian(realtype t, N_Vector y, N_Vector, SUNMatrix J, void* user, N_Vector,
+                        N_Vector, N_Vector) {
+      auto* m = static_cast<Impl*>(user);
+      try {
+        m->jac(t, N_VGetArrayPointer(y), SUNDenseMatrix_Data(J));
+        return 0;
+      } catch (...) {
+        m->pending = std::current_exception();
+        return -1;
+      }
+    }
+    static void error_handler(int, const char* module, const char* function, char* msg, void* user) {
+      auto* m = static_cast<Impl*>(user);
+      m->last_message = std::string(module) + "/" + function + ": " + msg;
+    }
+  };
+
+  static std::string flag_name(int flag) {
+    char* name = CVodeGetReturnFlagName(flag);  // malloc'ed by SUNDIALS
+    std::string s = name ? name : "UNKNOWN";
+    std::free(name);
+    return s;
+  }
+  [[noreturn]] void throw_flag(const char* fn, int flag, double t) const {
+    throw solver_error(fn, flag_name(flag), t, impl_->last_message);
+  }
+  void check(int flag, const char* fn) const {
+    if (flag < 0) throw_flag(fn, flag, impl_->t);
+  }
+
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace adrc::sim

@@ -1,0 +1,170 @@
+// adrc/sim/paper_runs.hpp — the paper's simulation runs as data, and one function that runs any
+// of them. The examples (examples/fig*.cpp) and the tests share this single definition.
+//
+//   run                        reference     d [m]  paper
+//   fig08_tracking_d0.001      0.01 sin t    0.001  Fig. 8  (numerical)
+//   fig09_tracking_d0.01       0.01 sin t    0.01   Fig. 9  (numerical)
+//   fig11_regulation_d0.001    pulse         0.001  Fig. 11 (experiment; here the continuous model)
+//   fig13_regulation_d0.01     pulse         0.01   Fig. 13 (experiment; here the continuous model)
+// All: nominal parameters, zero initial state, 60 s, Γ̃ on at 20 s, Ψ̃ on at 40 s, 1 ms output.
+#pragma once
+
+#include <chrono>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "adrc/closed_loop.hpp"
+#include "adrc/sim/json.hpp"
+#include "adrc/sim/metrics.hpp"
+#include "adrc/sim/recorder.hpp"
+#include "adrc/sim/simulate.hpp"
+
+namespace adrc::sim {
+
+struct PaperRun {
+  std::string name;
+  ReferenceKind kind;
+  double d;                 ///< backlash length [m]
+  std::string figure;       ///< e.g. "Fig. 8"
+  double paper_error;       ///< the paper's reported error after compensation [m]
+  std::string paper_claim;  ///< the paper's words
+};
+
+inline const std::vector<PaperRun>& paper_runs() {
+  static const std::vector<PaperRun> runs = {
+      {"fig08_tracking_d0.001", ReferenceKind::Tracking, 0.001, "Fig. 8", 1e-4,
+       "about +-1e-4 m after compensation (numerical)"},
+      {"fig09_tracking_d0.01", ReferenceKind::Tracking, 0.01, "Fig. 9", 5e-4,
+       "about +-5e-4 m after compensation (numerical)"},
+      {"fig11_regulation_d0.001", ReferenceKind::Regulation, 0.001, "Fig. 11", 2.5e-4,
+       "about 2.5e-4 m after compensation (experiment)"},
+      {"fig13_regulation_d0.01", ReferenceKind::Regulation, 0.01, "Fig. 13", 1.4e-4,
+       "about 1.4e-4 m after compensation (experiment)"},
+  };
+  return runs;
+}
+
+inline const PaperRun& paper_run(const std::string& name) {
+  for (const auto& r : paper_runs())
+    if (r.name == name) return r;
+  std::string known;
+  for (const auto& r : paper_runs()) known += (known.empty() ? "" : ", ") + r.name;
+  throw adrc::invalid_argument("unknown paper run '" + name + "'; known runs: " + known);
+}
+
+enum class SolverKind { Cvode, Euler };
+
+/// How a run is integrated. The defaults are the reproduction's settings (docs/reproduction.md,
+/// "Evidence that the numbers are converged").
+struct SolverSettings {
+  SolverKind kind = SolverKind::Cvode;
+  CvodeOptions cvode{};
+  SwitchingFunction<double> phi{Switching::Tanh, 1e-6};  ///< CVODE: regularized; Euler: Sign
+  double euler_ts = 1e-5;                                 ///< [s]
+};
+
+inline SolverSettings euler_settings(double ts = 1e-5) {
+  SolverSettings s;
+  s.kind = SolverKind::Euler;
+  s.phi = {Switching::Sign, 0.0};
+  s.euler_ts = ts;
+  return s;
+}
+
+inline ClosedLoopConfig<double> paper_config(const PaperRun& run, const SolverSettings& s) {
+  ClosedLoopConfig<double> c;
+  c.nominal.d = run.d;
+  c.phi = s.phi;
+  if (run.kind == ReferenceKind::Regulation)
+    c.reference = PulseReference<double>(0.01, 10.0);
+  else
+    c.reference = SineReference<double>(0.01, 1.0);
+  return c;
+}
+
+struct RunResult {
+  PaperRun run;
+  SolverSettings solver;
+  ClosedLoopConfig<double> config;
+  SimulationOptions options;
+  std::vector<Row> rows;
+  std::vector<PhaseMetrics> phases;
+  SolverStats stats;  ///< CVODE only
+  double wall_s = 0;
+};
+
+/// Runs `run` with solver `s` over `opt` (default: the paper's 60 s at 1 ms output).
+inline RunResult run_paper(const PaperRun& run, const SolverSettings& s,
+                           const SimulationOptions& opt = {}) {
+  RunResult res{run, s, paper_config(run, s), opt, {}, {}, {}, 0};
+  const ClosedLoop<double> loop(res.config);
+  Recorder rec(loop);
+  rec.reserve(static_cast<std::size_t>(opt.num_outputs() + 1));
+  const State12 x0 = State12::Zero();
+  const auto start = std::chrono::steady_clock::now();
+  auto on_sample = [&rec](double t, const State12& X) { rec.sample(t, X); };
+  if (s.kind == SolverKind::Cvode)
+    res.stats = simulate_cvode(loop, x0, opt, s.cvode, on_sample);
+  else
+    simulate_euler(loop, x0, opt, s.euler_ts, on_sample);
+  res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  res.rows = rec.rows();
+  const double t_final = static_cast<double>(opt.num_outputs()) * opt.output_dt;
+  res.phases = phase_metrics(res.rows, run.kind, res.config.schedule, t_final,
+                             loop.events(0.0, t_final));
+  return res;
+}
+
+/// The summary JSON of a run (keys as specified for build/reproduce/summary/<run>.json).
+inline std::string summary_json(const RunResult& r) {
+  JsonWriter w;
+  const auto& c = r.config;
+  w.begin_object();
+  w.field("run", r.run.name).field("figure", r.run.figure).field("d", r.run.d);
+  w.field("reference", to_string(r.run.kind));
+  w.key("solver").begin_object();
+  if (r.solver.kind == SolverKind::Cvode) {
+    w.field("kind", "cvode_bdf").field("rtol", r.solver.cvode.rtol);
+    w.field("atol_scale", r.solver.cvode.atol_scale);
+    w.field("max_step", r.solver.cvode.max_step);
+  } else {
+    w.field("kind", "euler").field("ts", r.solver.euler_ts);
+  }
+  w.field("switching", to_string(c.phi.kind));
+  w.field("epsilon", c.phi.kind == Switching::Sign ? 0.0 : c.phi.epsilon);
+  if (r.solver.kind == SolverKind::Cvode) {
+    w.field("steps", r.stats.steps).field("rhs_evals", r.stats.rhs_evals);
+    w.field("jac_evals", r.stats.jac_evals).field("error_test_fails", r.stats.error_test_fails);
+    w.field("nonlin_conv_fails", r.stats.nonlin_conv_fails).field("reinits", r.stats.reinits);
+  }
+  w.field("wall_s", r.wall_s);
+  w.end_object();
+  w.key("gains").begin_object();
+  w.field("kp1", c.gains.kp1).field("kd1", c.gains.kd1).field("kp2", c.gains.kp2).field("kd2", c.gains.kd2);
+  w.end_object();
+  w.key("observer").begin_object();
+  w.field("c1", c.observer.c1).field("c2", c.observer.c2).field("c3", c.observer.c3);
+  w.field("c4", c.observer.c4).field("c5", c.observer.c5).field("c6", c.observer.c6);
+  w.end_object();
+  w.field("omega_c", c.filter.omega_c);
+  w.key("schedule").begin_object();
+  w.field("gamma_on", c.schedule.gamma_on).field("psi_on", c.schedule.psi_on);
+  w.end_object();
+  w.field("t_final", r.options.t_final).field("output_dt", r.options.output_dt);
+  w.key("paper").begin_object();
+  w.field("error_after_compensation", r.run.paper_error).field("claim", r.run.paper_claim);
+  w.end_object();
+  w.key("phases").begin_array();
+  for (const auto& p : r.phases) {
+    w.begin_object();
+    w.field("name", p.name).field("t0", p.t0).field("t1", p.t1);
+    w.field("max_abs_e1", p.max_abs_e1).field("max_abs_u", p.max_abs_u);
+    w.end_object();
+  }
+  w.end_array();
+  w.end_object();
+  return w.str();
+}
+
+}  // namespace adrc::sim

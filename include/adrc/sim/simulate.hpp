@@ -1,0 +1,141 @@
+// adrc/sim/simulate.hpp — closed-loop simulation of adrc::ClosedLoop on CVODE or explicit Euler.
+//
+// Both drivers start from X(0) = X0, integrate to t_final [s] and call
+// on_sample(t, X) at t = 0, output_dt, 2·output_dt, … (1 ms for the paper runs).
+//
+// simulate_cvode: BDF with the AutoDiff Jacobian of the closed loop (ClosedLoop<AD12>).
+//   The right-hand side is smooth between the known discontinuity times returned by
+//   ClosedLoop::events() — the compensation switches (20 s, 40 s) and the pulse edges — so the
+//   driver stops exactly at each event (CVodeSetStopTime) and restarts there (CVodeReInit).
+//   The observers' switching function must be regularized (Tanh or BoundaryLayer, width ε).
+// simulate_euler: X_{k+1} = X_k + Ts·f(t_k, X_k), t_k = k·Ts, the paper's real-time solver
+//   (dSPACE, Ts = 1e-5 s); used with the exact sign. output_dt must be a multiple of Ts.
+// Both throw adrc::solver_error if a plant state becomes non-finite or exceeds
+// divergence_limit (|x1|, |x3| in m, |x2|, |x4| in m/s), naming the state and t.
+#pragma once
+
+#include <unsupported/Eigen/AutoDiff>
+#include <cmath>
+#include <string>
+
+#include "adrc/closed_loop.hpp"
+#include "adrc/sim/cvode_integrator.hpp"
+
+namespace adrc::sim {
+
+struct SimulationOptions {
+  double t_final = 60.0;          ///< [s], > 0
+  double output_dt = 1e-3;        ///< [s], > 0 and <= t_final
+  double divergence_limit = 1.0;  ///< bound on |plant state| [m, m/s], > 0
+
+  void validate() const {
+    detail::require_positive("SimulationOptions", "t_final", t_final, "horizon [s]");
+    detail::require_positive("SimulationOptions", "output_dt", output_dt, "output step [s]");
+    if (output_dt > t_final)
+      detail::fail("SimulationOptions", "output_dt", output_dt, "output step [s]", "<= t_final");
+    detail::require_positive("SimulationOptions", "divergence_limit", divergence_limit,
+                             "divergence bound on the plant state");
+  }
+  long num_outputs() const { return std::lround(t_final / output_dt); }
+};
+
+using State12 = Eigen::Matrix<double, 12, 1>;
+
+/// Per-state absolute tolerances of the closed loop for boundary layer ε [m]: positions
+/// min(1e-9, ε/100) m, velocities 100× that, filter outputs 1e-6 m/s², their rates 1e-4 m/s³.
+inline State12 closed_loop_atol(double epsilon) {
+  const double p = std::min(1e-9, epsilon / 100.0), v = 100.0 * p;
+  State12 a;
+  a << p, v, p, v, p, v, p, v, 1e-6, 1e-4, 1e-6, 1e-4;
+  return a;
+}
+
+namespace detail_sim {
+inline void check_state(const State12& X, double t, double limit) {
+  static const char* names[4] = {"x1", "x2", "x3", "x4"};
+  for (int i = 0; i < 12; ++i)
+    if (!std::isfinite(X(i)))
+      throw solver_error("simulate", "NON_FINITE_STATE", t,
+                         "state X[" + std::to_string(i) + "] is not finite");
+  for (int i = 0; i < 4; ++i)
+    if (std::abs(X(i)) > limit)
+      throw solver_error("simulate", "DIVERGED", t,
+                         std::string("plant state ") + names[i] + " = " +
+                             adrc::detail::format_value(X(i)) + " exceeds the divergence limit " +
+                             adrc::detail::format_value(limit));
+}
+}  // namespace detail_sim
+
+template <typename OnSample>
+SolverStats simulate_cvode(const ClosedLoop<double>& loop, const State12& x0,
+                           const SimulationOptions& opt, const CvodeOptions& cvode,
+                           OnSample&& on_sample) {
+  opt.validate();
+  cvode.validate();
+  if (loop.config().phi.kind == Switching::Sign)
+    adrc::detail::fail("simulate_cvode", "phi.kind", 0.0, "switching function (0 = sign)",
+                       "Tanh or BoundaryLayer: CVODE needs a continuous right-hand side");
+  using AD = Eigen::AutoDiffScalar<State12>;
+  const ClosedLoop<AD> ad_loop = loop.template cast<AD>();
+  auto rhs = [&loop](double t, const double* y, double* yd) {
+    Eigen::Map<State12> out(yd);
+    out = loop.derivative(t, Eigen::Map<const State12>(y));
+  };
+  auto jac = [&ad_loop](double t, const double* y, double* J) {
+    Eigen::Matrix<AD, 12, 1> Xa;
+    for (int i = 0; i < 12; ++i) Xa(i) = AD(y[i], 12, i);
+    const auto f = ad_loop.derivative(AD(t), Xa);
+    Eigen::Map<Eigen::Matrix<double, 12, 12>> Jm(J);
+    for (int i = 0; i < 12; ++i) Jm.row(i) = f(i).derivatives().transpose();
+  };
+  CvodeIntegrator integ(rhs, jac, 0.0, x0, closed_loop_atol(loop.config().phi.epsilon), cvode);
+  const long n_out = opt.num_outputs();
+  const double t_final = static_cast<double>(n_out) * opt.output_dt;
+  std::vector<double> stops = loop.events(0.0, t_final);
+  stops.push_back(t_final);
+  on_sample(0.0, x0);
+  long k = 1;
+  State12 x = x0;
+  for (double t_stop : stops) {
+    integ.set_stop_time(t_stop);
+    for (; k <= n_out; ++k) {
+      double tk = static_cast<double>(k) * opt.output_dt;
+      if (tk > t_stop + 1e-9 * opt.output_dt) break;
+      if (std::abs(tk - t_stop) <= 1e-9 * opt.output_dt) tk = t_stop;
+      x = integ.advance(tk);
+      detail_sim::check_state(x, tk, opt.divergence_limit);
+      on_sample(tk, x);
+    }
+    if (integ.time() < t_stop) {
+      x = integ.advance(t_stop);
+      detail_sim::check_state(x, t_stop, opt.divergence_limit);
+    }
+    if (t_stop < t_final) integ.reinit(t_stop, x);
+  }
+  return integ.stats();
+}
+
+template <typename OnSample>
+void simulate_euler(const ClosedLoop<double>& loop, const State12& x0, const SimulationOptions& opt,
+                    double ts, OnSample&& on_sample) {
+  opt.validate();
+  adrc::detail::require_positive("simulate_euler", "ts", ts, "sample time [s]");
+  const long stride = std::lround(opt.output_dt / ts);
+  if (stride < 1 || std::abs(static_cast<double>(stride) * ts - opt.output_dt) > 1e-9 * opt.output_dt)
+    adrc::detail::fail("simulate_euler", "ts", ts, "sample time [s]",
+                       "an integer divisor of output_dt");
+  const long n = opt.num_outputs() * stride;
+  State12 x = x0;
+  for (long k = 0;; ++k) {
+    const double t = static_cast<double>(k) * ts;
+    if (k % stride == 0) {  // report on the same time grid as simulate_cvode
+      const double t_out = static_cast<double>(k / stride) * opt.output_dt;
+      detail_sim::check_state(x, t_out, opt.divergence_limit);
+      on_sample(t_out, x);
+    }
+    if (k == n) break;
+    x += ts * loop.derivative(t, x);
+  }
+}
+
+}  // namespace adrc::sim
