@@ -20,3 +20,18 @@ add_test(NAME packaging.find_package_consumer
     -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
 set_tests_properties(packaging.find_package_consumer PROPERTIES LABELS packaging TIMEOUT 300)
+
+# The CVODE harness and the paper runs.
+if(TARGET adrc_sim)
+  foreach(name cvode_integrator simulate recorder regression)
+    add_executable(${name}_test ${name}_test.cpp)
+    target_link_libraries(${name}_test PRIVATE adrc::sim GTest::gtest_main adrc_warnings)
+    gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS sim TIMEOUT 300)
+  endforeach()
+  # The summary JSON of an example is valid JSON with the specified keys.
+  add_test(NAME example.summary_json_keys
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_summary.py
+            ${PROJECT_BINARY_DIR}/examples/smoke/summary/fig08_tracking_d0.001.json)
+  set_tests_properties(example.summary_json_keys PROPERTIES LABELS example
+                       DEPENDS example.fig08_tracking_d0001.smoke)
+endif()

@@ -10,10 +10,12 @@
 // ẍ1r (from the switching of x̃4) has zero derivative almost everywhere and is not included.
 //
 // write_csv() writes to "<path>.tmp.<pid>", checks every write, flushes and renames onto
-// <path>: the file either appears complete or not at all. Failures throw adrc::io_error naming
+// <path>: the file either appears complete or not at all. An existing <path> that is not a
+// regular file (a device, a directory) is never replaced. Failures throw adrc::io_error naming
 // the path and the reason.
 #pragma once
 
+#include <Eigen/Core>
 #include <unsupported/Eigen/AutoDiff>
 #include <array>
 #include <cerrno>
@@ -21,6 +23,7 @@
 #include <cstring>
 #include <string>
 #include <vector>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "adrc/closed_loop.hpp"
@@ -103,6 +106,10 @@ class Recorder {
 
 /// Writes `contents` to `path` atomically (temporary file + rename). Throws adrc::io_error.
 inline void write_file_atomically(const std::string& path, const std::string& contents) {
+  // Renaming onto a device or directory would replace it: only regular files are targets.
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
+    throw io_error("refusing to replace '" + path + "': it exists and is not a regular file");
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
   if (!f) throw io_error("cannot open '" + tmp + "' for writing: " + std::strerror(errno));

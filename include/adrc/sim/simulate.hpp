@@ -14,6 +14,7 @@
 // divergence_limit (|x1|, |x3| in m, |x2|, |x4| in m/s), naming the state and t.
 #pragma once
 
+#include <Eigen/Core>
 #include <unsupported/Eigen/AutoDiff>
 #include <cmath>
 #include <string>

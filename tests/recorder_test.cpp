@@ -1,0 +1,217 @@
+// Tests of adrc/sim/recorder.hpp, metrics.hpp and json.hpp: the true Γ, Ψ, e4 against finite
+// differences of the recorded trajectory, the error-band windows on hand-made data, and the
+// atomic, validated output files.
+#include "adrc/sim/recorder.hpp"
+
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <cstdio>
+#include <sys/resource.h>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "adrc/sim/json.hpp"
+#include "adrc/sim/metrics.hpp"
+#include "adrc/sim/simulate.hpp"
+
+namespace {
+
+using adrc::sim::Row;
+
+// A smooth (wide boundary layer) run recorded every 1e-5 s, so that central differences of the
+// recorded columns resolve ẋ4, ė4 and ẋ1r.
+std::vector<Row> smooth_run(bool mismatch) {
+  adrc::ClosedLoopConfig<double> c;
+  c.phi = {adrc::Switching::Tanh, 1e-3};
+  c.schedule = {0.1, 0.2};
+  if (mismatch) {
+    adrc::PlantParameters<double> t;
+    t.m2 = 0.55;
+    t.b1 = 2.0;
+    c.truth = t;
+  }
+  const adrc::ClosedLoop<double> loop(c);
+  adrc::sim::Recorder rec(loop);
+  adrc::sim::SimulationOptions opt;
+  opt.t_final = 0.3;
+  opt.output_dt = 1e-5;
+  adrc::sim::CvodeOptions co;
+  co.rtol = 1e-11;
+  co.atol_scale = 1e-3;
+  adrc::sim::simulate_cvode(loop, adrc::sim::State12::Zero(), opt, co,
+                            [&](double t, const adrc::sim::State12& x) { rec.sample(t, x); });
+  return rec.rows();
+}
+
+void check_true_disturbances(bool mismatch) {
+  const auto rows = smooth_run(mismatch);
+  const adrc::PlantParameters<double> p;  // nominal
+  const double h = 1e-5;
+  int checked = 0;
+  for (std::size_t k = 2; k + 2 < rows.size(); ++k) {
+    const Row &a = rows[k - 1], &r = rows[k], &b = rows[k + 1];
+    // Skip the samples next to the switch times, where ẋ1r and ė4 jump.
+    if (std::abs(r.t - 0.1) < 3e-5 || std::abs(r.t - 0.2) < 3e-5) continue;
+    const double x4dot = (b.x4 - a.x4) / (2 * h);
+    const double e4dot = (b.e4 - a.e4) / (2 * h);
+    const double x1r_dot = (b.x1r - a.x1r) / (2 * h);
+    // Γ = ẋ4 − (k2/m2·(x1 − x3) − b2/m2·x4)
+    const double gamma = x4dot - (p.k2 / p.m2 * (r.x1 - r.x3) - p.b2 / p.m2 * r.x4);
+    // Ψ = ė4 − (−(k1+k2)/m1·e3 − b1/m1·e4 + k2/m1·x3 − (k1+k2)/m1·x1r + ka/m1·u)
+    const double psi = e4dot - (-(p.k1 + p.k2) / p.m1 * r.e3 - p.b1 / p.m1 * r.e4 +
+                                p.k2 / p.m1 * r.x3 - (p.k1 + p.k2) / p.m1 * r.x1r + p.ka / p.m1 * r.u);
+    EXPECT_NEAR(r.gamma, gamma, 1e-4 + 1e-4 * std::abs(gamma)) << "t=" << r.t;
+    EXPECT_NEAR(r.psi, psi, 1e-3 + 1e-3 * std::abs(psi)) << "t=" << r.t;
+    EXPECT_NEAR(r.e4, r.x2 - x1r_dot, 1e-6 + 1e-5 * std::abs(r.e4)) << "t=" << r.t;
+    ++checked;
+  }
+  EXPECT_GT(checked, 29000);
+}
+
+TEST(Recorder, TrueGammaPsiAndE4MatchFiniteDifferences) { check_true_disturbances(false); }
+TEST(Recorder, TrueGammaPsiAndE4MatchFiniteDifferencesUnderMismatch) { check_true_disturbances(true); }
+
+Row row_at(double t, double e1, double u) {
+  Row r{};
+  r.t = t;
+  r.e1 = e1;
+  r.u = u;
+  return r;
+}
+
+TEST(Metrics, TrackingUsesTheLastTenSecondsOfEachPhase) {
+  std::vector<Row> rows;
+  for (int k = 0; k <= 600; ++k) {
+    const double t = 0.1 * k;
+    // A spike at t = 5 (outside every window) and a ramp inside.
+    rows.push_back(row_at(t, k == 50 ? 1.0 : 1e-3 * t, k == 50 ? 7.0 : 0.5));
+  }
+  const auto m = adrc::sim::phase_metrics(rows, adrc::sim::ReferenceKind::Tracking, {}, 60.0, {});
+  ASSERT_EQ(m.size(), 3u);
+  EXPECT_NEAR(m[0].max_abs_e1, 1e-3 * 19.9, 1e-12);  // window [10, 20)
+  EXPECT_NEAR(m[1].max_abs_e1, 1e-3 * 39.9, 1e-12);  // [30, 40)
+  EXPECT_NEAR(m[2].max_abs_e1, 1e-3 * 60.0, 1e-12);  // [50, 60]
+  EXPECT_DOUBLE_EQ(m[0].max_abs_u, 7.0);             // u over the whole phase
+  EXPECT_DOUBLE_EQ(m[1].max_abs_u, 0.5);
+}
+
+TEST(Metrics, RegulationUsesTheLastSecondOfEveryPlateau) {
+  std::vector<Row> rows;
+  for (int k = 0; k <= 6000; ++k) {
+    const double t = 0.01 * k;
+    const double since = std::fmod(t, 5.0);
+    // Large error early in each plateau, a plateau-specific small error in its last second.
+    const double e = since < 4.0 ? 0.5 : 1e-4 * (1 + std::floor(t / 5.0));
+    rows.push_back(row_at(t, e, 1.0));
+  }
+  std::vector<double> edges;
+  for (int i = 1; i < 12; ++i) edges.push_back(5.0 * i);
+  const auto m = adrc::sim::phase_metrics(rows, adrc::sim::ReferenceKind::Regulation, {}, 60.0, edges);
+  EXPECT_NEAR(m[0].max_abs_e1, 4e-4, 1e-15);   // plateaus 0..3, the last is 4
+  EXPECT_NEAR(m[1].max_abs_e1, 8e-4, 1e-15);
+  EXPECT_NEAR(m[2].max_abs_e1, 12e-4, 1e-15);  // t = 60 starts a new plateau: excluded
+}
+
+TEST(Metrics, ShortHorizonKeepsOnlyReachedPhases) {
+  std::vector<Row> rows = {row_at(0, 0, 0), row_at(25, 0.1, 2)};
+  const auto m = adrc::sim::phase_metrics(rows, adrc::sim::ReferenceKind::Tracking, {}, 25.0, {});
+  ASSERT_EQ(m.size(), 2u);
+  EXPECT_DOUBLE_EQ(m[1].t1, 25.0);
+  EXPECT_DOUBLE_EQ(m[1].max_abs_e1, 0.1);
+}
+
+std::string read(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+TEST(Csv, HeaderCarriesUnitsAndFileAppearsAtomically) {
+  const auto dir = std::filesystem::temp_directory_path() / "adrc_csv_test";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "a.csv").string();
+  std::vector<Row> rows = {row_at(0, 0.5, 1), row_at(0.001, -0.25, 2)};
+  adrc::sim::write_csv(path, rows);
+  const std::string text = read(path);
+  EXPECT_EQ(text.substr(0, text.find('\n')),
+            "t [s],r [m],rd [m/s],x1 [m],x2 [m/s],x3 [m],x4 [m/s],x1r [m],e1 [m],e3 [m],u [V],"
+            "x3_hat [m],x4_hat [m/s],e3_hat [m],e4_hat [m/s],Gamma_hat [m/s^2],Psi_hat [m/s^2],"
+            "Gamma [m/s^2],Psi [m/s^2],e4 [m/s]");
+  EXPECT_NE(text.find("\n0.001,0,0,0,0,0,0,0,-0.25,0,2,"), std::string::npos);
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+}
+
+TEST(Csv, UnwritablePathThrowsAndLeavesNothing) {
+  try {
+    adrc::sim::write_csv("/nonexistent-dir/x.csv", {row_at(0, 0, 0)});
+    FAIL();
+  } catch (const adrc::io_error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent-dir/x.csv.tmp."), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("No such file or directory"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Csv, NeverReplacesADevice) {
+  try {
+    adrc::sim::write_file_atomically("/dev/null", "x");
+    FAIL();
+  } catch (const adrc::io_error& e) {
+    EXPECT_STREQ(e.what(), "refusing to replace '/dev/null': it exists and is not a regular file");
+  }
+}
+
+TEST(Csv, FullDiskThrowsAndLeavesNoFile) {
+  // A full file system, simulated without privileges by a file-size limit: writes past 4 KiB
+  // fail with EFBIG (SIGXFSZ ignored). Neither the target nor the temporary file may remain.
+  const auto dir = std::filesystem::temp_directory_path() / "adrc_csv_test_full";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  struct rlimit old {};
+  ASSERT_EQ(getrlimit(RLIMIT_FSIZE, &old), 0);
+  struct rlimit small = old;
+  small.rlim_cur = 4096;
+  auto* previous = std::signal(SIGXFSZ, SIG_IGN);
+  ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &small), 0);
+  std::string what;
+  try {
+    adrc::sim::write_file_atomically((dir / "big.csv").string(), std::string(1 << 20, 'x'));
+  } catch (const adrc::io_error& e) {
+    what = e.what();
+  }
+  setrlimit(RLIMIT_FSIZE, &old);
+  std::signal(SIGXFSZ, previous);
+  EXPECT_NE(what.find("cannot write"), std::string::npos) << what;
+  EXPECT_NE(what.find("File too large"), std::string::npos) << what;
+  EXPECT_TRUE(std::filesystem::is_empty(dir));
+}
+
+TEST(Csv, RefusesNonFiniteValues) {
+  const auto dir = std::filesystem::temp_directory_path() / "adrc_csv_test_nan";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  Row r = row_at(0.5, NAN, 0);
+  try {
+    adrc::sim::write_csv((dir / "n.csv").string(), {r});
+    FAIL();
+  } catch (const adrc::io_error& e) {
+    EXPECT_STREQ(e.what(), "refusing to write a non-finite value in column 'e1 [m]' at t = 0.5 s");
+  }
+  EXPECT_TRUE(std::filesystem::is_empty(dir));
+}
+
+TEST(Json, WritesNestedStructureAndRejectsNonFinite) {
+  adrc::sim::JsonWriter w;
+  w.begin_object().field("run", "x\"y").field("d", 0.001).key("phases").begin_array();
+  w.begin_object().field("t0", 0.0).end_object();
+  w.end_array().end_object();
+  EXPECT_EQ(w.str(), "{\n  \"run\": \"x\\\"y\",\n  \"d\": 0.001,\n  \"phases\": [\n    {\n      \"t0\": 0\n    }\n  ]\n}\n");
+  adrc::sim::JsonWriter bad;
+  bad.begin_object();
+  EXPECT_THROW(bad.field("v", NAN), adrc::io_error);
+}
+
+}  // namespace

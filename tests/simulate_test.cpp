@@ -1,0 +1,118 @@
+// Tests of adrc/sim/simulate.hpp and the CVODE-versus-Euler agreement of the paper runs.
+#include "adrc/sim/simulate.hpp"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "adrc/sim/paper_runs.hpp"
+
+namespace {
+
+using adrc::sim::SimulationOptions;
+using adrc::sim::State12;
+
+TEST(Simulate, EventsAreTheSwitchesAndPulseEdges) {
+  adrc::ClosedLoopConfig<double> c;
+  c.reference = adrc::PulseReference<double>(0.01, 10.0);
+  const adrc::ClosedLoop<double> loop(c);
+  const auto e = loop.events(0.0, 60.0);
+  std::vector<double> expect = {5, 10, 15, 20, 25, 30, 35, 40, 45, 50, 55};
+  EXPECT_EQ(e, expect);  // 20 and 40 are both a switch and an edge: listed once
+  c.reference = adrc::SineReference<double>();
+  EXPECT_EQ(adrc::ClosedLoop<double>(c).events(0.0, 60.0), (std::vector<double>{20, 40}));
+}
+
+// Two different integrators of the same regularized ODE agree: CVODE (rtol 1e-10) and
+// explicit Euler at 1e-7 s over 1 s of the pulse run, which crosses an edge at 0.5 s here.
+TEST(Simulate, CvodeAgreesWithFineEulerOnTheSameRegularizedOde) {
+  adrc::ClosedLoopConfig<double> c;
+  c.phi = {adrc::Switching::Tanh, 1e-4};
+  c.reference = adrc::PulseReference<double>(0.01, 1.0);
+  c.schedule = {0.3, 0.6};
+  const adrc::ClosedLoop<double> loop(c);
+  SimulationOptions opt;
+  opt.t_final = 1.0;
+  opt.output_dt = 0.01;
+  std::vector<State12> cv, eu;
+  adrc::sim::CvodeOptions co;
+  co.rtol = 1e-10;
+  const auto stats = adrc::sim::simulate_cvode(loop, State12::Zero(), opt, co,
+                                               [&](double, const State12& x) { cv.push_back(x); });
+  EXPECT_EQ(stats.reinits, 3);  // 0.3, 0.5, 0.6
+  adrc::sim::simulate_euler(loop, State12::Zero(), opt, 1e-7, [&](double, const State12& x) { eu.push_back(x); });
+  ASSERT_EQ(cv.size(), 101u);
+  ASSERT_EQ(eu.size(), 101u);
+  // Euler's global error is O(h): compare the plant positions with a tolerance of 1e-6 m.
+  for (std::size_t k = 0; k < cv.size(); ++k) {
+    EXPECT_NEAR(cv[k](0), eu[k](0), 1e-6) << "k=" << k;
+    EXPECT_NEAR(cv[k](2), eu[k](2), 1e-6) << "k=" << k;
+  }
+  EXPECT_GT(std::abs(cv.back()(2)), 1e-3);  // non-trivial motion
+}
+
+TEST(Simulate, UnstableGainsAreDetectedAndNamed) {
+  adrc::ClosedLoopConfig<double> c;
+  c.gains.kp2 = 0;
+  c.gains.kd2 = 0;  // never stable (docs/model.md)
+  c.phi = {adrc::Switching::Sign, 0.0};
+  const adrc::ClosedLoop<double> loop(c);
+  SimulationOptions opt;
+  opt.t_final = 20.0;
+  try {
+    adrc::sim::simulate_euler(loop, State12::Zero(), opt, 1e-5, [](double, const State12&) {});
+    FAIL() << "no exception";
+  } catch (const adrc::solver_error& e) {
+    EXPECT_EQ(e.flag_name(), "DIVERGED");
+    EXPECT_LT(e.t(), 20.0);
+    EXPECT_NE(std::string(e.what()).find("exceeds the divergence limit"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Simulate, CvodeRejectsTheExactSign) {
+  adrc::ClosedLoopConfig<double> c;
+  c.phi = {adrc::Switching::Sign, 0.0};
+  EXPECT_THROW(adrc::sim::simulate_cvode(adrc::ClosedLoop<double>(c), State12::Zero(), {}, {},
+                                         [](double, const State12&) {}),
+               adrc::invalid_argument);
+}
+
+TEST(Simulate, RejectsBadOptions) {
+  SimulationOptions o;
+  o.t_final = 0;
+  try {
+    o.validate();
+    FAIL();
+  } catch (const adrc::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "SimulationOptions.t_final = 0: horizon [s] must be > 0 and finite");
+  }
+  o = {};
+  o.output_dt = 100;
+  try {
+    o.validate();
+    FAIL();
+  } catch (const adrc::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "SimulationOptions.output_dt = 100: output step [s] must be <= t_final");
+  }
+  const adrc::ClosedLoop<double> loop;
+  EXPECT_THROW(adrc::sim::simulate_euler(loop, State12::Zero(), {}, 3e-4, [](double, const State12&) {}),
+               adrc::invalid_argument);  // 1 ms is not a multiple of 0.3 ms
+}
+
+// The reproduction's CVODE settings agree with the paper's exact-sign Euler at Ts = 1e-5 s
+// within 2 % on every phase's max|e1|, on the full 60 s horizon of fig08 and fig09.
+class CvodeVsEuler : public ::testing::TestWithParam<const char*> {};
+TEST_P(CvodeVsEuler, PhaseErrorsAgreeWithin2Percent) {
+  const auto& run = adrc::sim::paper_run(GetParam());
+  const auto cv = adrc::sim::run_paper(run, adrc::sim::SolverSettings{});
+  const auto eu = adrc::sim::run_paper(run, adrc::sim::euler_settings(1e-5));
+  ASSERT_EQ(cv.phases.size(), 3u);
+  for (int k = 0; k < 3; ++k) {
+    const double a = cv.phases[k].max_abs_e1, b = eu.phases[k].max_abs_e1;
+    EXPECT_NEAR(a, b, 0.02 * b) << run.name << " phase " << cv.phases[k].name;
+  }
+}
+INSTANTIATE_TEST_SUITE_P(PaperRuns, CvodeVsEuler,
+                         ::testing::Values("fig08_tracking_d0.001", "fig09_tracking_d0.01"));
+
+}  // namespace
