@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Sets up a fresh Debian 12 machine (missing packages), builds, and regenerates every paper run
 # under build/reproduce/: csv/<run>.csv, summary/<run>.json, figures/<run>.png, table.md,
-# and the convergence evidence convergence.md.
+# the convergence evidence convergence.md and the inner-loop gain scan gain_scan.md.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
@@ -16,6 +16,10 @@ echo
 echo "Convergence study (epsilon, tolerances, Euler):"
 build/examples/convergence_study --out "$out/convergence.md"
 echo
+echo "Inner-loop gain scan (nonlinear loop, Euler):"
+build/examples/gain_scan --out "$out/gain_scan.md"
+echo
 /usr/bin/python3 scripts/report.py "$out"
 echo
-echo "Figures: $out/figures/   Table: $out/table.md   Convergence: $out/convergence.md"
+echo "Figures: $out/figures/   Table: $out/table.md"
+echo "Convergence: $out/convergence.md   Gain scan: $out/gain_scan.md"

@@ -27,7 +27,7 @@ namespace adrc::sim {
 struct SimulationOptions {
   double t_final = 60.0;          ///< [s], > 0
   double output_dt = 1e-3;        ///< [s], > 0 and <= t_final
-  double divergence_limit = 1.0;  ///< bound on |plant state| [m, m/s], > 0
+  double divergence_limit = 10.0;  ///< bound on |plant state| [m, m/s], > 0 (ECP 210 travel ±3 cm)
 
   void validate() const {
     detail::require_positive("SimulationOptions", "t_final", t_final, "horizon [s]");
