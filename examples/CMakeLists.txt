@@ -11,7 +11,7 @@ if(TARGET adrc_sim)
     target_link_libraries(${ex} PRIVATE adrc::sim adrc_warnings)
     add_test(NAME example.${ex}.smoke
              COMMAND ${ex} --t-final 2 --out ${CMAKE_CURRENT_BINARY_DIR}/smoke)
-    set_tests_properties(example.${ex}.smoke PROPERTIES LABELS example)
+    set_tests_properties(example.${ex}.smoke PROPERTIES LABELS example FIXTURES_SETUP smoke_${ex})
   endforeach()
   find_package(Threads REQUIRED)
   add_executable(convergence_study convergence_study.cpp)

@@ -33,5 +33,5 @@ if(TARGET adrc_sim)
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_summary.py
             ${PROJECT_BINARY_DIR}/examples/smoke/summary/fig08_tracking_d0.001.json)
   set_tests_properties(example.summary_json_keys PROPERTIES LABELS example
-                       DEPENDS example.fig08_tracking_d0001.smoke)
+                       FIXTURES_REQUIRED smoke_fig08_tracking_d0001)
 endif()
