@@ -55,12 +55,21 @@ int main(int argc, char** argv) {
       c.label = buf;
       cases.push_back(c);
     }
+    for (double scale : {0.1, 0.01}) {
+      Case c{run, "", repro};
+      c.solver.cvode.atol_scale = scale;
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "CVODE rtol=%g, atol x%g, tanh eps=%g m", repro.cvode.rtol,
+                    scale, repro.phi.epsilon);
+      c.label = buf;
+      cases.push_back(c);
+    }
     {
       Case c{run, "", repro};
-      c.solver.cvode.atol_scale = 0.01;
+      c.solver.cvode.max_order = 5;
       char buf[96];
-      std::snprintf(buf, sizeof buf, "CVODE rtol=%g, atol x0.01, tanh eps=%g m", repro.cvode.rtol,
-                    repro.phi.epsilon);
+      std::snprintf(buf, sizeof buf, "CVODE BDF order <= 5, rtol=%g, tanh eps=%g m",
+                    repro.cvode.rtol, repro.phi.epsilon);
       c.label = buf;
       cases.push_back(c);
     }

@@ -34,6 +34,15 @@ Eigen::Vector2d exact(double t) {
 // SUNDIALS' weighted error |y − y*| / (rtol·|y*| + atol), bounded by `factor`: CVODE controls
 // the local error, and over the ~6 periods integrated here the global error reaches ~100×
 // the local tolerance, so the tests allow factor 1000.
+// High-accuracy options for the wrapper tests: BDF up to order 5 (the closed-loop default of 2
+// is chosen for stability, not accuracy).
+CvodeOptions accurate() {
+  CvodeOptions o;
+  o.rtol = 1e-10;
+  o.max_order = 5;
+  return o;
+}
+
 void expect_weighted_error_within(const Eigen::Vector2d& y, const Eigen::Vector2d& ref,
                                      double rtol, double atol, double factor) {
   for (int i = 0; i < 2; ++i)
@@ -42,8 +51,7 @@ void expect_weighted_error_within(const Eigen::Vector2d& y, const Eigen::Vector2
 
 TEST(CvodeIntegrator, MatchesAnalyticSolutionWithAndWithoutJacobian) {
   for (bool with_jac : {false, true}) {
-    CvodeOptions o;
-    o.rtol = 1e-10;
+    const CvodeOptions o = accurate();
     CvodeIntegrator integ(osc, with_jac ? CvodeIntegrator::Jacobian(osc_jac) : nullptr, 0.0,
                           Eigen::Vector2d(1, 0), Eigen::Vector2d(1e-12, 1e-10), o);
     for (double t = 0.1; t <= 2.0 + 1e-12; t += 0.1) {
@@ -61,7 +69,7 @@ TEST(CvodeIntegrator, MatchesAnalyticSolutionWithAndWithoutJacobian) {
 
 TEST(CvodeIntegrator, StopTimeAndReinit) {
   CvodeIntegrator integ(osc, osc_jac, 0.0, Eigen::Vector2d(1, 0), Eigen::Vector2d(1e-12, 1e-10),
-                        CvodeOptions{1e-10});
+                        accurate());
   integ.set_stop_time(0.5);
   const Eigen::Vector2d y = integ.advance(0.7);  // stops at the stop time, not beyond
   EXPECT_DOUBLE_EQ(integ.time(), 0.5);
@@ -71,6 +79,14 @@ TEST(CvodeIntegrator, StopTimeAndReinit) {
   integ.set_stop_time(10.0);
   expect_weighted_error_within(integ.advance(1.3), exact(0.8), 1e-10, 1e-10, 1000.0);
   EXPECT_EQ(integ.stats().reinits, 1);
+  // Counters keep counting across CVodeReInit (which zeroes CVODE's own).
+  const auto before = integ.stats();
+  integ.reinit(1.3, Eigen::Vector2d(1, 0));
+  const auto after = integ.stats();
+  EXPECT_EQ(after.steps, before.steps);
+  EXPECT_EQ(after.rhs_evals, before.rhs_evals);
+  integ.advance(1.5);
+  EXPECT_GT(integ.stats().steps, after.steps);
 }
 
 TEST(CvodeIntegrator, TooMuchWorkThrowsSolverErrorWithFlagNameAndTime) {
@@ -114,7 +130,7 @@ TEST(CvodeIntegrator, ErrorTestFailuresSurfaceAsSolverError) {
 
 TEST(CvodeIntegrator, MovedIntegratorKeepsWorking) {
   CvodeIntegrator a(osc, osc_jac, 0.0, Eigen::Vector2d(1, 0), Eigen::Vector2d(1e-12, 1e-10),
-                    CvodeOptions{1e-10});
+                    accurate());
   a.advance(0.3);
   CvodeIntegrator b(std::move(a));
   expect_weighted_error_within(b.advance(0.6), exact(0.6), 1e-10, 1e-10, 1000.0);

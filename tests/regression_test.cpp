@@ -2,8 +2,8 @@
 // every phase's max|e1| and max|u| against the values stored below within 3 %, and the CSV
 // written by the example path has the right columns and no NaN.
 //
-// The stored values were produced by this code (commit "Regression tests ...") with
-// ./scripts/reproduce.sh; they are the numbers of docs/reproduction.md. They guard against
+// The stored values were produced by this code with ./scripts/reproduce.sh (BDF order <= 2,
+// eps = 1e-6 m, atol = eps/100 on positions); they are the numbers of docs/reproduction.md. They guard against
 // unintended changes, not against the paper: the paper comparison is in docs/reproduction.md.
 #include <gtest/gtest.h>
 
@@ -23,10 +23,10 @@ struct Stored {
 };
 
 const Stored kStored[] = {
-    {"fig08_tracking_d0.001", {3.24304e-4, 1.06874e-4, 1.02494e-4}, {3.62603, 4.34929, 1.03223}},
-    {"fig09_tracking_d0.01", {2.54037e-3, 3.47655e-3, 2.89712e-3}, {3.5987, 14.1085, 3.12371}},
-    {"fig11_regulation_d0.001", {1.52598e-5, 3.44391e-4, 2.86021e-4}, {65.3893, 65.2864, 65.2847}},
-    {"fig13_regulation_d0.01", {1.02826e-3, 3.44302e-3, 2.85933e-3}, {65.4792, 71.3073, 65.5204}},
+    {"fig08_tracking_d0.001", {3.24149e-4, 1.06725e-4, 1.02361e-4}, {3.62673, 4.35009, 1.03014}},
+    {"fig09_tracking_d0.01", {2.54012e-3, 3.47669e-3, 2.89725e-3}, {3.59948, 14.1073, 3.12449}},
+    {"fig11_regulation_d0.001", {1.46465e-5, 3.44454e-4, 2.86074e-4}, {65.3889, 65.2902, 65.2829}},
+    {"fig13_regulation_d0.01", {1.02775e-3, 3.44316e-3, 2.85943e-3}, {65.48, 71.3036, 65.5216}},
 };
 
 class Regression : public ::testing::TestWithParam<Stored> {};

@@ -37,6 +37,8 @@ TEST(Simulate, CvodeAgreesWithFineEulerOnTheSameRegularizedOde) {
   std::vector<State12> cv, eu;
   adrc::sim::CvodeOptions co;
   co.rtol = 1e-10;
+  co.atol_scale = 1e-3;  // positions 1e-9 m for ε = 1e-4 m
+  co.max_order = 5;
   const auto stats = adrc::sim::simulate_cvode(loop, State12::Zero(), opt, co,
                                                [&](double, const State12& x) { cv.push_back(x); });
   EXPECT_EQ(stats.reinits, 3);  // 0.3, 0.5, 0.6

@@ -37,7 +37,11 @@ struct CvodeOptions {
   double atol_scale = 1.0;    ///< multiplies the per-state absolute tolerances, > 0
   double max_step = 0.0;      ///< [s], >= 0; 0 = no limit
   long max_num_steps = 10'000'000;  ///< per call to advance(), > 0
-  int max_order = 5;          ///< BDF order limit, 1..5
+  /// BDF order limit, 1..5. Default 2: BDF1–2 are A-stable, BDF3–5 are not, and the
+  /// regularized sliding-mode observers have lightly damped fast modes (gain c/ε) close to
+  /// the imaginary axis; at orders 3–5 CVODE needed 10–20× more steps for the same answer
+  /// (docs/reproduction.md, convergence table).
+  int max_order = 2;
   bool stability_limit_detection = true;  ///< CVodeSetStabLimDet (BDF orders 3–5)
 
   void validate() const {
@@ -154,9 +158,11 @@ class CvodeIntegrator {
     check(CVodeSetStopTime(impl_->mem, t_stop), "CVodeSetStopTime");
   }
 
-  /// Restarts the integration at (t0, y0) keeping all options (CVodeReInit).
+  /// Restarts the integration at (t0, y0) keeping all options (CVodeReInit). CVodeReInit
+  /// zeroes CVODE's counters; stats() keeps counting across restarts.
   void reinit(double t0, const Vector& y0) {
     Impl& m = *impl_;
+    m.before_reinit += counters();
     Eigen::Map<Vector>(N_VGetArrayPointer(m.y), m.n) = y0;
     check(CVodeReInit(m.mem, t0, m.y), "CVodeReInit");
     m.t = t0;
@@ -168,7 +174,17 @@ class CvodeIntegrator {
   }
   double time() const { return impl_->t; }
 
+  /// Totals since construction, summed over every reinit().
   SolverStats stats() const {
+    SolverStats s = impl_->before_reinit;
+    s += counters();
+    s.reinits = impl_->reinits;
+    return s;
+  }
+
+ private:
+  /// CVODE's counters since the last (re)initialization.
+  SolverStats counters() const {
     const Impl& m = *impl_;
     SolverStats s;
     check(CVodeGetNumSteps(m.mem, &s.steps), "CVodeGetNumSteps");
@@ -180,17 +196,16 @@ class CvodeIntegrator {
     check(CVodeGetNumNonlinSolvConvFails(m.mem, &s.nonlin_conv_fails),
           "CVodeGetNumNonlinSolvConvFails");
     check(CVodeGetLastStep(m.mem, &s.last_step), "CVodeGetLastStep");
-    s.reinits = m.reinits;
     return s;
   }
 
- private:
   struct Impl {
     Rhs f;
     Jacobian jac;
     Eigen::Index n = 0;
     double t = 0.0;
     long reinits = 0;
+    SolverStats before_reinit{};
     std::exception_ptr pending;
     std::string last_message;
     SUNContext ctx = nullptr;

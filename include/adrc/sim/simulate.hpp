@@ -42,12 +42,14 @@ struct SimulationOptions {
 
 using State12 = Eigen::Matrix<double, 12, 1>;
 
-/// Per-state absolute tolerances of the closed loop for boundary layer ε [m]: positions
-/// min(1e-9, ε/100) m, velocities 100× that, filter outputs 1e-6 m/s², their rates 1e-4 m/s³.
+/// Per-state absolute tolerances of the closed loop for boundary layer ε [m]: positions ε/100
+/// (1 % of the layer, so that the injection c·φ(e/ε) is resolved), velocities 100× that [m/s],
+/// filter outputs Γ̃, Ψ̃ 1e-5 m/s² (1e-4 of their typical 0.1 m/s²), their rates 1e-3 m/s³.
+/// CvodeOptions::atol_scale multiplies all.
 inline State12 closed_loop_atol(double epsilon) {
-  const double p = std::min(1e-9, epsilon / 100.0), v = 100.0 * p;
+  const double p = epsilon / 100.0, v = 100.0 * p;
   State12 a;
-  a << p, v, p, v, p, v, p, v, 1e-6, 1e-4, 1e-6, 1e-4;
+  a << p, v, p, v, p, v, p, v, 1e-5, 1e-3, 1e-5, 1e-3;
   return a;
 }
 
