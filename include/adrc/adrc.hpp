@@ -13,3 +13,4 @@
 #include "adrc/sliding_mode_observer.hpp"
 #include "adrc/switching.hpp"
 #include "adrc/cascade_analysis.hpp"
+#include "adrc/sampled_controller.hpp"

@@ -153,6 +153,33 @@ class CvodeIntegrator {
     return state();
   }
 
+  /// Takes one internal step towards tout (CV_ONE_STEP) and returns the time reached; the
+  /// solution anywhere in the last step is then available from interpolate().
+  double step(double tout) {
+    Impl& m = *impl_;
+    double tret = m.t;
+    m.last_message.clear();
+    const int flag = CVode(m.mem, tout, m.y, &tret, CV_ONE_STEP);
+    m.t = tret;
+    if (m.pending) {
+      std::exception_ptr e = m.pending;
+      m.pending = nullptr;
+      std::rethrow_exception(e);
+    }
+    if (flag < 0) throw_flag("CVode", flag, tret);
+    return tret;
+  }
+
+  /// y(t) for t within the last internal step, from CVODE's interpolant (CVodeGetDky, k = 0).
+  void interpolate(double t, Eigen::Ref<Vector> y) const {
+    Impl& m = *impl_;
+    if (y.size() != m.n) detail::fail("CvodeIntegrator", "y.size()", double(y.size()), "output size", "== n");
+    if (!m.dky) m.dky = N_VNew_Serial(static_cast<sunindextype>(m.n), m.ctx);
+    if (!m.dky) throw solver_error("N_VNew_Serial", "NULL", t);
+    check(CVodeGetDky(m.mem, t, 0, m.dky), "CVodeGetDky");
+    y = Eigen::Map<const Vector>(N_VGetArrayPointer(m.dky), m.n);
+  }
+
   /// Never step past t_stop (the next event). CVodeSetStopTime.
   void set_stop_time(double t_stop) {
     check(CVodeSetStopTime(impl_->mem, t_stop), "CVodeSetStopTime");
@@ -211,6 +238,7 @@ class CvodeIntegrator {
     SUNContext ctx = nullptr;
     N_Vector y = nullptr;
     N_Vector atol = nullptr;
+    N_Vector dky = nullptr;  // interpolation output, created on first use
     SUNMatrix A = nullptr;
     SUNLinearSolver LS = nullptr;
     void* mem = nullptr;
@@ -219,6 +247,7 @@ class CvodeIntegrator {
       if (mem) CVodeFree(&mem);
       if (LS) SUNLinSolFree(LS);
       if (A) SUNMatDestroy(A);
+      if (dky) N_VDestroy(dky);
       if (atol) N_VDestroy(atol);
       if (y) N_VDestroy(y);
       if (ctx) SUNContext_Free(&ctx);

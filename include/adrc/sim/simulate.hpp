@@ -97,22 +97,29 @@ SolverStats simulate_cvode(const ClosedLoop<double>& loop, const State12& x0,
   std::vector<double> stops = loop.events(0.0, t_final);
   stops.push_back(t_final);
   on_sample(0.0, x0);
+  // One internal step at a time (CV_ONE_STEP); every output time inside the step just taken is
+  // read from CVODE's interpolant. This costs one CVodeGetDky per output instead of one CVode
+  // call per output.
   long k = 1;
   State12 x = x0;
+  auto output_time = [&](long i, double t_stop) {
+    const double tk = static_cast<double>(i) * opt.output_dt;
+    return std::abs(tk - t_stop) <= 1e-9 * opt.output_dt ? t_stop : tk;
+  };
   for (double t_stop : stops) {
     integ.set_stop_time(t_stop);
-    for (; k <= n_out; ++k) {
-      double tk = static_cast<double>(k) * opt.output_dt;
-      if (tk > t_stop + 1e-9 * opt.output_dt) break;
-      if (std::abs(tk - t_stop) <= 1e-9 * opt.output_dt) tk = t_stop;
-      x = integ.advance(tk);
-      detail_sim::check_state(x, tk, opt.divergence_limit);
-      on_sample(tk, x);
+    while (integ.time() < t_stop) {
+      const double t_reached = integ.step(t_stop);
+      for (; k <= n_out; ++k) {
+        const double tk = output_time(k, t_stop);
+        if (tk > t_reached) break;
+        integ.interpolate(tk, x);
+        detail_sim::check_state(x, tk, opt.divergence_limit);
+        on_sample(tk, x);
+      }
     }
-    if (integ.time() < t_stop) {
-      x = integ.advance(t_stop);
-      detail_sim::check_state(x, t_stop, opt.divergence_limit);
-    }
+    x = integ.state();
+    detail_sim::check_state(x, t_stop, opt.divergence_limit);
     if (t_stop < t_final) integ.reinit(t_stop, x);
   }
   return integ.stats();

@@ -1,0 +1,119 @@
+// adrc/sampled_controller.hpp — the ADRC controller, both observers and both filters in
+// discrete time at a sample time Ts, as run on the paper's dSPACE 1103 (§5.2).
+//
+// Discrete state z_k (8): observer (27) (ẽ3, ẽ4), observer (28) (x̃3, x̃4), the Ψ̃ filter
+// (Ψ̃, dΨ̃/dt) and the Γ̃ filter (Γ̃, dΓ̃/dt), units as in adrc/closed_loop.hpp.
+// One call of step(t_k, y1_k, y2_k) does, in this order:
+//   1. read the sensors y1 = x1, y2 = x3 [m] (the arguments);
+//   2. compute x1r by (35) and u_k by (36) from z_k — so u_k depends only on measurements up to
+//      t_k and on estimates computed before t_k (no algebraic loop);
+//   3. update the observers and filters to z_{k+1} using y_k, x1r_k and u_k.
+// Discretizations (SampledDiscretization):
+//   Euler      z_{k+1} = z_k + Ts·ż(z_k) for observers and filters: the paper's solver.
+//   ZohFilters observers by explicit Euler; the filters (34) by their exact ZOH discretization
+//              (adrc/butterworth.hpp), exact for the injection c·φ(e_k) held over the sample.
+// The switching function is typically the exact sign here (Switching::Sign).
+#pragma once
+
+#include <Eigen/Core>
+
+#include "adrc/butterworth.hpp"
+#include "adrc/closed_loop.hpp"
+#include "adrc/controller.hpp"
+#include "adrc/detail/validation.hpp"
+#include "adrc/sliding_mode_observer.hpp"
+
+namespace adrc {
+
+enum class SampledDiscretization { Euler, ZohFilters };
+
+template <typename Scalar = double>
+struct SampledStep {
+  ControllerOutput<Scalar> ctrl;  ///< x1r, e1, ẽ2, e3, u at t_k
+  Scalar psi_injection;           ///< c3·φ(e3 − ẽ3) at t_k [m/s²]
+  Scalar gamma_injection;         ///< c6·φ(x3 − x̃3) at t_k [m/s²]
+};
+
+template <typename Scalar = double>
+class SampledController {
+ public:
+  static constexpr int kStates = 8;
+  using State = Eigen::Matrix<Scalar, 8, 1>;
+  enum Index : int { kE3Hat = 0, kE4Hat, kX3Hat, kX4Hat, kPsi, kPsiDot, kGamma, kGammaDot };
+
+  /// Uses cfg's nominal plant, gains, observer gains, filter, switching function, schedule and
+  /// reference (the true plant in cfg is not used). @param ts sample time [s], > 0.
+  SampledController(const ClosedLoopConfig<Scalar>& cfg, Scalar ts,
+                    SampledDiscretization method = SampledDiscretization::Euler)
+      : cfg_((cfg.schedule.validate(), cfg)),
+        ts_(ts),
+        method_(method),
+        controller_(cfg.nominal, cfg.gains),
+        obs_e_(make_error_observer(cfg.nominal, cfg.observer, cfg.phi)),
+        obs_x_(make_position_observer(cfg.nominal, cfg.observer, cfg.phi)),
+        filter_(cfg.filter),
+        zoh_(cfg.filter, (detail::require_positive("SampledController", "ts", ts, "sample time [s]"), ts)) {
+    const auto& p = cfg_.nominal;
+    k12_m1_ = (p.k1 + p.k2) / p.m1;
+    k2_m1_ = p.k2 / p.m1;
+    ka_m1_ = p.ka / p.m1;
+    k2_m2_ = p.k2 / p.m2;
+  }
+
+  const State& state() const { return z_; }
+  void reset(const State& z = State::Zero()) { z_ = z; }
+  Scalar ts() const { return ts_; }
+
+  /// One sample: returns u_k and the signals at t_k, and advances the internal state.
+  SampledStep<Scalar> step(const Scalar& t, const Scalar& y1, const Scalar& y2) {
+    const ReferenceSample<Scalar> ref =
+        std::visit([&](const auto& r) { return r(t); }, cfg_.reference);
+    return step(t, y1, y2, ref);
+  }
+
+  /// As above with the reference sample given (r, ṙ, r̈ at t_k).
+  SampledStep<Scalar> step(const Scalar& t, const Scalar& y1, const Scalar& y2,
+                           const ReferenceSample<Scalar>& ref) {
+    SampledStep<Scalar> s;
+    ControllerInput<Scalar> in;
+    in.ref = ref;
+    in.y1 = y1;
+    in.y2 = y2;
+    in.x4_hat = z_(kX4Hat);
+    in.e4_hat = z_(kE4Hat);
+    in.gamma_hat = z_(kGamma);
+    in.psi_hat = z_(kPsi);
+    s.ctrl = controller_.compute(in, cfg_.schedule.at(detail::value_of(t)));
+    const Scalar u = s.ctrl.u;
+    const typename SlidingModeObserver<Scalar>::State se(z_(kE3Hat), z_(kE4Hat));
+    const typename SlidingModeObserver<Scalar>::State sx(z_(kX3Hat), z_(kX4Hat));
+    const Scalar drift_e = -k12_m1_ * s.ctrl.e3 + k2_m1_ * y2 - k12_m1_ * s.ctrl.x1r + ka_m1_ * u;
+    const Scalar drift_x = k2_m2_ * (y1 - y2);
+    s.psi_injection = obs_e_.injection(se, s.ctrl.e3);
+    s.gamma_injection = obs_x_.injection(sx, y2);
+    z_.template segment<2>(kE3Hat) += ts_ * obs_e_.derivative(se, s.ctrl.e3, drift_e);
+    z_.template segment<2>(kX3Hat) += ts_ * obs_x_.derivative(sx, y2, drift_x);
+    if (method_ == SampledDiscretization::Euler) {
+      z_.template segment<2>(kPsi) += ts_ * filter_.derivative(z_.template segment<2>(kPsi), s.psi_injection);
+      z_.template segment<2>(kGamma) +=
+          ts_ * filter_.derivative(z_.template segment<2>(kGamma), s.gamma_injection);
+    } else {
+      z_.template segment<2>(kPsi) = zoh_.next(z_.template segment<2>(kPsi), s.psi_injection);
+      z_.template segment<2>(kGamma) = zoh_.next(z_.template segment<2>(kGamma), s.gamma_injection);
+    }
+    return s;
+  }
+
+ private:
+  ClosedLoopConfig<Scalar> cfg_;
+  Scalar ts_;
+  SampledDiscretization method_;
+  CascadedController<Scalar> controller_;
+  SlidingModeObserver<Scalar> obs_e_, obs_x_;
+  ButterworthLowPass2<Scalar> filter_;
+  DiscreteButterworthLowPass2<Scalar> zoh_;
+  Scalar k12_m1_, k2_m1_, ka_m1_, k2_m2_;
+  State z_ = State::Zero();
+};
+
+}  // namespace adrc
