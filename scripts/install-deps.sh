@@ -5,6 +5,10 @@ set -euo pipefail
 
 ADRC_PACKAGES=(cmake g++ libeigen3-dev libsundials-dev libgtest-dev libbenchmark-dev
                python3-matplotlib)
+# Callers may add packages for optional parts, e.g. bench.sh adds libboost-dev (odeint, used by
+# the benchmark comparison only).
+# shellcheck disable=SC2206
+ADRC_PACKAGES+=(${ADRC_EXTRA_PACKAGES:-})
 
 missing=()
 for pkg in "${ADRC_PACKAGES[@]}"; do

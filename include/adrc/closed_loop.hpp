@@ -114,7 +114,15 @@ class ClosedLoop {
         controller_(cfg.nominal, cfg.gains),
         obs_e_(make_error_observer(cfg.nominal, cfg.observer, cfg.phi)),
         obs_x_(make_position_observer(cfg.nominal, cfg.observer, cfg.phi)),
-        filter_(cfg.filter) {}
+        filter_(cfg.filter) {
+    const auto& p = cfg_.nominal;
+    k12_m1_ = (p.k1 + p.k2) / p.m1;
+    k2_m1_ = p.k2 / p.m1;
+    ka_m1_ = p.ka / p.m1;
+    k2_m2_ = p.k2 / p.m2;
+    b2_m2_ = p.b2 / p.m2;
+    m2_k2_ = p.m2 / p.k2;
+  }
 
   const ClosedLoopConfig<Scalar>& config() const { return cfg_; }
   const TwoMassPlant<Scalar>& plant() const { return plant_; }
@@ -136,7 +144,6 @@ class ClosedLoop {
   }
 
   ClosedLoopSignals<Scalar> evaluate(const Scalar& t, const State& X) const {
-    const auto& p = cfg_.nominal;
     ClosedLoopSignals<Scalar> s;
     s.ref = reference(t);
     s.comp = cfg_.schedule.at(detail::value_of(t));
@@ -156,9 +163,8 @@ class ClosedLoop {
 
     const typename SlidingModeObserver<Scalar>::State se(X(kE3Hat), X(kE4Hat));
     const typename SlidingModeObserver<Scalar>::State sx(X(kX3Hat), X(kX4Hat));
-    const Scalar drift_e = -(p.k1 + p.k2) / p.m1 * s.ctrl.e3 + p.k2 / p.m1 * X(kX3) -
-                           (p.k1 + p.k2) / p.m1 * s.ctrl.x1r + p.ka / p.m1 * u;
-    const Scalar drift_x = p.k2 / p.m2 * (X(kX1) - X(kX3));
+    const Scalar drift_e = -k12_m1_ * s.ctrl.e3 + k2_m1_ * X(kX3) - k12_m1_ * s.ctrl.x1r + ka_m1_ * u;
+    const Scalar drift_x = k2_m2_ * (X(kX1) - X(kX3));
     s.xdot.template segment<2>(kE3Hat) = obs_e_.derivative(se, s.ctrl.e3, drift_e);
     s.xdot.template segment<2>(kX3Hat) = obs_x_.derivative(sx, X(kX3), drift_x);
 
@@ -172,9 +178,8 @@ class ClosedLoop {
     // d/dt of (35): ė1 = x4 − ṙ, dẽ2/dt = dx̃4/dt − r̈, dΓ̃/dt = X11.
     const Scalar gamma_rate = s.comp.gamma ? X(kGammaDot) : Scalar(0);
     const auto& g = controller_.gains();
-    s.x1r_dot = p.m2 / p.k2 *
-                (p.k2 / p.m2 * s.ref.rd + p.b2 / p.m2 * s.ref.rdd + s.ref.rddd - gamma_rate -
-                 g.kp1 * (X(kX4) - s.ref.rd) - g.kd1 * (s.xdot(kX4Hat) - s.ref.rdd));
+    s.x1r_dot = m2_k2_ * (k2_m2_ * s.ref.rd + b2_m2_ * s.ref.rdd + s.ref.rddd - gamma_rate -
+                          g.kp1 * (X(kX4) - s.ref.rd) - g.kd1 * (s.xdot(kX4Hat) - s.ref.rdd));
     return s;
   }
 
@@ -217,6 +222,7 @@ class ClosedLoop {
   SlidingModeObserver<Scalar> obs_e_;
   SlidingModeObserver<Scalar> obs_x_;
   ButterworthLowPass2<Scalar> filter_;
+  Scalar k12_m1_, k2_m1_, ka_m1_, k2_m2_, b2_m2_, m2_k2_;  // nominal coefficients, computed once
 };
 
 using ClosedLoopd = ClosedLoop<double>;

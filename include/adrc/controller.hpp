@@ -82,6 +82,13 @@ class CascadedController {
       : p_(nominal), g_(gains) {
     p_.validate();
     g_.validate();
+    // Coefficients of (35)–(36), computed once (no divisions per call).
+    m2_k2_ = p_.m2 / p_.k2;
+    k2_m2_ = p_.k2 / p_.m2;
+    b2_m2_ = p_.b2 / p_.m2;
+    m1_ka_ = p_.m1 / p_.ka;
+    k2_m1_ = p_.k2 / p_.m1;
+    k12_m1_ = (p_.k1 + p_.k2) / p_.m1;
   }
 
   const ControllerGains<Scalar>& gains() const { return g_; }
@@ -90,17 +97,14 @@ class CascadedController {
   /// Eq. (35).
   Scalar virtual_reference(const ReferenceSample<Scalar>& ref, const Scalar& e1,
                            const Scalar& e2_hat, const Scalar& gamma_hat) const {
-    return p_.m2 / p_.k2 *
-           (p_.k2 / p_.m2 * ref.r + p_.b2 / p_.m2 * ref.rd + ref.rdd - gamma_hat - g_.kp1 * e1 -
-            g_.kd1 * e2_hat);
+    return m2_k2_ * (k2_m2_ * ref.r + b2_m2_ * ref.rd + ref.rdd - gamma_hat - g_.kp1 * e1 -
+                     g_.kd1 * e2_hat);
   }
 
   /// Eq. (36).
   Scalar control(const Scalar& y2, const Scalar& x1r, const Scalar& e3, const Scalar& e4_hat,
                  const Scalar& psi_hat) const {
-    return p_.m1 / p_.ka *
-           (-p_.k2 / p_.m1 * y2 + (p_.k1 + p_.k2) / p_.m1 * x1r - psi_hat - g_.kp2 * e3 -
-            g_.kd2 * e4_hat);
+    return m1_ka_ * (-k2_m1_ * y2 + k12_m1_ * x1r - psi_hat - g_.kp2 * e3 - g_.kd2 * e4_hat);
   }
 
   /// Both stages for one set of measurements and estimates.
@@ -122,6 +126,7 @@ class CascadedController {
  private:
   PlantParameters<Scalar> p_;
   ControllerGains<Scalar> g_;
+  Scalar m2_k2_, k2_m2_, b2_m2_, m1_ka_, k2_m1_, k12_m1_;
 };
 
 using CascadedControllerd = CascadedController<double>;

@@ -97,12 +97,12 @@ class TwoMassPlant {
 
   /// ẋ of the true plant, eqs. (5)–(8) with the true parameters and external forces.
   State derivative(const State& x, const Scalar& u) const {
-    return evaluate(truth_, true_backlash_, x, u, forces_);
+    return evaluate(true_coeff_, true_backlash_, x, u);
   }
 
   /// ẋ of the nominal model, eqs. (5)–(8) with γ1 = γ2 = 0 and no external force.
   State nominal_derivative(const State& x, const Scalar& u) const {
-    return evaluate(nominal_, nominal_backlash_, x, u, ExternalForces<Scalar>{});
+    return evaluate(nominal_coeff_, nominal_backlash_, x, u);
   }
 
   /// (γ1, γ2) [m/s²]: true minus nominal right-hand sides of (6) and (8).
@@ -138,14 +138,25 @@ class TwoMassPlant {
   }
 
  private:
-  static State evaluate(const PlantParameters<Scalar>& p, const SmoothBacklash<Scalar>& bl,
-                        const State& x, const Scalar& u, const ExternalForces<Scalar>& f) {
+  /// The coefficients of (6) and (8) for one parameter set, computed once.
+  struct Coefficients {
+    Scalar k12_m1, b1_m1, k2_m1, ka_m1, f1_m1, k2_m2, b2_m2, f2_m2;
+  };
+  static Coefficients coefficients(const PlantParameters<Scalar>& p, const ExternalForces<Scalar>& f) {
+    return {(p.k1 + p.k2) / p.m1, p.b1 / p.m1, p.k2 / p.m1, p.ka / p.m1, f.f1 / p.m1,
+            p.k2 / p.m2, p.b2 / p.m2, f.f2 / p.m2};
+  }
+
+  /// Eqs. (5)–(8): ẋ2 = −(k1+k2)/m1·x1 − b1/m1·x2 + k2/m1·(x3 + Sat) + ka/m1·u + F1/m1,
+  ///              ẋ4 = k2/m2·(x1 − x3 − Sat) − b2/m2·x4 + F2/m2.
+  static State evaluate(const Coefficients& c, const SmoothBacklash<Scalar>& bl, const State& x,
+                        const Scalar& u) {
     const Scalar sat = bl.paper_sat(x(2) - x(0));  // eq. (4), Δx = x3 − x1
     State xd;
     xd(0) = x(1);
-    xd(1) = (-(p.k1 + p.k2) * x(0) - p.b1 * x(1) + p.k2 * x(2) + p.k2 * sat + p.ka * u + f.f1) / p.m1;
+    xd(1) = -c.k12_m1 * x(0) - c.b1_m1 * x(1) + c.k2_m1 * (x(2) + sat) + c.ka_m1 * u + c.f1_m1;
     xd(2) = x(3);
-    xd(3) = (p.k2 * x(0) - p.k2 * x(2) - p.b2 * x(3) - p.k2 * sat + f.f2) / p.m2;
+    xd(3) = c.k2_m2 * (x(0) - x(2) - sat) - c.b2_m2 * x(3) + c.f2_m2;
     return xd;
   }
 
@@ -154,6 +165,8 @@ class TwoMassPlant {
   ExternalForces<Scalar> forces_;
   SmoothBacklash<Scalar> nominal_backlash_;
   SmoothBacklash<Scalar> true_backlash_;
+  Coefficients true_coeff_ = coefficients(truth_, forces_);
+  Coefficients nominal_coeff_ = coefficients(nominal_, ExternalForces<Scalar>{});
 };
 
 using TwoMassPlantd = TwoMassPlant<double>;
