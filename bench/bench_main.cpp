@@ -284,6 +284,25 @@ int main(int argc, char** argv) {
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), m[0].max_abs_e1);
     return 0;
   }
+  // --single cvode|euler|odeint: one fig08 run and exit, for instruction counts under
+  // valgrind --tool=callgrind (stable on a noisy machine; docs/performance.md).
+  if (argc == 3 && std::strcmp(argv[1], "--single") == 0) {
+    const std::string which = argv[2];
+    std::vector<sim::PhaseMetrics> m;
+    if (which == "cvode")
+      m = run_cvode(60.0);
+    else if (which == "euler")
+      m = run_euler(60.0, 1e-5);
+    else if (which == "odeint")
+      m = run_odeint(false, 60.0);
+    else {
+      std::fprintf(stderr, "--single takes cvode, euler or odeint\n");
+      return 2;
+    }
+    std::printf("%s: max|e1| %.5g %.5g %.5g\n", which.c_str(), m[0].max_abs_e1, m[1].max_abs_e1,
+                m[2].max_abs_e1);
+    return 0;
+  }
   std::string accuracy = "accuracy.json";
   std::vector<char*> rest;
   for (int i = 0; i < argc; ++i) {

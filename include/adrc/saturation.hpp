@@ -53,6 +53,9 @@ class SmoothBacklash {
     detail::require_positive("SmoothBacklash", "d", d_, "backlash length [m]");
     if (detail::value_of(rho_) == 0.0) rho_ = Scalar(10) / d_;
     detail::require_positive("SmoothBacklash", "rho", rho_, "smoothness rho [1/m]");
+    using std::exp;
+    half_rho_d_ = rho_ * d_ / Scalar(2);
+    exp_minus_4h_ = exp(Scalar(-4) * half_rho_d_);
   }
 
   Scalar d() const { return d_; }
@@ -61,19 +64,29 @@ class SmoothBacklash {
   /// Eq. (4) exactly as printed: Sat(Δx, d) [m]. Odd, bounded by d/2, slope −tanh(ρd/2) at 0.
   ///
   /// Evaluated for z = ρ|Δx| ≥ 0, h = ρd/2, with log cosh w = |w| + log1p(e^{−2|w|}) − log 2:
-  ///   log cosh(z − h) − log cosh(z + h) = −2·min(z, h) + log1p(e^{−2|z−h|}) − log1p(e^{−2(z+h)}),
-  /// which has no large cancelling terms (accurate also at |Δx|/d = 1e6 in float) and stays
-  /// finite when ρ|Δx| overflows to +inf (both exponentials are then 0).
+  ///   log cosh(z − h) − log cosh(z + h) = −2·min(z, h) + log1p(e1) − log1p(e2),
+  ///   e1 = e^{−2|z−h|}, e2 = e^{−2(z+h)} = e1·e^{−4h} (z ≥ h) or e^{−4h}/e1 (z < h),
+  ///   log1p(e1) − log1p(e2) = log1p((e1 − e2)/(1 + e2)),
+  /// so one exp and one log1p per call (e^{−4h} is computed once). There are no large
+  /// cancelling terms (accurate also at |Δx|/d = 1e6 in float), and the result stays finite
+  /// when ρ|Δx| overflows to +inf (e1 = e2 = 0).
   Scalar paper_sat(const Scalar& dx) const {
-    using std::abs;
     using std::exp;
     const bool negative = dx < Scalar(0);
     const Scalar z = negative ? Scalar(-rho_ * dx) : Scalar(rho_ * dx);
-    const Scalar h = rho_ * d_ / Scalar(2);
-    const Scalar m = z < h ? z : h;
-    const Scalar e1 = exp(Scalar(-2) * abs(Scalar(z - h)));
-    const Scalar e2 = exp(Scalar(-2) * (z + h));
-    const Scalar v = (Scalar(-2) * m + detail::log1p(e1) - detail::log1p(e2)) / (Scalar(2) * rho_);
+    const Scalar h = half_rho_d_;
+    Scalar m, e1, e2;
+    if (z >= h) {
+      m = h;
+      e1 = exp(Scalar(-2) * (z - h));
+      e2 = e1 * exp_minus_4h_;
+    } else {
+      m = z;
+      e1 = exp(Scalar(-2) * (h - z));  // >= e^{-2h}
+      e2 = exp_minus_4h_ > Scalar(0) ? Scalar(exp_minus_4h_ / e1) : Scalar(0);
+    }
+    const Scalar v = (Scalar(-2) * m + detail::log1p(Scalar((e1 - e2) / (Scalar(1) + e2)))) /
+                     (Scalar(2) * rho_);
     return negative ? Scalar(-v) : v;
   }
 
@@ -112,6 +125,8 @@ class SmoothBacklash {
  private:
   Scalar d_;
   Scalar rho_;
+  Scalar half_rho_d_;    // h = ρd/2
+  Scalar exp_minus_4h_;  // e^{−4h}
 };
 
 using SmoothBacklashd = SmoothBacklash<double>;
