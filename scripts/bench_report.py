@@ -46,7 +46,7 @@ def main():
         "montecarlo_runs_per_s": None,
         "parallel_efficiency": None,
         "montecarlo_note": "the Monte Carlo tool (experiment issue) does not exist yet",
-        "horizon_scaling_s": {k.split("/")[-1]: v for k, v in med.items() if k.startswith("Horizon/")},
+        "horizon_scaling_s": {k[len("Horizon/"):]: v for k, v in med.items() if k.startswith("Horizon/")},
         "sampled_ts_scaling_s": {k: v for k, v in med.items() if k.startswith("SampledTs")},
         "repetitions": n,
         "machine": {
@@ -80,8 +80,6 @@ def main():
         ("jacobian_ns (AutoDiff, 12x12)", fmt(out["jacobian_ns"], "ns")),
         ("montecarlo_runs_per_s", "n/a (no Monte Carlo tool yet)"),
     ]
-    for k, v in sorted(out["horizon_scaling_s"].items(), key=lambda kv: kv[0]):
-        pass
     lines = ["| quantity | median |", "|---|---|"] + [f"| {a} | {b} |" for a, b in rows]
     lines += ["", "| scaling benchmark | median |", "|---|---|"]
     for k in sorted(med):
