@@ -6,12 +6,11 @@
 // max|e1| and the relative difference of the reproduction settings from Euler at 1e-5 s.
 // Uses two threads; the runs are independent.
 #include <adrc/sim/paper_runs.hpp>
-
-#include <atomic>
 #include <cstdio>
 #include <string>
-#include <thread>
 #include <vector>
+
+#include "parallel.hpp"
 
 namespace {
 
@@ -81,20 +80,14 @@ int main(int argc, char** argv) {
       cases.push_back(c);
     }
   }
-  std::atomic<std::size_t> next{0};
   std::vector<std::string> errors(cases.size());
-  auto worker = [&] {
-    for (std::size_t i; (i = next++) < cases.size();) {
-      try {
-        cases[i].result = adrc::sim::run_paper(adrc::sim::paper_run(cases[i].run), cases[i].solver);
-      } catch (const std::exception& e) {
-        errors[i] = e.what();
-      }
+  examples::parallel_for(cases.size(), [&](std::size_t i) {
+    try {
+      cases[i].result = adrc::sim::run_paper(adrc::sim::paper_run(cases[i].run), cases[i].solver);
+    } catch (const std::exception& e) {
+      errors[i] = e.what();
     }
-  };
-  std::thread t1(worker), t2(worker);
-  t1.join();
-  t2.join();
+  });
   for (std::size_t i = 0; i < cases.size(); ++i)
     if (!errors[i].empty()) {
       std::fprintf(stderr, "convergence_study: %s / %s failed: %s\n", cases[i].run.c_str(),
@@ -111,13 +104,15 @@ int main(int argc, char** argv) {
     std::snprintf(line, sizeof line, "| %s | %s%s | %.5g | %.5g | %.5g | %ld | %.2f |\n",
                   c.run.c_str(), c.label.c_str(), c.reproduction ? " **(reproduction)**" : "",
                   p[0].max_abs_e1, p[1].max_abs_e1, p[2].max_abs_e1,
-                  c.solver.kind == adrc::sim::SolverKind::Cvode ? c.result.stats.steps
-                                                                 : std::lround(60.0 / c.solver.euler_ts),
+                  c.solver.kind == adrc::sim::SolverKind::Cvode
+                      ? c.result.stats.steps
+                      : std::lround(60.0 / c.solver.euler_ts),
                   c.result.wall_s);
     md += line;
   }
-  md += "\nRelative difference of the reproduction settings from Euler (Ts = 1e-5 s, exact sign):\n\n"
-        "| run | none | Gamma | Gamma+Psi |\n|---|---|---|---|\n";
+  md +=
+      "\nRelative difference of the reproduction settings from Euler (Ts = 1e-5 s, exact sign):\n\n"
+      "| run | none | Gamma | Gamma+Psi |\n|---|---|---|---|\n";
   for (const char* run : {"fig08_tracking_d0.001", "fig09_tracking_d0.01"}) {
     const Case *cv = nullptr, *eu = nullptr;
     for (const Case& c : cases) {

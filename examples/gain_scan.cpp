@@ -4,13 +4,12 @@
 // phase's max|e1| per run, or the time and state at which the loop diverged.
 // Complements the linear analysis of examples/gain_analysis (docs/model.md).
 #include <adrc/sim/paper_runs.hpp>
-
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <string>
-#include <thread>
 #include <vector>
+
+#include "parallel.hpp"
 
 namespace {
 struct Case {
@@ -44,46 +43,42 @@ int main(int argc, char** argv) {
   std::vector<Case> cases;
   for (const auto& g : gains)
     for (const auto& r : runs) cases.push_back({g.first, g.second.first, g.second.second, r, ""});
-  std::atomic<std::size_t> next{0};
-  auto worker = [&] {
-    for (std::size_t i; (i = next++) < cases.size();) {
-      Case& c = cases[i];
-      const auto& run = adrc::sim::paper_run(c.run);
-      const auto solver = adrc::sim::euler_settings(1e-5);
-      adrc::ClosedLoopConfig<double> cfg = adrc::sim::paper_config(run, solver);
-      cfg.gains.kp2 = c.kp2;
-      cfg.gains.kd2 = c.kd2;
-      const adrc::ClosedLoop<double> loop(cfg);
-      adrc::sim::SimulationOptions opt;
-      std::vector<adrc::sim::Row> rows;
-      rows.reserve(60001);
-      try {
-        adrc::sim::simulate_euler(loop, adrc::sim::State12::Zero(), opt, 1e-5,
-                                  [&](double t, const adrc::sim::State12& x) {
-                                    const auto s = loop.evaluate(t, x);
-                                    adrc::sim::Row r{};
-                                    r.t = t;
-                                    r.e1 = s.ctrl.e1;
-                                    r.u = s.ctrl.u;
-                                    rows.push_back(r);
-                                  });
-        const auto ph = adrc::sim::phase_metrics(rows, run.kind, cfg.schedule, 60.0,
-                                                 loop.events(0.0, 60.0));
-        char buf[128];
-        std::snprintf(buf, sizeof buf, "%.3g / %.3g / %.3g", ph[0].max_abs_e1, ph[1].max_abs_e1,
-                      ph[2].max_abs_e1);
-        c.cell = buf;
-      } catch (const adrc::solver_error& e) {
-        char buf[96];
-        std::snprintf(buf, sizeof buf, "%s at t = %.3f s",
-                      e.flag_name() == "DIVERGED" ? "diverged (state beyond 10)" : e.flag_name().c_str(), e.t());
-        c.cell = buf;
-      }
+  examples::parallel_for(cases.size(), [&](std::size_t i) {
+    Case& c = cases[i];
+    const auto& run = adrc::sim::paper_run(c.run);
+    const auto solver = adrc::sim::euler_settings(1e-5);
+    adrc::ClosedLoopConfig<double> cfg = adrc::sim::paper_config(run, solver);
+    cfg.gains.kp2 = c.kp2;
+    cfg.gains.kd2 = c.kd2;
+    const adrc::ClosedLoop<double> loop(cfg);
+    adrc::sim::SimulationOptions opt;
+    std::vector<adrc::sim::Row> rows;
+    rows.reserve(60001);
+    try {
+      adrc::sim::simulate_euler(loop, adrc::sim::State12::Zero(), opt, 1e-5,
+                                [&](double t, const adrc::sim::State12& x) {
+                                  const auto s = loop.evaluate(t, x);
+                                  adrc::sim::Row r{};
+                                  r.t = t;
+                                  r.e1 = s.ctrl.e1;
+                                  r.u = s.ctrl.u;
+                                  rows.push_back(r);
+                                });
+      const auto ph =
+          adrc::sim::phase_metrics(rows, run.kind, cfg.schedule, 60.0, loop.events(0.0, 60.0));
+      char buf[128];
+      std::snprintf(buf, sizeof buf, "%.3g / %.3g / %.3g", ph[0].max_abs_e1, ph[1].max_abs_e1,
+                    ph[2].max_abs_e1);
+      c.cell = buf;
+    } catch (const adrc::solver_error& e) {
+      char buf[96];
+      std::snprintf(
+          buf, sizeof buf, "%s at t = %.3f s",
+          e.flag_name() == "DIVERGED" ? "diverged (state beyond 10)" : e.flag_name().c_str(),
+          e.t());
+      c.cell = buf;
     }
-  };
-  std::thread t1(worker), t2(worker);
-  t1.join();
-  t2.join();
+  });
   std::string md = "| gains | kp2 [1/s^2] | kd2 [1/s] |";
   for (const auto& r : runs) md += " " + r + ": max abs e1 none / Gamma / Gamma+Psi [m] |";
   md += "\n|---|---|---|";
@@ -91,7 +86,8 @@ int main(int argc, char** argv) {
   md += "\n";
   for (std::size_t i = 0; i < cases.size(); i += runs.size()) {
     char buf[128];
-    std::snprintf(buf, sizeof buf, "| %s | %.0f | %.2f |", cases[i].label.c_str(), cases[i].kp2, cases[i].kd2);
+    std::snprintf(buf, sizeof buf, "| %s | %.0f | %.2f |", cases[i].label.c_str(), cases[i].kp2,
+                  cases[i].kd2);
     md += buf;
     for (std::size_t j = 0; j < runs.size(); ++j) md += " " + cases[i + j].cell + " |";
     md += "\n";

@@ -139,36 +139,13 @@ class CvodeIntegrator {
 
   /// Integrates to tout (CV_NORMAL: interpolated at tout) and returns y(tout).
   Eigen::Map<const Vector> advance(double tout) {
-    Impl& m = *impl_;
-    double tret = m.t;
-    m.last_message.clear();
-    const int flag = CVode(m.mem, tout, m.y, &tret, CV_NORMAL);
-    m.t = tret;
-    if (m.pending) {
-      std::exception_ptr e = m.pending;
-      m.pending = nullptr;
-      std::rethrow_exception(e);
-    }
-    if (flag < 0) throw_flag("CVode", flag, tret);
+    call_cvode(tout, CV_NORMAL);
     return state();
   }
 
   /// Takes one internal step towards tout (CV_ONE_STEP) and returns the time reached; the
   /// solution anywhere in the last step is then available from interpolate().
-  double step(double tout) {
-    Impl& m = *impl_;
-    double tret = m.t;
-    m.last_message.clear();
-    const int flag = CVode(m.mem, tout, m.y, &tret, CV_ONE_STEP);
-    m.t = tret;
-    if (m.pending) {
-      std::exception_ptr e = m.pending;
-      m.pending = nullptr;
-      std::rethrow_exception(e);
-    }
-    if (flag < 0) throw_flag("CVode", flag, tret);
-    return tret;
-  }
+  double step(double tout) { return call_cvode(tout, CV_ONE_STEP); }
 
   /// y(t) for t within the last internal step, from CVODE's interpolant (CVodeGetDky, k = 0).
   void interpolate(double t, Eigen::Ref<Vector> y) const {
@@ -279,6 +256,22 @@ class CvodeIntegrator {
       m->last_message = std::string(module) + "/" + function + ": " + msg;
     }
   };
+
+  /// CVode() with the pending exception of a callback rethrown, and failures as solver_error.
+  double call_cvode(double tout, int itask) {
+    Impl& m = *impl_;
+    double tret = m.t;
+    m.last_message.clear();
+    const int flag = CVode(m.mem, tout, m.y, &tret, itask);
+    m.t = tret;
+    if (m.pending) {
+      std::exception_ptr e = m.pending;
+      m.pending = nullptr;
+      std::rethrow_exception(e);
+    }
+    if (flag < 0) throw_flag("CVode", flag, tret);
+    return tret;
+  }
 
   static std::string flag_name(int flag) {
     char* name = CVodeGetReturnFlagName(flag);  // malloc'ed by SUNDIALS
