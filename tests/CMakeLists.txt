@@ -4,7 +4,7 @@ include(GoogleTest)
 # One test binary per header, as tests/<name>_test.cpp.
 set(ADRC_CORE_TESTS
   saturation play_operator plant butterworth sliding_mode_observer reference controller
-  validation autodiff cascade_analysis sampled_controller)
+  validation autodiff cascade_analysis sampled_controller float)
 foreach(name IN LISTS ADRC_CORE_TESTS)
   add_executable(${name}_test ${name}_test.cpp)
   target_link_libraries(${name}_test PRIVATE adrc::adrc GTest::gtest_main adrc_warnings)
