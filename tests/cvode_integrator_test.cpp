@@ -67,6 +67,18 @@ TEST(CvodeIntegrator, MatchesAnalyticSolutionWithAndWithoutJacobian) {
   }
 }
 
+TEST(CvodeIntegrator, EigenAndSundialsLinearSolversAgree) {
+  CvodeOptions a = accurate(), b = accurate();
+  a.linear_solver = adrc::sim::LinearSolver::Eigen;
+  b.linear_solver = adrc::sim::LinearSolver::SundialsDense;
+  CvodeIntegrator ia(osc, osc_jac, 0.0, Eigen::Vector2d(1, 0), Eigen::Vector2d(1e-12, 1e-10), a);
+  CvodeIntegrator ib(osc, osc_jac, 0.0, Eigen::Vector2d(1, 0), Eigen::Vector2d(1e-12, 1e-10), b);
+  const Eigen::Vector2d ya = ia.advance(1.5), yb = ib.advance(1.5);
+  expect_weighted_error_within(ya, exact(1.5), 1e-10, 1e-10, 1000.0);
+  expect_weighted_error_within(yb, exact(1.5), 1e-10, 1e-10, 1000.0);
+  EXPECT_NEAR(ya(0), yb(0), 1e-9);
+}
+
 TEST(CvodeIntegrator, StopTimeAndReinit) {
   CvodeIntegrator integ(osc, osc_jac, 0.0, Eigen::Vector2d(1, 0), Eigen::Vector2d(1e-12, 1e-10),
                         accurate());

@@ -21,6 +21,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <Eigen/Core>
+#include <Eigen/LU>
 #include <cstdlib>
 #include <exception>
 #include <functional>
@@ -31,6 +32,12 @@
 #include "adrc/exceptions.hpp"
 
 namespace adrc::sim {
+
+/// Which dense direct solver CVODE's Newton iteration uses.
+enum class LinearSolver {
+  Eigen,          ///< Eigen::PartialPivLU wrapped as a SUNLinearSolver (default: faster for small n)
+  SundialsDense,  ///< SUNDIALS' own SUNLinSol_Dense
+};
 
 struct CvodeOptions {
   double rtol = 1e-8;         ///< relative tolerance, > 0
@@ -43,6 +50,7 @@ struct CvodeOptions {
   /// (docs/reproduction.md, convergence table).
   int max_order = 2;
   bool stability_limit_detection = true;  ///< CVodeSetStabLimDet (BDF orders 3–5)
+  LinearSolver linear_solver = LinearSolver::Eigen;
 
   void validate() const {
     detail::require_positive("CvodeOptions", "rtol", rtol, "relative tolerance");
@@ -114,8 +122,12 @@ class CvodeIntegrator {
     Eigen::Map<Vector>(N_VGetArrayPointer(m.atol), n) = atol * options.atol_scale;
     m.A = SUNDenseMatrix(static_cast<sunindextype>(n), static_cast<sunindextype>(n), m.ctx);
     if (!m.A) throw solver_error("SUNDenseMatrix", "NULL", t0);
-    m.LS = SUNLinSol_Dense(m.y, m.A, m.ctx);
-    if (!m.LS) throw solver_error("SUNLinSol_Dense", "NULL", t0);
+    m.LS = options.linear_solver == LinearSolver::Eigen ? make_eigen_solver(m.ctx, n)
+                                                        : SUNLinSol_Dense(m.y, m.A, m.ctx);
+    if (!m.LS)
+      throw solver_error(options.linear_solver == LinearSolver::Eigen ? "SUNLinSolNewEmpty"
+                                                                      : "SUNLinSol_Dense",
+                         "NULL", t0);
     m.mem = CVodeCreate(CV_BDF, m.ctx);
     if (!m.mem) throw solver_error("CVodeCreate", "NULL", t0);
     check(CVodeSetErrHandlerFn(m.mem, &Impl::error_handler, &m), "CVodeSetErrHandlerFn");
@@ -256,6 +268,40 @@ class CvodeIntegrator {
       m->last_message = std::string(module) + "/" + function + ": " + msg;
     }
   };
+
+  /// A SUNLinearSolver (direct) whose setup is an Eigen partial-pivoting LU of the dense
+  /// Newton matrix and whose solve is the LU solve. A zero pivot reports SUNLS_LUFACT_FAIL
+  /// (recoverable: CVODE retries with a smaller step), as SUNLinSol_Dense does.
+  struct EigenLu {
+    Eigen::Index n;
+    Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  };
+  static SUNLinearSolver make_eigen_solver(SUNContext ctx, Eigen::Index n) {
+    SUNLinearSolver S = SUNLinSolNewEmpty(ctx);
+    if (!S) return nullptr;
+    S->content = new EigenLu{n, Eigen::PartialPivLU<Eigen::MatrixXd>(n)};
+    S->ops->gettype = [](SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; };
+    S->ops->getid = [](SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; };
+    S->ops->setup = [](SUNLinearSolver L, SUNMatrix A) -> int {
+      auto* c = static_cast<EigenLu*>(L->content);
+      c->lu.compute(Eigen::Map<const Eigen::MatrixXd>(SUNDenseMatrix_Data(A), c->n, c->n));
+      const Eigen::VectorXd piv = c->lu.matrixLU().diagonal().cwiseAbs();
+      return (piv.array() > 0.0).all() && piv.allFinite() ? 0 : SUNLS_LUFACT_FAIL;
+    };
+    S->ops->solve = [](SUNLinearSolver L, SUNMatrix, N_Vector x, N_Vector b, realtype) -> int {
+      auto* c = static_cast<EigenLu*>(L->content);
+      Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(x), c->n) =
+          c->lu.solve(Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(b), c->n));
+      return 0;
+    };
+    S->ops->free = [](SUNLinearSolver L) -> int {
+      delete static_cast<EigenLu*>(L->content);
+      L->content = nullptr;
+      SUNLinSolFreeEmpty(L);
+      return 0;
+    };
+    return S;
+  }
 
   /// CVode() with the pending exception of a callback rethrown, and failures as solver_error.
   double call_cvode(double tout, int itask) {
