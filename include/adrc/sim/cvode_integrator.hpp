@@ -271,36 +271,45 @@ class CvodeIntegrator {
 
   /// A SUNLinearSolver (direct) whose setup is an Eigen partial-pivoting LU of the dense
   /// Newton matrix and whose solve is the LU solve. A zero pivot reports SUNLS_LUFACT_FAIL
-  /// (recoverable: CVODE retries with a smaller step), as SUNLinSol_Dense does.
+  /// (recoverable: CVODE retries with a smaller step), as SUNLinSol_Dense does. N is the
+  /// compile-time size (12 for the closed loop: fully unrolled, no allocation) or Dynamic.
+  template <int N>
   struct EigenLu {
+    using Matrix = Eigen::Matrix<double, N, N>;
+    using Vec = Eigen::Matrix<double, N, 1>;
     Eigen::Index n;
-    Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+    Eigen::PartialPivLU<Matrix> lu;
   };
-  static SUNLinearSolver make_eigen_solver(SUNContext ctx, Eigen::Index n) {
+  template <int N>
+  static SUNLinearSolver make_eigen_solver_n(SUNContext ctx, Eigen::Index n) {
+    using C = EigenLu<N>;
     SUNLinearSolver S = SUNLinSolNewEmpty(ctx);
     if (!S) return nullptr;
-    S->content = new EigenLu{n, Eigen::PartialPivLU<Eigen::MatrixXd>(n)};
+    S->content = new C{n, Eigen::PartialPivLU<typename C::Matrix>(n)};
     S->ops->gettype = [](SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; };
     S->ops->getid = [](SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; };
     S->ops->setup = [](SUNLinearSolver L, SUNMatrix A) -> int {
-      auto* c = static_cast<EigenLu*>(L->content);
-      c->lu.compute(Eigen::Map<const Eigen::MatrixXd>(SUNDenseMatrix_Data(A), c->n, c->n));
-      const Eigen::VectorXd piv = c->lu.matrixLU().diagonal().cwiseAbs();
+      auto* c = static_cast<C*>(L->content);
+      c->lu.compute(Eigen::Map<const typename C::Matrix>(SUNDenseMatrix_Data(A), c->n, c->n));
+      const auto piv = c->lu.matrixLU().diagonal().cwiseAbs().eval();
       return (piv.array() > 0.0).all() && piv.allFinite() ? 0 : SUNLS_LUFACT_FAIL;
     };
     S->ops->solve = [](SUNLinearSolver L, SUNMatrix, N_Vector x, N_Vector b, realtype) -> int {
-      auto* c = static_cast<EigenLu*>(L->content);
-      Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(x), c->n) =
-          c->lu.solve(Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(b), c->n));
+      auto* c = static_cast<C*>(L->content);
+      Eigen::Map<typename C::Vec>(N_VGetArrayPointer(x), c->n) =
+          c->lu.solve(Eigen::Map<const typename C::Vec>(N_VGetArrayPointer(b), c->n));
       return 0;
     };
     S->ops->free = [](SUNLinearSolver L) -> int {
-      delete static_cast<EigenLu*>(L->content);
+      delete static_cast<C*>(L->content);
       L->content = nullptr;
       SUNLinSolFreeEmpty(L);
       return 0;
     };
     return S;
+  }
+  static SUNLinearSolver make_eigen_solver(SUNContext ctx, Eigen::Index n) {
+    return n == 12 ? make_eigen_solver_n<12>(ctx, n) : make_eigen_solver_n<Eigen::Dynamic>(ctx, n);
   }
 
   /// CVode() with the pending exception of a callback rethrown, and failures as solver_error.
