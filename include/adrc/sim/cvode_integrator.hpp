@@ -46,7 +46,7 @@ struct CvodeOptions {
   long max_num_steps = 10'000'000;  ///< per call to advance(), > 0
   /// BDF order limit, 1..5. Default 2: BDF1–2 are A-stable, BDF3–5 are not, and the
   /// regularized sliding-mode observers have lightly damped fast modes (gain c/ε) close to
-  /// the imaginary axis; at orders 3–5 CVODE needed 2.5–16× more steps for the same answer
+  /// the imaginary axis; at orders 3–5 CVODE needed 3–17× more steps for the same answer
   /// (docs/reproduction.md, convergence table).
   int max_order = 2;
   bool stability_limit_detection = true;  ///< CVodeSetStabLimDet (BDF orders 3–5)
