@@ -71,7 +71,7 @@ class IdealController {
     const Scalar e3 = x(0) - x1r, e4 = x(1) - x1r_dot;
 
     // ẍ1r(u) and Ψ(u): affine in u through ẋ2.
-    auto x1r_ddot_of = [&](const Scalar& u) {
+    auto x1r_ddot_of = [&](const Scalar& u) -> Scalar {
       const Scalar x2dot = plant_.derivative(x, u)(1);
       // x⃛4 = κ'·(x4 − x2)·(x2 − x4) + κ·(ẋ2 − ẋ4) − bt·ẍ4
       const Scalar f4ddot = -kappa1 * (x(1) - x(3)) * (x(1) - x(3)) + kappa * (x2dot - f4) - bt * f4dot;
@@ -79,7 +79,7 @@ class IdealController {
       const Scalar Gamma_ddot = f4ddot - (kn * (x2dot - f4) - bn * f4dot);
       return c * (kn * r.rdd + bn * r.rddd + r.rdddd - Gamma_ddot - g_.kp1 * e2dot - g_.kd1 * e2ddot);
     };
-    auto psi_of = [&](const Scalar& u) {
+    auto psi_of = [&](const Scalar& u) -> Scalar {  // plain Scalar: no AutoDiff expression
       return plant_.PsiPlant(x, u) - n.b1 / n.m1 * x1r_dot - x1r_ddot_of(u);
     };
     const Scalar psi0 = psi_of(Scalar(0));
