@@ -45,6 +45,30 @@ TEST(AutoDiff, SmoothSaturationDerivativeAndLog1p) {
   EXPECT_NEAR(adrc::detail::log1p(y).derivatives()(0), 1.0 / 1.25, 1e-15);
 }
 
+TEST(AutoDiff, IdealControlDerivativeMatchesFiniteDifferences) {
+  // ∂u/∂x of the §3 controller by AutoDiff (its helper lambdas must not return expressions
+  // that reference their temporaries) against central differences of the double version.
+  const adrc::PlantParameters<double> p;
+  const adrc::TwoMassPlant<double> plant(p);
+  const adrc::IdealController<double> ideal(plant);
+  const adrc::IdealController<AD1> ideal_ad(plant.cast<AD1>());
+  const adrc::ReferenceSample<double> r = adrc::SineReference<double>()(0.3);
+  const adrc::ReferenceSample<AD1> ra{AD1(r.r), AD1(r.rd), AD1(r.rdd), AD1(r.rddd), AD1(r.rdddd)};
+  for (int i = 0; i < 4; ++i) {
+    Eigen::Vector4d x(0.02, 0.01, 0.003, -0.02);
+    Eigen::Matrix<AD1, 4, 1> xa;
+    for (int k = 0; k < 4; ++k) xa(k) = AD1(x(k), Eigen::Matrix<double, 1, 1>(k == i ? 1.0 : 0.0));
+    const double dudx = ideal_ad.compute(xa, ra).u.derivatives()(0);
+    const double h = 1e-7;
+    Eigen::Vector4d xp = x, xm = x;
+    xp(i) += h;
+    xm(i) -= h;
+    const double fd = (ideal.compute(xp, r).u - ideal.compute(xm, r).u) / (2 * h);
+    EXPECT_NEAR(dudx, fd, 1e-5 * std::abs(fd) + 1e-6) << "state " << i;
+    EXPECT_NEAR(ideal_ad.compute(xa, ra).u.value(), ideal.compute(x, r).u, 1e-12);
+  }
+}
+
 TEST(AutoDiff, ClosedLoopJacobianMatchesFiniteDifferences) {
   adrc::ClosedLoopConfig<double> cfg;
   // ε comparable to the random state scale, so that the tanh is exercised in its curved part.
