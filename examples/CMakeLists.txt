@@ -6,7 +6,9 @@ set_tests_properties(example.gain_analysis PROPERTIES LABELS example)
 
 if(TARGET adrc_sim)
   # One program per paper run; each is also a ctest smoke test on a shortened horizon.
-  foreach(ex fig08_tracking_d0001 fig09_tracking_d001 fig11_regulation_d0001 fig13_regulation_d001)
+  foreach(ex fig08_tracking_d0001 fig09_tracking_d001 fig11_regulation_d0001 fig13_regulation_d001
+             fig10_tracking_d0001_exp fig11_regulation_d0001_exp fig12_tracking_d001_exp
+             fig13_regulation_d001_exp)
     add_executable(${ex} ${ex}.cpp)
     target_link_libraries(${ex} PRIVATE adrc::sim adrc_warnings)
     add_test(NAME example.${ex}.smoke

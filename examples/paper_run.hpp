@@ -1,6 +1,8 @@
 // examples/paper_run.hpp — the shared main() of the paper-run examples.
 //
-//   <run> [--out DIR] [--solver cvode|euler] [--epsilon E] [--rtol R] [--ts TS] [--t-final T]
+//   <run> [--out DIR] [--solver cvode|euler|sampled] [--epsilon E] [--rtol R] [--ts TS]
+//         [--t-final T]
+// The simulation runs default to CVODE, the _exp runs to the sampled experiment emulation.
 // Writes DIR/csv/<run>.csv and DIR/summary/<run>.json (DIR defaults to build/reproduce) and
 // prints the per-phase error bands. Exit codes: 0 ok, 2 bad usage/input, 3 solver failure,
 // 1 anything else (I/O).
@@ -27,7 +29,7 @@ inline int paper_run_main(const char* name, int argc, char** argv) {
   try {
     const adrc::sim::PaperRun& run = adrc::sim::paper_run(name);
     std::string out = "build/reproduce";
-    adrc::sim::SolverSettings solver;
+    adrc::sim::SolverSettings solver = adrc::sim::default_settings(run);
     adrc::sim::SimulationOptions opt;
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
@@ -41,18 +43,22 @@ inline int paper_run_main(const char* name, int argc, char** argv) {
         const std::string s = next();
         if (s == "euler")
           solver = adrc::sim::euler_settings(solver.euler_ts);
-        else if (s != "cvode")
-          throw adrc::invalid_argument("--solver must be cvode or euler, got '" + s + "'");
+        else if (s == "sampled")
+          solver = adrc::sim::experiment_settings(solver.sampled);
+        else if (s == "cvode")
+          solver = adrc::sim::SolverSettings{};
+        else
+          throw adrc::invalid_argument("--solver must be cvode, euler or sampled, got '" + s + "'");
       } else if (a == "--epsilon") {
         solver.phi.epsilon = parse_number(a, next());
       } else if (a == "--rtol") {
         solver.cvode.rtol = parse_number(a, next());
       } else if (a == "--ts") {
-        solver.euler_ts = parse_number(a, next());
+        solver.euler_ts = solver.sampled.ts = parse_number(a, next());
       } else if (a == "--t-final") {
         opt.t_final = parse_number(a, next());
       } else if (a == "--help" || a == "-h") {
-        std::printf("usage: %s [--out DIR] [--solver cvode|euler] [--epsilon E] [--rtol R] "
+        std::printf("usage: %s [--out DIR] [--solver cvode|euler|sampled] [--epsilon E] [--rtol R] "
                     "[--ts TS] [--t-final T]\n", argv[0]);
         return 0;
       } else {
@@ -69,11 +75,19 @@ inline int paper_run_main(const char* name, int argc, char** argv) {
     adrc::sim::write_csv((dir / "csv" / (run.name + ".csv")).string(), res.rows);
     adrc::sim::write_file_atomically((dir / "summary" / (run.name + ".json")).string(),
                                      adrc::sim::summary_json(res));
+    const char* kind = solver.kind == adrc::sim::SolverKind::Cvode   ? "CVODE"
+                       : solver.kind == adrc::sim::SolverKind::Euler ? "Euler"
+                                                                     : "sampled-data emulation";
     std::printf("%s (%s, d = %g m, %s): %.2f s wall", run.name.c_str(), run.figure.c_str(), run.d,
-                solver.kind == adrc::sim::SolverKind::Cvode ? "CVODE" : "Euler", res.wall_s);
+                kind, res.wall_s);
     if (solver.kind == adrc::sim::SolverKind::Cvode)
       std::printf(", %ld steps, %ld rhs, %ld jac", res.stats.steps, res.stats.rhs_evals,
                   res.stats.jac_evals);
+    if (solver.kind == adrc::sim::SolverKind::Sampled)
+      std::printf(", %ld samples, limit active in %.3f %%, max|u command| = %.2f V",
+                  res.sampled.samples,
+                  100.0 * double(res.sampled.saturated_samples) / double(res.sampled.samples),
+                  res.sampled.max_abs_u_command);
     std::printf("\n");
     for (const auto& p : res.phases)
       std::printf("  %-10s [%4.0f, %4.0f] s  max|e1| = %.4e m  max|u| = %.3f V\n", p.name.c_str(),

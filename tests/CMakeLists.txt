@@ -4,7 +4,7 @@ include(GoogleTest)
 # One test binary per header, as tests/<name>_test.cpp.
 set(ADRC_CORE_TESTS
   saturation play_operator plant butterworth sliding_mode_observer reference controller
-  validation autodiff cascade_analysis sampled_controller float)
+  validation autodiff cascade_analysis sampled_controller float emulated_plant)
 foreach(name IN LISTS ADRC_CORE_TESTS)
   add_executable(${name}_test ${name}_test.cpp)
   target_link_libraries(${name}_test PRIVATE adrc::adrc GTest::gtest_main adrc_warnings)
@@ -23,7 +23,7 @@ set_tests_properties(packaging.find_package_consumer PROPERTIES LABELS packaging
 
 # The CVODE harness and the paper runs.
 if(TARGET adrc_sim)
-  foreach(name cvode_integrator simulate recorder regression)
+  foreach(name cvode_integrator simulate recorder regression sampled_simulation)
     add_executable(${name}_test ${name}_test.cpp)
     target_link_libraries(${name}_test PRIVATE adrc::sim GTest::gtest_main adrc_warnings)
     gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS sim TIMEOUT 300)

@@ -12,6 +12,10 @@
 //   Euler      z_{k+1} = z_k + Ts·ż(z_k) for observers and filters: the paper's solver.
 //   ZohFilters observers by explicit Euler; the filters (34) by their exact ZOH discretization
 //              (adrc/butterworth.hpp), exact for the injection c·φ(e_k) held over the sample.
+// The observers stay explicit Euler in both: their injection is discontinuous in the state, so
+// no exact discretization of their linear part survives the switching term. (A Tustin filter,
+// adrc/butterworth.hpp, has a direct feedthrough and no (Γ̃, dΓ̃/dt) state; it is not offered
+// here because ẋ1r needs dΓ̃/dt.)
 // The switching function is typically the exact sign here (Switching::Sign).
 #pragma once
 
@@ -27,11 +31,22 @@ namespace adrc {
 
 enum class SampledDiscretization { Euler, ZohFilters };
 
+inline const char* to_string(SampledDiscretization m) {
+  switch (m) {
+    case SampledDiscretization::Euler: return "euler";
+    case SampledDiscretization::ZohFilters: return "zoh_filters";
+  }
+  return "?";
+}
+
 template <typename Scalar = double>
 struct SampledStep {
   ControllerOutput<Scalar> ctrl;  ///< x1r, e1, ẽ2, e3, u at t_k
   Scalar psi_injection;           ///< c3·φ(e3 − ẽ3) at t_k [m/s²]
   Scalar gamma_injection;         ///< c6·φ(x3 − x̃3) at t_k [m/s²]
+  /// dz/dt of the continuous-time observers and filters at (t_k, z_k, y_k, u_k): what explicit
+  /// Euler multiplies by Ts (used to reconstruct ẋ1r and the true Ψ in recordings).
+  Eigen::Matrix<Scalar, 8, 1> zdot;
 };
 
 template <typename Scalar = double>
@@ -52,7 +67,8 @@ class SampledController {
         obs_e_(make_error_observer(cfg.nominal, cfg.observer, cfg.phi)),
         obs_x_(make_position_observer(cfg.nominal, cfg.observer, cfg.phi)),
         filter_(cfg.filter),
-        zoh_(cfg.filter, (detail::require_positive("SampledController", "ts", ts, "sample time [s]"), ts)) {
+        zoh_(cfg.filter,
+             (detail::require_positive("SampledController", "ts", ts, "sample time [s]"), ts)) {
     const auto& p = cfg_.nominal;
     k12_m1_ = (p.k1 + p.k2) / p.m1;
     k2_m1_ = p.k2 / p.m1;
@@ -63,6 +79,8 @@ class SampledController {
   const State& state() const { return z_; }
   void reset(const State& z = State::Zero()) { z_ = z; }
   Scalar ts() const { return ts_; }
+  SampledDiscretization discretization() const { return method_; }
+  const ClosedLoopConfig<Scalar>& config() const { return cfg_; }
 
   /// One sample: returns u_k and the signals at t_k, and advances the internal state.
   SampledStep<Scalar> step(const Scalar& t, const Scalar& y1, const Scalar& y2) {
@@ -91,13 +109,15 @@ class SampledController {
     const Scalar drift_x = k2_m2_ * (y1 - y2);
     s.psi_injection = obs_e_.injection(se, s.ctrl.e3);
     s.gamma_injection = obs_x_.injection(sx, y2);
-    z_.template segment<2>(kE3Hat) += ts_ * obs_e_.derivative(se, s.ctrl.e3, drift_e);
-    z_.template segment<2>(kX3Hat) += ts_ * obs_x_.derivative(sx, y2, drift_x);
+    s.zdot.template segment<2>(kE3Hat) = obs_e_.derivative(se, s.ctrl.e3, drift_e);
+    s.zdot.template segment<2>(kX3Hat) = obs_x_.derivative(sx, y2, drift_x);
+    s.zdot.template segment<2>(kPsi) = filter_.derivative(z_.template segment<2>(kPsi), s.psi_injection);
+    s.zdot.template segment<2>(kGamma) =
+        filter_.derivative(z_.template segment<2>(kGamma), s.gamma_injection);
     if (method_ == SampledDiscretization::Euler) {
-      z_.template segment<2>(kPsi) += ts_ * filter_.derivative(z_.template segment<2>(kPsi), s.psi_injection);
-      z_.template segment<2>(kGamma) +=
-          ts_ * filter_.derivative(z_.template segment<2>(kGamma), s.gamma_injection);
+      z_ += ts_ * s.zdot;
     } else {
+      z_.template head<4>() += ts_ * s.zdot.template head<4>();
       z_.template segment<2>(kPsi) = zoh_.next(z_.template segment<2>(kPsi), s.psi_injection);
       z_.template segment<2>(kGamma) = zoh_.next(z_.template segment<2>(kGamma), s.gamma_injection);
     }

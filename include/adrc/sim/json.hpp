@@ -39,6 +39,12 @@ class JsonWriter {
     return *this;
   }
   JsonWriter& value(int v) { return value(static_cast<long>(v)); }
+  JsonWriter& value(unsigned long long v) {
+    separator();
+    out_ += std::to_string(v);
+    return *this;
+  }
+  JsonWriter& value(unsigned long v) { return value(static_cast<unsigned long long>(v)); }
   JsonWriter& value(bool v) {
     separator();
     out_ += v ? "true" : "false";

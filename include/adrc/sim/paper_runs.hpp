@@ -7,6 +7,15 @@
 //   fig11_regulation_d0.001    pulse         0.001  Fig. 11 (experiment; here the continuous model)
 //   fig13_regulation_d0.01     pulse         0.01   Fig. 13 (experiment; here the continuous model)
 // All: nominal parameters, zero initial state, 60 s, Γ̃ on at 20 s, Ψ̃ on at 40 s, 1 ms output.
+//
+// The experiment emulations (adrc/sim/sampled_simulation.hpp, SampledOptions::experiment()):
+//   fig10_tracking_d0.001_exp     0.01 sin t    0.001  Fig. 10 (experiment)
+//   fig11_regulation_d0.001_exp   pulse         0.001  Fig. 11 (experiment)
+//   fig12_tracking_d0.01_exp      0.01 sin t    0.01   Fig. 12 (experiment)
+//   fig13_regulation_d0.01_exp    pulse         0.01   Fig. 13 (experiment)
+// Sampled controller at Ts = 1e-5 s with explicit Euler and the exact sign, ECP encoder
+// quantization, ±10 V behind a 16-bit DAC, the play-operator backlash, and the true plant
+// experiment_mismatch() away from the nominal one — fixed before the first run, not fitted.
 #pragma once
 
 #include <chrono>
@@ -18,6 +27,7 @@
 #include "adrc/sim/json.hpp"
 #include "adrc/sim/metrics.hpp"
 #include "adrc/sim/recorder.hpp"
+#include "adrc/sim/sampled_simulation.hpp"
 #include "adrc/sim/simulate.hpp"
 
 namespace adrc::sim {
@@ -29,7 +39,31 @@ struct PaperRun {
   std::string figure;       ///< e.g. "Fig. 8"
   double paper_error;       ///< the paper's reported error after compensation [m]
   std::string paper_claim;  ///< the paper's words
+  bool experiment = false;  ///< an experiment emulation (sampled data, realistic plant)
 };
+
+/// The true-to-nominal parameter ratios of the experiment emulations: a moderate mismatch of
+/// the size an identification leaves (masses ±5 %, springs ±4 %, the amplifier constant −5 %)
+/// and a larger one on the dampers (+20 %: viscous friction stands in for Coulomb friction).
+/// Chosen before the first run and never adjusted to match a figure.
+struct ParameterScale {
+  double m1 = 1.05, m2 = 0.95, k1 = 0.97, k2 = 1.04, b1 = 1.20, b2 = 1.20, ka = 0.95, d = 1.0;
+
+  PlantParameters<double> apply(const PlantParameters<double>& p) const {
+    PlantParameters<double> t = p;
+    t.m1 *= m1;
+    t.m2 *= m2;
+    t.k1 *= k1;
+    t.k2 *= k2;
+    t.b1 *= b1;
+    t.b2 *= b2;
+    t.ka *= ka;
+    t.d *= d;
+    return t;
+  }
+};
+
+inline ParameterScale experiment_mismatch() { return {}; }
 
 inline const std::vector<PaperRun>& paper_runs() {
   static const std::vector<PaperRun> runs = {
@@ -41,6 +75,14 @@ inline const std::vector<PaperRun>& paper_runs() {
        "about 2.5e-4 m after compensation (experiment)"},
       {"fig13_regulation_d0.01", ReferenceKind::Regulation, 0.01, "Fig. 13", 1.4e-4,
        "about 1.4e-4 m after compensation (experiment)"},
+      {"fig10_tracking_d0.001_exp", ReferenceKind::Tracking, 0.001, "Fig. 10", 5e-4,
+       "about +-5e-4 m after compensation (experiment)", true},
+      {"fig11_regulation_d0.001_exp", ReferenceKind::Regulation, 0.001, "Fig. 11", 2.5e-4,
+       "about 2.5e-4 m after compensation (experiment)", true},
+      {"fig12_tracking_d0.01_exp", ReferenceKind::Tracking, 0.01, "Fig. 12", 2e-3,
+       "about +-2e-3 m after compensation, u within +-3 V (experiment)", true},
+      {"fig13_regulation_d0.01_exp", ReferenceKind::Regulation, 0.01, "Fig. 13", 1.4e-4,
+       "about 1.4e-4 m after compensation (experiment)", true},
   };
   return runs;
 }
@@ -53,7 +95,7 @@ inline const PaperRun& paper_run(const std::string& name) {
   throw adrc::invalid_argument("unknown paper run '" + name + "'; known runs: " + known);
 }
 
-enum class SolverKind { Cvode, Euler };
+enum class SolverKind { Cvode, Euler, Sampled };
 
 /// How a run is integrated. The defaults are the reproduction's settings (docs/reproduction.md,
 /// "Evidence that the numbers are converged").
@@ -62,6 +104,7 @@ struct SolverSettings {
   CvodeOptions cvode{};
   SwitchingFunction<double> phi{Switching::Tanh, 1e-6};  ///< CVODE: regularized; Euler: Sign
   double euler_ts = 1e-5;                                 ///< [s]
+  SampledOptions sampled = SampledOptions::experiment();  ///< SolverKind::Sampled only
 };
 
 inline SolverSettings euler_settings(double ts = 1e-5) {
@@ -72,9 +115,25 @@ inline SolverSettings euler_settings(double ts = 1e-5) {
   return s;
 }
 
+/// The sampled-data experiment emulation (SampledOptions::experiment(), exact sign).
+inline SolverSettings experiment_settings(const SampledOptions& so = SampledOptions::experiment()) {
+  SolverSettings s;
+  s.kind = SolverKind::Sampled;
+  s.phi = {Switching::Sign, 0.0};
+  s.sampled = so;
+  return s;
+}
+
+/// The settings a run uses by default: CVODE for the simulation runs, the experiment emulation
+/// for the _exp runs.
+inline SolverSettings default_settings(const PaperRun& run) {
+  return run.experiment ? experiment_settings() : SolverSettings{};
+}
+
 inline ClosedLoopConfig<double> paper_config(const PaperRun& run, const SolverSettings& s) {
   ClosedLoopConfig<double> c;
   c.nominal.d = run.d;
+  if (run.experiment) c.truth = experiment_mismatch().apply(c.nominal);
   c.phi = s.phi;
   if (run.kind == ReferenceKind::Regulation)
     c.reference = PulseReference<double>(0.01, 10.0);
@@ -91,25 +150,32 @@ struct RunResult {
   std::vector<Row> rows;
   std::vector<PhaseMetrics> phases;
   SolverStats stats;  ///< CVODE only
+  SampledStats sampled{};  ///< SolverKind::Sampled only
   double wall_s = 0;
 };
 
 /// Runs `run` with solver `s` over `opt` (default: the paper's 60 s at 1 ms output).
 inline RunResult run_paper(const PaperRun& run, const SolverSettings& s,
                            const SimulationOptions& opt = {}) {
-  RunResult res{run, s, paper_config(run, s), opt, {}, {}, {}, 0};
+  RunResult res{run, s, paper_config(run, s), opt, {}, {}, {}, {}, 0};
   const ClosedLoop<double> loop(res.config);
-  Recorder rec(loop);
-  rec.reserve(static_cast<std::size_t>(opt.num_outputs() + 1));
-  const State12 x0 = State12::Zero();
   const auto start = std::chrono::steady_clock::now();
-  auto on_sample = [&rec](double t, const State12& X) { rec.sample(t, X); };
-  if (s.kind == SolverKind::Cvode)
-    res.stats = simulate_cvode(loop, x0, opt, s.cvode, on_sample);
-  else
-    simulate_euler(loop, x0, opt, s.euler_ts, on_sample);
+  if (s.kind == SolverKind::Sampled) {
+    res.rows.reserve(static_cast<std::size_t>(opt.num_outputs() + 1));
+    res.sampled = simulate_sampled(res.config, s.sampled, opt,
+                                   [&res](const SampledRow& r) { res.rows.push_back(r.row); });
+  } else {
+    Recorder rec(loop);
+    rec.reserve(static_cast<std::size_t>(opt.num_outputs() + 1));
+    const State12 x0 = State12::Zero();
+    auto on_sample = [&rec](double t, const State12& X) { rec.sample(t, X); };
+    if (s.kind == SolverKind::Cvode)
+      res.stats = simulate_cvode(loop, x0, opt, s.cvode, on_sample);
+    else
+      simulate_euler(loop, x0, opt, s.euler_ts, on_sample);
+    res.rows = rec.rows();
+  }
   res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  res.rows = rec.rows();
   const double t_final = static_cast<double>(opt.num_outputs()) * opt.output_dt;
   res.phases = phase_metrics(res.rows, run.kind, res.config.schedule, t_final,
                              loop.events(0.0, t_final));
@@ -128,8 +194,14 @@ inline std::string summary_json(const RunResult& r) {
     w.field("kind", "cvode_bdf").field("rtol", r.solver.cvode.rtol);
     w.field("atol_scale", r.solver.cvode.atol_scale);
     w.field("max_step", r.solver.cvode.max_step);
-  } else {
+  } else if (r.solver.kind == SolverKind::Euler) {
     w.field("kind", "euler").field("ts", r.solver.euler_ts);
+  } else {
+    const SampledOptions& so = r.solver.sampled;
+    w.field("kind", "sampled").field("ts", so.ts);
+    w.field("discretization", to_string(so.discretization));
+    w.field("plant_integrator", to_string(so.integrator));
+    if (so.integrator == PlantIntegrator::Rk4) w.field("plant_substeps", so.substeps());
   }
   w.field("switching", to_string(c.phi.kind));
   w.field("epsilon", c.phi.kind == Switching::Sign ? 0.0 : c.phi.epsilon);
@@ -140,6 +212,32 @@ inline std::string summary_json(const RunResult& r) {
   }
   w.field("wall_s", r.wall_s);
   w.end_object();
+  if (r.solver.kind == SolverKind::Sampled) {
+    const SampledOptions& so = r.solver.sampled;
+    const PlantParameters<double> t = c.truth.value_or(c.nominal);
+    w.key("experiment").begin_object();
+    w.field("backlash", to_string(so.backlash));
+    w.field("encoder_resolution", so.sensors.encoder_resolution);
+    w.field("noise_std", so.sensors.noise_std);
+    w.field("noise_seed", static_cast<unsigned long long>(so.sensors.noise_seed));
+    w.field("u_max", so.actuator.u_max).field("dac_bits", so.actuator.dac_bits);
+    w.field("one_sample_delay", so.actuator.one_sample_delay);
+    w.key("true_plant").begin_object();
+    w.field("m1", t.m1).field("m2", t.m2).field("k1", t.k1).field("k2", t.k2);
+    w.field("b1", t.b1).field("b2", t.b2).field("ka", t.ka).field("d", t.d);
+    w.end_object();
+    w.key("true_over_nominal").begin_object();
+    const auto& n = c.nominal;
+    w.field("m1", t.m1 / n.m1).field("m2", t.m2 / n.m2).field("k1", t.k1 / n.k1);
+    w.field("k2", t.k2 / n.k2).field("b1", t.b1 / n.b1).field("b2", t.b2 / n.b2);
+    w.field("ka", t.ka / n.ka).field("d", t.d / n.d);
+    w.end_object();
+    w.field("samples", r.sampled.samples);
+    w.field("saturated_fraction",
+            r.sampled.samples ? double(r.sampled.saturated_samples) / double(r.sampled.samples) : 0.0);
+    w.field("max_abs_u_command", r.sampled.max_abs_u_command);
+    w.end_object();
+  }
   w.key("gains").begin_object();
   w.field("kp1", c.gains.kp1).field("kd1", c.gains.kd1).field("kp2", c.gains.kp2).field("kd2", c.gains.kd2);
   w.end_object();
