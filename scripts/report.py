@@ -59,8 +59,14 @@ def figure(run, csv_path, png_path, summary):
             a.legend(loc="upper right", fontsize=7, ncol=4)
         a.grid(alpha=0.3)
     s = summary["solver"]
-    solver = (f"CVODE BDF rtol={s['rtol']:g}, {s['switching']} eps={s['epsilon']:g} m"
-              if s["kind"] == "cvode_bdf" else f"Euler Ts={s['ts']:g} s, exact sign")
+    if s["kind"] == "cvode_bdf":
+        solver = f"CVODE BDF rtol={s['rtol']:g}, {s['switching']} eps={s['epsilon']:g} m"
+    elif s["kind"] == "sampled":
+        x = summary["experiment"]
+        solver = (f"sampled emulation Ts={s['ts']:g} s, {x['backlash']} backlash, "
+                  f"encoder {x['encoder_resolution']:.3g} m, +-{x['u_max']:g} V, mismatched plant")
+    else:
+        solver = f"Euler Ts={s['ts']:g} s, exact sign"
     fig.suptitle(f"{run} ({summary['figure']}, d = {summary['d']:g} m) — {solver}\n"
                  "compensation: none | Gamma from 20 s | Gamma+Psi from 40 s", fontsize=10)
     fig.tight_layout(rect=(0, 0, 1, 0.97))

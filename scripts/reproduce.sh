@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Sets up a fresh Debian 12 machine (missing packages), builds, and regenerates every paper run
 # under build/reproduce/: csv/<run>.csv, summary/<run>.json, figures/<run>.png, table.md,
-# the convergence evidence convergence.md and the inner-loop gain scan gain_scan.md.
+# the convergence evidence convergence.md, the inner-loop gain scan gain_scan.md and the
+# experiment-emulation ablation experiment_ablation.md.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
@@ -9,7 +10,10 @@ cmake --workflow --preset build
 out=build/reproduce
 rm -rf "$out"
 mkdir -p "$out"
-for ex in fig08_tracking_d0001 fig09_tracking_d001 fig11_regulation_d0001 fig13_regulation_d001; do
+# The simulation runs (CVODE) and the experiment emulations (sampled data, realistic plant).
+for ex in fig08_tracking_d0001 fig09_tracking_d001 fig11_regulation_d0001 fig13_regulation_d001 \
+          fig10_tracking_d0001_exp fig11_regulation_d0001_exp fig12_tracking_d001_exp \
+          fig13_regulation_d001_exp; do
   "build/examples/$ex" --out "$out"
 done
 echo
@@ -19,7 +23,11 @@ echo
 echo "Inner-loop gain scan (nonlinear loop, Euler):"
 build/examples/gain_scan --out "$out/gain_scan.md"
 echo
+echo "Experiment emulation, one effect at a time:"
+build/examples/experiment_ablation --out "$out/experiment_ablation.md"
+echo
 /usr/bin/python3 scripts/report.py "$out"
 echo
 echo "Figures: $out/figures/   Table: $out/table.md"
 echo "Convergence: $out/convergence.md   Gain scan: $out/gain_scan.md"
+echo "Experiment ablation: $out/experiment_ablation.md"
