@@ -56,6 +56,9 @@ if(PROJECT_IS_TOP_LEVEL)
     target_compile_options(adrc_warnings INTERFACE -Werror)
   endif()
 
+  if(TARGET adrc_sim)
+    add_subdirectory(src)  # before tests/, which runs the tools
+  endif()
   include(CTest)
   if(BUILD_TESTING)
     add_subdirectory(tests)

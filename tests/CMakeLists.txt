@@ -23,7 +23,7 @@ set_tests_properties(packaging.find_package_consumer PROPERTIES LABELS packaging
 
 # The CVODE harness and the paper runs.
 if(TARGET adrc_sim)
-  foreach(name cvode_integrator simulate recorder regression sampled_simulation)
+  foreach(name cvode_integrator simulate recorder regression sampled_simulation monte_carlo)
     add_executable(${name}_test ${name}_test.cpp)
     target_link_libraries(${name}_test PRIVATE adrc::sim GTest::gtest_main adrc_warnings)
     gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS sim TIMEOUT 300)
@@ -34,4 +34,12 @@ if(TARGET adrc_sim)
             ${PROJECT_BINARY_DIR}/examples/smoke/summary/fig08_tracking_d0.001.json)
   set_tests_properties(example.summary_json_keys PROPERTIES LABELS example
                        FIXTURES_REQUIRED smoke_fig08_tracking_d0001)
+endif()
+
+# The command-line tools from the shell: exit codes, messages, no partial output.
+if(TARGET adrc-montecarlo)
+  add_test(NAME cli.montecarlo
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/montecarlo_cli_test.sh
+            $<TARGET_FILE:adrc-montecarlo> ${CMAKE_CURRENT_BINARY_DIR}/cli-montecarlo)
+  set_tests_properties(cli.montecarlo PROPERTIES LABELS cli TIMEOUT 300)
 endif()

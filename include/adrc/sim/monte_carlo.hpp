@@ -74,8 +74,10 @@ struct MonteCarloSpec {
   MonteCarloModel model = MonteCarloModel::Continuous;
   double t_final = 60.0;  ///< [s], > 0
   double u_limit = 10.0;  ///< amplifier limit for "hit the limit" [V], > 0
+  ControllerGains<double> gains{};  ///< the design under study (default: the paper's and ours)
 
   void validate() const {
+    gains.validate();
     paper_run(run);  // throws for an unknown run
     if (n <= 0) detail::fail("MonteCarloSpec", "n", double(n), "number of runs", "> 0");
     spread.validate();
@@ -88,11 +90,12 @@ struct MonteCarloSpec {
     char buf[512];
     const ParameterSpread& s = spread;
     std::snprintf(buf, sizeof buf,
-                  "# adrc monte carlo: run=%s model=%s n=%ld seed=%llu t_final=%.17g "
-                  "u_limit=%.17g spread m1=%.17g m2=%.17g k1=%.17g k2=%.17g b1=%.17g b2=%.17g "
-                  "ka=%.17g d=%.17g",
+                  "# adrc monte carlo: run=%s model=%s n=%ld seed=%llu t_final=%.15g "
+                  "u_limit=%.15g spread m1=%.15g m2=%.15g k1=%.15g k2=%.15g b1=%.15g b2=%.15g "
+                  "ka=%.15g d=%.15g gains kp1=%.15g kd1=%.15g kp2=%.15g kd2=%.15g",
                   run.c_str(), to_string(model), n, static_cast<unsigned long long>(seed),
-                  t_final, u_limit, s.m1, s.m2, s.k1, s.k2, s.b1, s.b2, s.ka, s.d);
+                  t_final, u_limit, s.m1, s.m2, s.k1, s.k2, s.b1, s.b2, s.ka, s.d, gains.kp1,
+                  gains.kd1, gains.kp2, gains.kd2);
     return buf;
   }
 };
@@ -149,6 +152,7 @@ inline MonteCarloResult run_monte_carlo_one(const MonteCarloSpec& spec, long i) 
   PaperRun base = run;
   base.experiment = false;  // the truth is drawn here, not the fixed _exp mismatch
   ClosedLoopConfig<double> cfg = paper_config(base, settings);
+  cfg.gains = spec.gains;
   MonteCarloResult res;
   res.index = i;
   res.truth = draw_parameters(spec, cfg.nominal, i);

@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# adrc-montecarlo from the shell: sharded runs merge to the unsharded file byte for byte, and
+# every bad input exits non-zero with a message naming the problem and leaves no output file.
+# usage: montecarlo_cli_test.sh ADRC_MONTECARLO WORKDIR
+set -u
+tool=$1
+work=$2
+rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
+fails=0
+check() {  # check EXPECTED_RC EXPECTED_TEXT OUTPUT_THAT_MUST_NOT_EXIST -- ARGS...
+  local want=$1 text=$2 file=$3
+  shift 4
+  "$tool" "$@" >out.txt 2>err.txt
+  local rc=$?
+  if [[ $rc != "$want" ]]; then echo "FAIL ($*): exit $rc, expected $want"; cat err.txt; fails=$((fails + 1)); fi
+  if ! grep -qF -- "$text" err.txt out.txt; then echo "FAIL ($*): no '$text' in output"; cat err.txt; fails=$((fails + 1)); fi
+  if [[ -n $file && -e $file ]]; then echo "FAIL ($*): partial output $file left behind"; fails=$((fails + 1)); fi
+}
+common=(--n 4 --seed 9 --t-final 2)
+check 0 "runs 4, diverged 0" "" -- run "${common[@]}" --out whole.csv
+[[ -s whole.csv && -s whole.json ]] || { echo "FAIL: whole.csv/json missing"; fails=$((fails + 1)); }
+check 0 "shard 0/3" "" -- run "${common[@]}" --shard 0/3 --out s0.csv
+check 0 "shard 1/3" "" -- run "${common[@]}" --shard 1/3 --out s1.csv
+check 0 "shard 2/3" "" -- run "${common[@]}" --shard 2/3 --out s2.csv
+check 0 "runs 4" "" -- merge --out merged.csv s2.csv s0.csv s1.csv
+cmp -s merged.csv whole.csv || { echo "FAIL: merged shards differ from the unsharded run"; fails=$((fails + 1)); }
+cmp -s merged.json whole.json || { echo "FAIL: merged summary differs"; fails=$((fails + 1)); }
+check 2 "runs missing" merged2.csv -- merge --out merged2.csv s0.csv s2.csv
+check 2 "MonteCarloSpec.n = 0" bad.csv -- run --n 0 --out bad.csv
+check 2 "ParameterSpread.m1 = -0.1" bad.csv -- run --spread -0.1 --out bad.csv
+check 2 "ParameterSpread.ka = 1.5" bad.csv -- run --spread-ka 1.5 --out bad.csv
+check 2 "bad shard '3/3'" bad.csv -- run --shard 3/3 --out bad.csv
+check 2 "bad shard 'x'" bad.csv -- run --shard x --out bad.csv
+check 2 "--n expects an integer, got 'ten'" bad.csv -- run --n ten --out bad.csv
+check 2 "unknown option '--spred'" bad.csv -- run --spred 0.1 --out bad.csv
+check 2 "--out FILE.csv is required" "" -- run --n 2
+check 1 "does not exist" "" -- run "${common[@]}" --out no/such/dir/x.csv
+check 1 "cannot" /proc/adrc_mc.csv -- run --n 1 --t-final 0.5 --out /proc/adrc_mc.csv
+check 0 "--shard k/n" "" -- --help
+if [[ $fails != 0 ]]; then echo "$fails failure(s)"; exit 1; fi
+echo "all adrc-montecarlo CLI checks passed"

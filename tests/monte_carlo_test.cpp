@@ -1,0 +1,188 @@
+// Tests of adrc/sim/monte_carlo.hpp: reproducibility across thread counts, sharding and merge,
+// the parameter draw, the statistics and bad input.
+#include "adrc/sim/monte_carlo.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace {
+
+using namespace adrc::sim;
+
+MonteCarloSpec short_spec() {
+  MonteCarloSpec s;
+  s.n = 7;
+  s.seed = 42;
+  s.spread = ParameterSpread::all(0.2);
+  s.t_final = 3.0;
+  return s;
+}
+
+std::string tmp_path(const std::string& name) {
+  return (std::filesystem::temp_directory_path() /
+          ("adrc_mc_" + std::to_string(::getpid()) + "_" + name))
+      .string();
+}
+
+TEST(MonteCarlo, SameSeedIsBitForBitOnOneAndTwoThreads) {
+  const MonteCarloSpec s = short_spec();
+  const std::string one = monte_carlo_csv(s, run_monte_carlo(s, {}, 1));
+  const std::string two = monte_carlo_csv(s, run_monte_carlo(s, {}, 2));
+  EXPECT_EQ(one, two);
+  MonteCarloSpec other = s;
+  other.seed = 43;
+  EXPECT_NE(monte_carlo_csv(other, run_monte_carlo(other, {}, 2)).substr(400), one.substr(400));
+}
+
+TEST(MonteCarlo, SampledModelIsReproducibleToo) {
+  MonteCarloSpec s = short_spec();
+  s.model = MonteCarloModel::Sampled;
+  s.n = 2;
+  s.t_final = 0.4;
+  EXPECT_EQ(monte_carlo_csv(s, run_monte_carlo(s, {}, 1)), monte_carlo_csv(s, run_monte_carlo(s, {}, 2)));
+}
+
+TEST(MonteCarlo, RunIDependsOnlyOnSeedAndI) {
+  const MonteCarloSpec s = short_spec();
+  const auto all = run_monte_carlo(s, {}, 2);
+  const MonteCarloResult r5 = run_monte_carlo_one(s, 5);
+  EXPECT_EQ(r5.truth.m1, all[5].truth.m1);
+  EXPECT_EQ(r5.bands, all[5].bands);
+}
+
+TEST(MonteCarlo, MergedShardsEqualTheUnshardedRun) {
+  const MonteCarloSpec s = short_spec();
+  const std::string whole = monte_carlo_csv(s, run_monte_carlo(s, {}, 2));
+  std::vector<std::string> files;
+  long covered = 0;
+  for (long k = 2; k >= 0; --k) {  // out of order on purpose
+    const Shard sh{k, 3};
+    const auto part = run_monte_carlo(s, sh, 1);
+    covered += static_cast<long>(part.size());
+    files.push_back(tmp_path("shard" + std::to_string(k) + ".csv"));
+    write_file_atomically(files.back(), monte_carlo_csv(s, part));
+  }
+  EXPECT_EQ(covered, 7);
+  EXPECT_EQ(table_csv(merge_monte_carlo(files)), whole);
+  // Incomplete or overlapping sets are refused.
+  EXPECT_THROW(merge_monte_carlo({files[0], files[1]}), adrc::invalid_argument);
+  EXPECT_THROW(merge_monte_carlo({files[0], files[0], files[1], files[2]}), adrc::invalid_argument);
+  // So is a shard of another study.
+  MonteCarloSpec other = s;
+  other.seed = 1;
+  const std::string foreign = tmp_path("foreign.csv");
+  write_file_atomically(foreign, monte_carlo_csv(other, run_monte_carlo(other, Shard{0, 3}, 1)));
+  try {
+    merge_monte_carlo({foreign, files[0], files[1]});
+    FAIL();
+  } catch (const adrc::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("different study"), std::string::npos) << e.what();
+  }
+  for (const auto& f : files) std::remove(f.c_str());
+  std::remove(foreign.c_str());
+}
+
+TEST(MonteCarlo, ShardsPartitionTheRuns) {
+  for (long total : {1L, 7L, 100L})
+    for (long n : {1L, 3L, 8L}) {
+      long expect = 0;
+      for (long k = 0; k < n; ++k) {
+        const Shard sh{k, n};
+        EXPECT_EQ(sh.begin(total), expect);
+        EXPECT_GE(sh.end(total), sh.begin(total));
+        EXPECT_LE(sh.end(total) - sh.begin(total), total / n + 1);
+        expect = sh.end(total);
+      }
+      EXPECT_EQ(expect, total);
+    }
+  EXPECT_EQ(Shard::parse("2/5").k, 2);
+  EXPECT_EQ(Shard::parse("2/5").n, 5);
+  for (const char* bad : {"5/5", "1/0", "-1/2", "a/b", "1", "/2", "2/", "1/2/3", " 1/2", ""})
+    EXPECT_THROW(Shard::parse(bad), adrc::invalid_argument) << bad;
+}
+
+TEST(MonteCarlo, DrawsStayInsideTheSpreadAndZeroSpreadIsNominal) {
+  MonteCarloSpec s = short_spec();
+  const adrc::PlantParameters<double> nom;
+  double mean_m1 = 0;
+  const int n = 4000;
+  for (long i = 0; i < n; ++i) {
+    const auto t = draw_parameters(s, nom, i);
+    ASSERT_LE(std::abs(t.k2 / nom.k2 - 1), 0.2);
+    ASSERT_LE(std::abs(t.d / nom.d - 1), 0.2);
+    mean_m1 += t.m1 / nom.m1 - 1;
+  }
+  // Uniform on [-0.2, 0.2): mean 0, standard error 0.2/sqrt(3 n).
+  EXPECT_NEAR(mean_m1 / n, 0.0, 4 * 0.2 / std::sqrt(3.0 * n));
+  s.spread = ParameterSpread::all(0.0);
+  const auto t = draw_parameters(s, nom, 3);
+  EXPECT_EQ(t.m1, nom.m1);
+  EXPECT_EQ(t.ka, nom.ka);
+}
+
+TEST(MonteCarlo, StatisticsAreNearestRank) {
+  std::vector<MonteCarloRecord> rs;
+  for (long i = 0; i < 20; ++i) rs.push_back({i, false, i % 5 == 0, double(i), {double(i + 1)}});
+  rs.push_back({20, true, false, 0.0, {}});
+  const auto s = summarize(rs);
+  EXPECT_EQ(s.runs, 21);
+  EXPECT_EQ(s.diverged, 1);
+  EXPECT_EQ(s.hit_limit, 4);
+  ASSERT_EQ(s.phases.size(), 1u);
+  EXPECT_EQ(s.phases[0].runs, 20);
+  EXPECT_EQ(s.phases[0].median, 10.0);  // rank ceil(0.5·20) = 10 of 1..20
+  EXPECT_EQ(s.phases[0].p95, 19.0);     // rank ceil(0.95·20) = 19
+  EXPECT_EQ(s.phases[0].max, 20.0);
+}
+
+TEST(MonteCarlo, DivergingRunsAreCountedNotThrown) {
+  // kp2 = kd2 = 0 is never stable (docs/model.md): every run diverges, is reported with the
+  // solver's message and no bands, and the study still completes.
+  MonteCarloSpec s = short_spec();
+  s.n = 3;
+  s.gains.kp2 = 0;
+  s.gains.kd2 = 0;
+  const auto rs = run_monte_carlo(s, {}, 2);
+  for (const auto& r : rs) {
+    EXPECT_TRUE(r.diverged);
+    EXPECT_TRUE(r.bands.empty());
+    EXPECT_NE(r.failure.find("DIVERGED"), std::string::npos) << r.failure;
+  }
+  const auto sum = summarize(rs);
+  EXPECT_EQ(sum.diverged, 3);
+  EXPECT_TRUE(sum.phases.empty());
+  const std::string csv = monte_carlo_csv(s, rs);
+  EXPECT_NE(csv.find("kp2=0 kd2=0"), std::string::npos);
+}
+
+TEST(MonteCarlo, BadSpecsAreNamed) {
+  auto expect_error = [](MonteCarloSpec s, const char* text) {
+    try {
+      run_monte_carlo(s, {}, 1);
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const adrc::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
+    }
+  };
+  MonteCarloSpec s = short_spec();
+  s.n = 0;
+  expect_error(s, "MonteCarloSpec.n = 0");
+  s = short_spec();
+  s.spread.k2 = -0.1;
+  expect_error(s, "ParameterSpread.k2 = -0.1");
+  s = short_spec();
+  s.spread.m1 = 1.0;
+  expect_error(s, "ParameterSpread.m1 = 1");
+  s = short_spec();
+  s.run = "fig99";
+  expect_error(s, "unknown paper run 'fig99'");
+  s = short_spec();
+  s.t_final = std::nan("");
+  expect_error(s, "MonteCarloSpec.t_final = nan");
+}
+
+}  // namespace
