@@ -57,6 +57,8 @@ if(PROJECT_IS_TOP_LEVEL)
   endif()
 
   if(TARGET adrc_sim)
+    find_package(CLI11 CONFIG QUIET)
+    find_package(nlohmann_json 3.11 CONFIG QUIET)
     add_subdirectory(src)  # before tests/, which runs the tools
   endif()
   include(CTest)

@@ -11,12 +11,19 @@
 //                         millions of steps); odeint is a benchmark-only dependency
 //   ControllerUpdate<T>   one sampled-data step of controller + both observers + both filters
 //   Rhs, Jacobian         one closed-loop right-hand side; one AutoDiff 12×12 Jacobian
-//   Horizon/*, SampledTs/*  cost against simulated horizon and against Ts
+//   Horizon/*             cost against the simulated horizon (CVODE, Euler)
+//   SampledTs/*           10 s of the experiment emulation (adrc/sim/sampled_simulation.hpp)
+//                         against Ts: with the default RK4 substep (≤ 5e-6 s) and with one
+//                         substep per sample
+//   SampledPlant/rk4|cvode  0.5 s of the emulation with each plant integrator (the choice)
+//   MonteCarlo/threads:K  a 16-run, 60 s continuous study on K threads → runs/s, efficiency
+//   MonteCarlo/runs:N     N runs on 2 threads (scaling with the number of runs)
 // Before timing, the error bands of the CVODE, Euler and odeint runs are compared and written
 // to --accuracy FILE (JSON): the speed comparison is only meaningful at equal accuracy.
 #include <benchmark/benchmark.h>
 
 #include <adrc/sampled_controller.hpp>
+#include <adrc/sim/monte_carlo.hpp>
 #include <adrc/sim/paper_runs.hpp>
 
 #include <boost/numeric/odeint.hpp>
@@ -170,23 +177,62 @@ void BM_HorizonEuler(benchmark::State& st) {
   for (auto _ : st) benchmark::DoNotOptimize(run_euler(static_cast<double>(st.range(0)), 1e-5));
 }
 
-/// 10 s of the sampled-data loop (SampledController + plant by Euler at Ts) for Ts = 10^-arg.
-void BM_SampledTs(benchmark::State& st) {
+/// 10 s of the experiment emulation of fig10 for Ts = 10^-arg; substep: 0 = the default RK4
+/// substep (≤ 5e-6 s), 1 = one RK4 step per sample.
+void sampled_ts(benchmark::State& st, bool one_substep) {
   const double ts = std::pow(10.0, -static_cast<double>(st.range(0)));
-  adrc::ClosedLoopConfig<double> c;
-  c.phi = {adrc::Switching::Sign, 0.0};
-  const adrc::TwoMassPlant<double> plant(c.nominal);
-  const long n = std::lround(10.0 / ts);
+  const auto& run = sim::paper_run("fig10_tracking_d0.001_exp");
+  auto so = sim::SampledOptions::experiment();
+  so.ts = ts;
+  if (one_substep) so.plant_max_step = ts;
+  const auto settings = sim::experiment_settings(so);
+  sim::SimulationOptions opt;
+  opt.t_final = 10.0;
+  long samples = 0;
   for (auto _ : st) {
-    adrc::SampledController<double> sc(c, ts, adrc::SampledDiscretization::ZohFilters);
-    Eigen::Vector4d x = Eigen::Vector4d::Zero();
-    for (long k = 0; k < n; ++k) {
-      const auto s = sc.step(static_cast<double>(k) * ts, x(0), x(2));
-      x += ts * plant.derivative(x, s.ctrl.u);
-    }
-    benchmark::DoNotOptimize(x);
+    const auto r = sim::run_paper(run, settings, opt);
+    samples = r.sampled.samples;
+    benchmark::DoNotOptimize(r.phases);
   }
-  st.counters["samples"] = static_cast<double>(n);
+  st.counters["samples"] = static_cast<double>(samples);
+  st.counters["substeps"] = static_cast<double>(so.substeps());
+}
+void BM_SampledTs(benchmark::State& st) { sampled_ts(st, false); }
+void BM_SampledTsOneSubstep(benchmark::State& st) { sampled_ts(st, true); }
+
+/// 0.5 s of the ideal emulation (smooth backlash) with the plant integrated by RK4 (arg 0) or
+/// by CVODE re-initialized at every sample (arg 1).
+void BM_SampledPlant(benchmark::State& st) {
+  const auto& run = sim::paper_run("fig08_tracking_d0.001");
+  auto so = sim::SampledOptions::ideal(1e-5);
+  if (st.range(0) == 1) {
+    so.integrator = sim::PlantIntegrator::Cvode;
+    so.cvode.rtol = 1e-10;
+  }
+  sim::SimulationOptions opt;
+  opt.t_final = 0.5;
+  for (auto _ : st) benchmark::DoNotOptimize(sim::run_paper(run, sim::experiment_settings(so), opt).phases);
+}
+
+sim::MonteCarloSpec mc_spec(long n) {
+  sim::MonteCarloSpec s;
+  s.n = n;
+  s.seed = 7;
+  s.spread = sim::ParameterSpread::all(0.1);
+  return s;
+}
+/// A 16-run study (fig08, ±10 %, 60 s, continuous) on st.range(0) threads.
+void BM_MonteCarloThreads(benchmark::State& st) {
+  const auto spec = mc_spec(16);
+  for (auto _ : st)
+    benchmark::DoNotOptimize(sim::run_monte_carlo(spec, {}, static_cast<unsigned>(st.range(0))));
+  st.counters["runs_per_s"] = benchmark::Counter(16.0 * static_cast<double>(st.iterations()),
+                                                 benchmark::Counter::kIsRate);
+}
+/// st.range(0) runs on 2 threads.
+void BM_MonteCarloRuns(benchmark::State& st) {
+  const auto spec = mc_spec(st.range(0));
+  for (auto _ : st) benchmark::DoNotOptimize(sim::run_monte_carlo(spec, {}, 2));
 }
 
 template <typename T>
@@ -273,7 +319,11 @@ BENCHMARK(BM_Rhs)->Name("Rhs");
 BENCHMARK(BM_Jacobian)->Name("Jacobian");
 BENCHMARK(BM_HorizonCvode)->Name("Horizon/cvode")->Arg(10)->Arg(30)->Arg(60)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_HorizonEuler)->Name("Horizon/euler_1e-5")->Arg(10)->Arg(30)->Arg(60)->Unit(benchmark::kMillisecond)->Iterations(3);
-BENCHMARK(BM_SampledTs)->Name("SampledTs")->Arg(3)->Arg(4)->Arg(5)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_SampledTs)->Name("SampledTs/default_substep")->Arg(3)->Arg(4)->Arg(5)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_SampledTsOneSubstep)->Name("SampledTs/one_substep")->Arg(3)->Arg(4)->Arg(5)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_SampledPlant)->Name("SampledPlant")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_MonteCarloThreads)->Name("MonteCarlo/threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+BENCHMARK(BM_MonteCarloRuns)->Name("MonteCarlo/runs")->Arg(8)->Arg(16)->Arg(32)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
 
 int main(int argc, char** argv) {
   if (const char* t = std::getenv("ADRC_ODEINT_PROBE")) {  // quick cost probe of odeint

@@ -8,7 +8,7 @@
 // 1 anything else (I/O).
 #pragma once
 
-#include <adrc/sim/paper_runs.hpp>
+#include <adrc/sim/scenario.hpp>
 
 #include <cstdio>
 #include <cstdlib>
@@ -29,8 +29,10 @@ inline int paper_run_main(const char* name, int argc, char** argv) {
   try {
     const adrc::sim::PaperRun& run = adrc::sim::paper_run(name);
     std::string out = "build/reproduce";
-    adrc::sim::SolverSettings solver = adrc::sim::default_settings(run);
-    adrc::sim::SimulationOptions opt;
+    // The same scenario definition as `adrc-sim --print-scenario <run>`.
+    adrc::sim::Scenario scenario = adrc::sim::paper_scenario(run);
+    adrc::sim::SolverSettings& solver = scenario.solver;
+    adrc::sim::SimulationOptions& opt = scenario.simulation;
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
       auto next = [&]() -> const char* {
@@ -71,7 +73,7 @@ inline int paper_run_main(const char* name, int argc, char** argv) {
       std::filesystem::create_directories(dir / sub, ec);
       if (ec) throw adrc::io_error("cannot create '" + (dir / sub).string() + "': " + ec.message());
     }
-    const auto res = adrc::sim::run_paper(run, solver, opt);
+    const auto res = adrc::sim::run_scenario(scenario);
     adrc::sim::write_csv((dir / "csv" / (run.name + ".csv")).string(), res.rows);
     adrc::sim::write_file_atomically((dir / "summary" / (run.name + ".json")).string(),
                                      adrc::sim::summary_json(res));

@@ -29,6 +29,7 @@ def main():
         return med.get(name)
 
     cv, eu, od = get("PaperRun/cvode"), get("PaperRun/euler_1e-5"), get("PaperRun/odeint_dopri5")
+    mc1, mc2 = get("MonteCarlo/threads/1"), get("MonteCarlo/threads/2")
     out = {
         "paper_run_wall_s": cv,
         "euler_1e-5_wall_s": eu,
@@ -43,11 +44,17 @@ def main():
         "controller_update_ns_float": get("ControllerUpdate/float") * 1e9 if get("ControllerUpdate/float") else None,
         "rhs_ns": get("Rhs") * 1e9 if get("Rhs") else None,
         "jacobian_ns": get("Jacobian") * 1e9 if get("Jacobian") else None,
-        "montecarlo_runs_per_s": None,
-        "parallel_efficiency": None,
-        "montecarlo_note": "the Monte Carlo tool (experiment issue) does not exist yet",
+        "montecarlo_runs_per_s": {
+            "1_thread": 16.0 / mc1 if mc1 else None,
+            "2_threads": 16.0 / mc2 if mc2 else None,
+        },
+        "parallel_efficiency": (mc1 / mc2) / 2.0 if mc1 and mc2 else None,
+        "montecarlo_note": "16 runs of fig08 (60 s, continuous CVODE loop, +-10 % spread) per study",
+        "montecarlo_runs_scaling_s": {k[len("MonteCarlo/runs/"):]: v for k, v in med.items()
+                                      if k.startswith("MonteCarlo/runs/")},
+        "sampled_plant_0.5s_wall_s": {"rk4": get("SampledPlant/0"), "cvode_reinit_per_sample": get("SampledPlant/1")},
         "horizon_scaling_s": {k[len("Horizon/"):]: v for k, v in med.items() if k.startswith("Horizon/")},
-        "sampled_ts_scaling_s": {k: v for k, v in med.items() if k.startswith("SampledTs")},
+        "sampled_ts_scaling_s": {k[len("SampledTs/"):]: v for k, v in med.items() if k.startswith("SampledTs/")},
         "repetitions": n,
         "machine": {
             "host": raw["context"].get("host_name"),
@@ -78,12 +85,16 @@ def main():
         ("controller_update_ns float", fmt(out["controller_update_ns_float"], "ns")),
         ("rhs_ns", fmt(out["rhs_ns"], "ns")),
         ("jacobian_ns (AutoDiff, 12x12)", fmt(out["jacobian_ns"], "ns")),
-        ("montecarlo_runs_per_s", "n/a (no Monte Carlo tool yet)"),
+        ("montecarlo_runs_per_s, 1 thread (16-run study)", fmt(out["montecarlo_runs_per_s"]["1_thread"], "runs/s")),
+        ("montecarlo_runs_per_s, 2 threads", fmt(out["montecarlo_runs_per_s"]["2_threads"], "runs/s")),
+        ("parallel_efficiency on 2 cores (target >= 0.9)", fmt(out["parallel_efficiency"], "")),
+        ("sampled emulation 0.5 s, plant by RK4", fmt(get("SampledPlant/0"), "s")),
+        ("sampled emulation 0.5 s, plant by CVODE re-initialized per sample", fmt(get("SampledPlant/1"), "s")),
     ]
     lines = ["| quantity | median |", "|---|---|"] + [f"| {a} | {b} |" for a, b in rows]
     lines += ["", "| scaling benchmark | median |", "|---|---|"]
     for k in sorted(med):
-        if k.startswith("Horizon/") or k.startswith("SampledTs"):
+        if k.startswith("Horizon/") or k.startswith("SampledTs") or k.startswith("MonteCarlo/runs/"):
             lines.append(f"| {k} | {med[k]:.4g} s |")
     text = "\n".join(lines) + "\n"
     with open(os.path.join(root, "table.md"), "w") as f:

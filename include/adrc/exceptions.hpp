@@ -31,11 +31,13 @@ class solver_error : public std::runtime_error {
                            " s" + (detail.empty() ? std::string{} : ": " + detail)),
         function_(std::move(function)),
         flag_name_(std::move(flag_name)),
+        detail_(detail),
         t_(t) {}
 
   const std::string& function() const noexcept { return function_; }
   const std::string& flag_name() const noexcept { return flag_name_; }
   double t() const noexcept { return t_; }
+  const std::string& detail() const noexcept { return detail_; }
 
  private:
   static std::string format_time(double t) {
@@ -45,6 +47,7 @@ class solver_error : public std::runtime_error {
   }
   std::string function_;
   std::string flag_name_;
+  std::string detail_;
   double t_;
 };
 

@@ -43,13 +43,14 @@ struct CvodeOptions {
   double rtol = 1e-8;         ///< relative tolerance, > 0
   double atol_scale = 1.0;    ///< multiplies the per-state absolute tolerances, > 0
   double max_step = 0.0;      ///< [s], >= 0; 0 = no limit
-  long max_num_steps = 10'000'000;  ///< per call to advance(), > 0
+  long max_num_steps = 10'000'000;  ///< per advance(); simulate_cvode: between outputs; > 0
   /// BDF order limit, 1..5. Default 2: BDF1–2 are A-stable, BDF3–5 are not, and the
   /// regularized sliding-mode observers have lightly damped fast modes (gain c/ε) close to
   /// the imaginary axis; at orders 3–5 CVODE needed 3–17× more steps for the same answer
   /// (docs/reproduction.md, convergence table).
   int max_order = 2;
   bool stability_limit_detection = true;  ///< CVodeSetStabLimDet (BDF orders 3–5)
+  int max_err_test_fails = 7;  ///< error-test failures allowed in one step, >= 1 (CVODE's default)
   LinearSolver linear_solver = LinearSolver::Eigen;
 
   void validate() const {
@@ -60,6 +61,9 @@ struct CvodeOptions {
       detail::fail("CvodeOptions", "max_num_steps", double(max_num_steps), "step limit", "> 0");
     if (max_order < 1 || max_order > 5)
       detail::fail("CvodeOptions", "max_order", max_order, "BDF order", "in 1..5");
+    if (max_err_test_fails < 1)
+      detail::fail("CvodeOptions", "max_err_test_fails", max_err_test_fails,
+                   "error-test failures per step", ">= 1");
   }
 };
 
@@ -139,6 +143,7 @@ class CvodeIntegrator {
     if (options.max_step > 0) check(CVodeSetMaxStep(m.mem, options.max_step), "CVodeSetMaxStep");
     check(CVodeSetMaxNumSteps(m.mem, options.max_num_steps), "CVodeSetMaxNumSteps");
     check(CVodeSetMaxOrd(m.mem, options.max_order), "CVodeSetMaxOrd");
+    check(CVodeSetMaxErrTestFails(m.mem, options.max_err_test_fails), "CVodeSetMaxErrTestFails");
     check(CVodeSetStabLimDet(m.mem, options.stability_limit_detection ? SUNTRUE : SUNFALSE),
           "CVodeSetStabLimDet");
   }

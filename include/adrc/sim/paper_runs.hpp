@@ -19,6 +19,8 @@
 #pragma once
 
 #include <chrono>
+#include <cstdio>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -154,32 +156,65 @@ struct RunResult {
   double wall_s = 0;
 };
 
-/// Runs `run` with solver `s` over `opt` (default: the paper's 60 s at 1 ms output).
-inline RunResult run_paper(const PaperRun& run, const SolverSettings& s,
-                           const SimulationOptions& opt = {}) {
-  RunResult res{run, s, paper_config(run, s), opt, {}, {}, {}, {}, 0};
+/// Called with the simulated time [s] of every recorded sample (for progress displays).
+using RunProgress = std::function<void(double t)>;
+
+/// Runs the closed loop cfg with solver s over opt; `meta` names the run and gives the
+/// reference kind for the error bands and the paper's numbers for the summary. A solver
+/// failure is rethrown as adrc::solver_error with the last recorded (good) state appended.
+inline RunResult run_config(const PaperRun& meta, const ClosedLoopConfig<double>& cfg,
+                            const SolverSettings& s, const SimulationOptions& opt = {},
+                            const RunProgress& progress = {}) {
+  RunResult res{meta, s, cfg, opt, {}, {}, {}, {}, 0};
   const ClosedLoop<double> loop(res.config);
   const auto start = std::chrono::steady_clock::now();
-  if (s.kind == SolverKind::Sampled) {
-    res.rows.reserve(static_cast<std::size_t>(opt.num_outputs() + 1));
-    res.sampled = simulate_sampled(res.config, s.sampled, opt,
-                                   [&res](const SampledRow& r) { res.rows.push_back(r.row); });
-  } else {
-    Recorder rec(loop);
-    rec.reserve(static_cast<std::size_t>(opt.num_outputs() + 1));
-    const State12 x0 = State12::Zero();
-    auto on_sample = [&rec](double t, const State12& X) { rec.sample(t, X); };
-    if (s.kind == SolverKind::Cvode)
-      res.stats = simulate_cvode(loop, x0, opt, s.cvode, on_sample);
-    else
-      simulate_euler(loop, x0, opt, s.euler_ts, on_sample);
-    res.rows = rec.rows();
+  try {
+    if (s.kind == SolverKind::Sampled) {
+      res.rows.reserve(static_cast<std::size_t>(opt.num_outputs() + 1));
+      res.sampled = simulate_sampled(res.config, s.sampled, opt, [&](const SampledRow& r) {
+        res.rows.push_back(r.row);
+        if (progress) progress(r.row.t);
+      });
+    } else {
+      Recorder rec(loop);
+      rec.reserve(static_cast<std::size_t>(opt.num_outputs() + 1));
+      const State12 x0 = State12::Zero();
+      auto on_sample = [&](double t, const State12& X) {
+        rec.sample(t, X);
+        if (progress) progress(t);
+      };
+      try {
+        if (s.kind == SolverKind::Cvode)
+          res.stats = simulate_cvode(loop, x0, opt, s.cvode, on_sample);
+        else
+          simulate_euler(loop, x0, opt, s.euler_ts, on_sample);
+      } catch (const solver_error&) {
+        res.rows = rec.rows();
+        throw;
+      }
+      res.rows = rec.rows();
+    }
+  } catch (const solver_error& e) {
+    if (res.rows.empty()) throw;
+    const Row& g = res.rows.back();
+    char buf[256];
+    std::snprintf(buf, sizeof buf,
+                  "; last good state at t = %.9g s: x1 = %.6g m, x2 = %.6g m/s, x3 = %.6g m, "
+                  "x4 = %.6g m/s, u = %.6g V",
+                  g.t, g.x1, g.x2, g.x3, g.x4, g.u);
+    throw solver_error(e.function(), e.flag_name(), e.t(), e.detail() + buf);
   }
   res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const double t_final = static_cast<double>(opt.num_outputs()) * opt.output_dt;
-  res.phases = phase_metrics(res.rows, run.kind, res.config.schedule, t_final,
+  res.phases = phase_metrics(res.rows, meta.kind, res.config.schedule, t_final,
                              loop.events(0.0, t_final));
   return res;
+}
+
+/// Runs `run` with solver `s` over `opt` (default: the paper's 60 s at 1 ms output).
+inline RunResult run_paper(const PaperRun& run, const SolverSettings& s,
+                           const SimulationOptions& opt = {}) {
+  return run_config(run, paper_config(run, s), s, opt);
 }
 
 /// The summary JSON of a run (keys as specified for build/reproduce/summary/<run>.json).

@@ -106,16 +106,22 @@ SolverStats simulate_cvode(const ClosedLoop<double>& loop, const State12& x0,
     const double tk = static_cast<double>(i) * opt.output_dt;
     return std::abs(tk - t_stop) <= 1e-9 * opt.output_dt ? t_stop : tk;
   };
+  long steps_since_output = 0;  // CV_ONE_STEP never hits CVODE's own mxstep: enforce it here
   for (double t_stop : stops) {
     integ.set_stop_time(t_stop);
     while (integ.time() < t_stop) {
       const double t_reached = integ.step(t_stop);
+      if (++steps_since_output > cvode.max_num_steps)
+        throw solver_error("CVode", "CV_TOO_MUCH_WORK", t_reached,
+                           "more than max_num_steps = " + std::to_string(cvode.max_num_steps) +
+                               " steps between two outputs");
       for (; k <= n_out; ++k) {
         const double tk = output_time(k, t_stop);
         if (tk > t_reached) break;
         integ.interpolate(tk, x);
         detail_sim::check_state(x, tk, opt.divergence_limit);
         on_sample(tk, x);
+        steps_since_output = 0;
       }
     }
     x = integ.state();

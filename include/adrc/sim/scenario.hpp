@@ -1,0 +1,476 @@
+// adrc/sim/scenario.hpp — one closed-loop scenario as plain data, the table of its keys, and
+// the paper runs as scenarios. The examples (examples/paper_run.hpp) and the adrc-sim tool
+// (src/) both go through paper_scenario() and run_scenario(): one definition, not two.
+//
+// Keys use the paper's symbols, grouped: plant.{m1 m2 k1 k2 b1 b2 ka d rho} (nominal, what the
+// controller uses), truth.{same} (the integrated plant; each defaults to plant.*),
+// truth.backlash, forces.{f1 f2}, reference.{kind amplitude omega level period rise},
+// gains.{kp1 kd1 kp2 kd2}, observer.{c1..c6 lambda_e lambda_x}, filter.omega_c,
+// schedule.{gamma_on psi_on}, solver.{kind switching epsilon rtol atol_scale max_step
+// max_num_steps max_order ts}, sampled.{discretization plant_max_step encoder_resolution
+// noise_std noise_seed u_max dac_bits delay}, simulation.{t_final output_dt divergence_limit}.
+// scenario_keys() is the single table: the JSON loader, --set, --help and docs/cli.md use it.
+#pragma once
+
+#include <cmath>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "adrc/sim/paper_runs.hpp"
+
+namespace adrc::sim {
+
+enum class ReferenceShape { Sine, Pulse, SmoothPulse };
+
+inline const char* to_string(ReferenceShape k) {
+  switch (k) {
+    case ReferenceShape::Sine: return "sine";
+    case ReferenceShape::Pulse: return "pulse";
+    case ReferenceShape::SmoothPulse: return "smooth_pulse";
+  }
+  return "?";
+}
+
+/// r(t) as data (adrc/reference.hpp builds the signal).
+struct ReferenceSpec {
+  ReferenceShape kind = ReferenceShape::Sine;
+  double amplitude = 0.01;  ///< sine amplitude [m]
+  double omega = 1.0;       ///< sine angular frequency [rad/s]
+  double level = 0.01;      ///< pulse level [m]
+  double period = 10.0;     ///< pulse period [s]
+  double rise = 0.5;        ///< smooth pulse transition time [s]
+
+  Reference<double> build() const {
+    switch (kind) {
+      case ReferenceShape::Sine: return SineReference<double>(amplitude, omega);
+      case ReferenceShape::Pulse: return PulseReference<double>(level, period);
+      case ReferenceShape::SmoothPulse: return SmoothPulseReference<double>(level, period, rise);
+    }
+    return SineReference<double>(amplitude, omega);
+  }
+  ReferenceKind objective() const {
+    return kind == ReferenceShape::Sine ? ReferenceKind::Tracking : ReferenceKind::Regulation;
+  }
+};
+
+struct Scenario {
+  std::string name = "custom";
+  std::string figure;           ///< the paper's figure, if any
+  double paper_error = 0.0;     ///< the paper's error after compensation [m], 0 if none
+  std::string paper_claim;
+  PlantParameters<double> plant{};
+  std::map<std::string, double> truth;  ///< true-plant values that differ from plant.*
+  ExternalForces<double> forces{};
+  ReferenceSpec reference{};
+  ControllerGains<double> gains{};
+  ObserverGains<double> observer{};
+  ButterworthParameters<double> filter{};
+  CompensationSchedule schedule{};
+  SolverSettings solver{};
+  SimulationOptions simulation{};
+
+  PlantParameters<double> true_plant() const {
+    PlantParameters<double> t = plant;
+    for (const auto& [k, v] : truth) *field(t, k) = v;
+    return t;
+  }
+  static double* field(PlantParameters<double>& p, const std::string& k) {
+    if (k == "m1") return &p.m1;
+    if (k == "m2") return &p.m2;
+    if (k == "k1") return &p.k1;
+    if (k == "k2") return &p.k2;
+    if (k == "b1") return &p.b1;
+    if (k == "b2") return &p.b2;
+    if (k == "ka") return &p.ka;
+    if (k == "d") return &p.d;
+    if (k == "rho") return &p.rho;
+    throw adrc::invalid_argument("no plant parameter '" + k + "'");
+  }
+
+  ClosedLoopConfig<double> config() const {
+    ClosedLoopConfig<double> c;
+    c.nominal = plant;
+    if (!truth.empty()) c.truth = true_plant();
+    c.forces = forces;
+    c.gains = gains;
+    c.observer = observer;
+    c.filter = filter;
+    c.phi = solver.phi;
+    c.schedule = schedule;
+    c.reference = reference.build();
+    return c;
+  }
+  PaperRun meta() const {
+    return {name, reference.objective(), plant.d, figure, paper_error, paper_claim,
+            solver.kind == SolverKind::Sampled};
+  }
+  /// Validates everything a run needs; throws adrc::invalid_argument naming struct and field.
+  void validate() const {
+    const ClosedLoop<double> loop(config());  // plant, truth, gains, observers, filter, reference
+    gains.validate();
+    simulation.validate();
+    solver.cvode.validate();
+    solver.phi.validate();
+    if (solver.kind == SolverKind::Cvode && solver.phi.kind == Switching::Sign)
+      detail::fail("Scenario", "solver.switching", 0.0, "switching function (0 = sign)",
+                   "tanh or boundary_layer with the cvode solver");
+    if (solver.kind == SolverKind::Euler)
+      detail::require_positive("Scenario", "solver.ts", solver.euler_ts, "Euler step [s]");
+    if (solver.kind == SolverKind::Sampled) solver.sampled.validate();
+  }
+};
+
+/// The paper run `run` as a scenario, with its default solver (CVODE, or the experiment
+/// emulation for the _exp runs).
+inline Scenario paper_scenario(const PaperRun& run) {
+  Scenario s;
+  s.name = run.name;
+  s.figure = run.figure;
+  s.paper_error = run.paper_error;
+  s.paper_claim = run.paper_claim;
+  s.solver = default_settings(run);
+  const ClosedLoopConfig<double> c = paper_config(run, s.solver);
+  s.plant = c.nominal;
+  if (c.truth) {
+    const PlantParameters<double>& t = *c.truth;
+    const double tv[9] = {t.m1, t.m2, t.k1, t.k2, t.b1, t.b2, t.ka, t.d, t.rho};
+    const double nv[9] = {s.plant.m1, s.plant.m2, s.plant.k1, s.plant.k2, s.plant.b1,
+                          s.plant.b2, s.plant.ka, s.plant.d, s.plant.rho};
+    const char* names[9] = {"m1", "m2", "k1", "k2", "b1", "b2", "ka", "d", "rho"};
+    for (int i = 0; i < 9; ++i)
+      if (tv[i] != nv[i]) s.truth[names[i]] = tv[i];
+  }
+  s.forces = c.forces;
+  s.gains = c.gains;
+  s.observer = c.observer;
+  s.filter = c.filter;
+  s.schedule = c.schedule;
+  s.reference.kind = run.kind == ReferenceKind::Tracking ? ReferenceShape::Sine : ReferenceShape::Pulse;
+  return s;
+}
+
+inline Scenario paper_scenario(const std::string& name) { return paper_scenario(paper_run(name)); }
+
+inline RunResult run_scenario(const Scenario& s, const RunProgress& progress = {}) {
+  s.validate();
+  return run_config(s.meta(), s.config(), s.solver, s.simulation, progress);
+}
+
+// --- the key table ----------------------------------------------------------------------------
+
+using ScenarioValue = std::variant<double, long, bool, std::string>;
+
+struct ScenarioKey {
+  enum class Type { Number, Integer, Boolean, Choice };
+  enum class Constraint { Positive, NonNegative, Finite, None };
+  std::string key;    ///< "plant.m1"
+  Type type;
+  std::string unit;   ///< "kg", "" for none
+  std::string help;
+  Constraint constraint = Constraint::None;
+  std::vector<std::string> choices;  ///< Type::Choice
+  std::function<std::optional<ScenarioValue>(const Scenario&)> get;  ///< nullopt: not set
+  std::function<void(Scenario&, const ScenarioValue&)> set;
+  long int_min = 0, int_max = 0;  ///< Type::Integer: allowed range
+
+  std::string type_name() const {
+    switch (type) {
+      case Type::Number: return "number";
+      case Type::Integer: return "integer";
+      case Type::Boolean: return "boolean";
+      case Type::Choice: {
+        std::string c;
+        for (const auto& x : choices) c += (c.empty() ? "" : "|") + x;
+        return c;
+      }
+    }
+    return "?";
+  }
+  std::string constraint_text() const {
+    switch (constraint) {
+      case Constraint::Positive: return "> 0 and finite";
+      case Constraint::NonNegative: return ">= 0 and finite";
+      case Constraint::Finite: return "finite";
+      case Constraint::None: break;
+    }
+    if (type == Type::Choice) return "one of " + type_name();
+    if (type == Type::Integer) return std::to_string(int_min) + ".." + std::to_string(int_max);
+    return "";
+  }
+  /// Throws adrc::invalid_argument "key = value: help [unit] must be constraint".
+  void check(const ScenarioValue& v) const {
+    if (type == Type::Integer) {
+      const long x = std::get<long>(v);
+      if (x < int_min || x > int_max)
+        throw adrc::invalid_argument(key + " = " + std::to_string(x) + ": " + help + " must be in " +
+                                     std::to_string(int_min) + ".." + std::to_string(int_max));
+      return;
+    }
+    if (type != Type::Number) return;
+    const double x = std::get<double>(v);
+    const bool ok = constraint == Constraint::Positive      ? std::isfinite(x) && x > 0
+                    : constraint == Constraint::NonNegative ? std::isfinite(x) && x >= 0
+                    : constraint == Constraint::Finite      ? std::isfinite(x)
+                                                            : true;
+    if (!ok)
+      throw adrc::invalid_argument(key + " = " + detail::format_value(x) + ": " + help +
+                                   (unit.empty() ? "" : " [" + unit + "]") + " must be " +
+                                   constraint_text());
+  }
+};
+
+namespace detail_scenario {
+
+using K = ScenarioKey;
+
+inline K number(std::string key, std::string unit, std::string help, K::Constraint c,
+                std::function<double&(Scenario&)> ref) {
+  K k{std::move(key), K::Type::Number, std::move(unit), std::move(help), c, {}, {}, {}};
+  k.get = [ref](const Scenario& s) -> std::optional<ScenarioValue> {
+    return ref(const_cast<Scenario&>(s));
+  };
+  k.set = [ref](Scenario& s, const ScenarioValue& v) { ref(s) = std::get<double>(v); };
+  return k;
+}
+
+inline K integer(std::string key, std::string unit, std::string help, long lo, long hi,
+                 std::function<long(const Scenario&)> get, std::function<void(Scenario&, long)> set) {
+  K k{std::move(key), K::Type::Integer, std::move(unit), std::move(help), K::Constraint::None, {}, {}, {}};
+  k.int_min = lo;
+  k.int_max = hi;
+  k.get = [get](const Scenario& s) -> std::optional<ScenarioValue> { return get(s); };
+  k.set = [set](Scenario& s, const ScenarioValue& v) { set(s, std::get<long>(v)); };
+  return k;
+}
+
+template <typename E>
+K choice(std::string key, std::string help, std::vector<std::pair<std::string, E>> options,
+         std::function<E&(Scenario&)> ref) {
+  K k{std::move(key), K::Type::Choice, "", std::move(help), K::Constraint::None, {}, {}, {}};
+  for (const auto& o : options) k.choices.push_back(o.first);
+  k.get = [ref, options](const Scenario& s) -> std::optional<ScenarioValue> {
+    const E e = ref(const_cast<Scenario&>(s));
+    for (const auto& o : options)
+      if (o.second == e) return ScenarioValue(o.first);
+    return std::nullopt;
+  };
+  k.set = [ref, options](Scenario& s, const ScenarioValue& v) {
+    for (const auto& o : options)
+      if (o.first == std::get<std::string>(v)) ref(s) = o.second;
+  };
+  return k;
+}
+
+}  // namespace detail_scenario
+
+inline const std::vector<ScenarioKey>& scenario_keys() {
+  using namespace detail_scenario;
+  using C = ScenarioKey::Constraint;
+  static const std::vector<ScenarioKey> keys = [] {
+    std::vector<ScenarioKey> v;
+    struct P {
+      const char* name;
+      const char* unit;
+      const char* help;
+      C c;
+    };
+    const P plant[9] = {{"m1", "kg", "mass m1", C::Positive},
+                        {"m2", "kg", "mass m2", C::Positive},
+                        {"k1", "N/m", "spring constant k1", C::Positive},
+                        {"k2", "N/m", "spring constant k2", C::Positive},
+                        {"b1", "kg/s", "damping b1", C::Positive},
+                        {"b2", "kg/s", "damping b2", C::Positive},
+                        {"ka", "N/V", "amplifier constant ka", C::Positive},
+                        {"d", "m", "backlash length d", C::Positive},
+                        {"rho", "1/m", "smoothness rho of eq. (4); 0 selects 10/d", C::NonNegative}};
+    for (const P& p : plant) {
+      const std::string n = p.name;
+      v.push_back(number("plant." + n, p.unit, std::string("nominal ") + p.help, p.c,
+                         [n](Scenario& s) -> double& { return *Scenario::field(s.plant, n); }));
+    }
+    for (const P& p : plant) {
+      const std::string n = p.name;
+      ScenarioKey k{"truth." + n, ScenarioKey::Type::Number, p.unit,
+                    std::string("true ") + p.help + " (default: plant." + n + ")", p.c, {}, {}, {}};
+      k.get = [n](const Scenario& s) -> std::optional<ScenarioValue> {
+        const auto it = s.truth.find(n);
+        if (it == s.truth.end()) return std::nullopt;
+        return it->second;
+      };
+      k.set = [n](Scenario& s, const ScenarioValue& x) { s.truth[n] = std::get<double>(x); };
+      v.push_back(k);
+    }
+    v.push_back(choice<BacklashModel>(
+        "truth.backlash", "true backlash model (sampled solver only; the controller always uses (4))",
+        {{"smooth", BacklashModel::Smooth}, {"dead_zone", BacklashModel::DeadZone}, {"play", BacklashModel::Play}},
+        [](Scenario& s) -> BacklashModel& { return s.solver.sampled.backlash; }));
+    v.push_back(number("forces.f1", "N", "constant external force on m1", C::Finite,
+                       [](Scenario& s) -> double& { return s.forces.f1; }));
+    v.push_back(number("forces.f2", "N", "constant external force on m2", C::Finite,
+                       [](Scenario& s) -> double& { return s.forces.f2; }));
+    v.push_back(choice<ReferenceShape>(
+        "reference.kind", "reference r(t)",
+        {{"sine", ReferenceShape::Sine}, {"pulse", ReferenceShape::Pulse}, {"smooth_pulse", ReferenceShape::SmoothPulse}},
+        [](Scenario& s) -> ReferenceShape& { return s.reference.kind; }));
+    v.push_back(number("reference.amplitude", "m", "sine amplitude", C::Finite,
+                       [](Scenario& s) -> double& { return s.reference.amplitude; }));
+    v.push_back(number("reference.omega", "rad/s", "sine angular frequency", C::Positive,
+                       [](Scenario& s) -> double& { return s.reference.omega; }));
+    v.push_back(number("reference.level", "m", "pulse level", C::Finite,
+                       [](Scenario& s) -> double& { return s.reference.level; }));
+    v.push_back(number("reference.period", "s", "pulse period", C::Positive,
+                       [](Scenario& s) -> double& { return s.reference.period; }));
+    v.push_back(number("reference.rise", "s", "smooth pulse transition time", C::Positive,
+                       [](Scenario& s) -> double& { return s.reference.rise; }));
+    v.push_back(number("gains.kp1", "1/s^2", "outer gain kp1 of (35)", C::NonNegative,
+                       [](Scenario& s) -> double& { return s.gains.kp1; }));
+    v.push_back(number("gains.kd1", "1/s", "outer gain kd1 of (35)", C::NonNegative,
+                       [](Scenario& s) -> double& { return s.gains.kd1; }));
+    v.push_back(number("gains.kp2", "1/s^2", "inner gain kp2 of (36)", C::NonNegative,
+                       [](Scenario& s) -> double& { return s.gains.kp2; }));
+    v.push_back(number("gains.kd2", "1/s", "inner gain kd2 of (36)", C::NonNegative,
+                       [](Scenario& s) -> double& { return s.gains.kd2; }));
+    const P obs[8] = {{"c1", "1/s", "observer (27) gain c1", C::NonNegative},
+                      {"c2", "1/s^2", "observer (27) gain c2", C::NonNegative},
+                      {"c3", "m/s^2", "observer (27) switching gain c3", C::NonNegative},
+                      {"c4", "1/s", "observer (28) gain c4", C::NonNegative},
+                      {"c5", "1/s^2", "observer (28) gain c5", C::NonNegative},
+                      {"c6", "m/s^2", "observer (28) switching gain c6", C::NonNegative},
+                      {"lambda_e", "m^0.5/s", "super-twisting gain of (27); paper 0", C::NonNegative},
+                      {"lambda_x", "m^0.5/s", "super-twisting gain of (28); paper 0", C::NonNegative}};
+    for (const P& p : obs) {
+      const std::string n = p.name;
+      v.push_back(number("observer." + n, p.unit, p.help, p.c, [n](Scenario& s) -> double& {
+        auto& g = s.observer;
+        double* f[8] = {&g.c1, &g.c2, &g.c3, &g.c4, &g.c5, &g.c6, &g.lambda_e, &g.lambda_x};
+        const char* names[8] = {"c1", "c2", "c3", "c4", "c5", "c6", "lambda_e", "lambda_x"};
+        int i = 0;
+        while (n != names[i]) ++i;
+        return *f[i];
+      }));
+    }
+    v.push_back(number("filter.omega_c", "rad/s", "Butterworth cut-off omega_c of (34)", C::Positive,
+                       [](Scenario& s) -> double& { return s.filter.omega_c; }));
+    v.push_back(number("schedule.gamma_on", "s", "time Gamma~ compensation switches on", C::Finite,
+                       [](Scenario& s) -> double& { return s.schedule.gamma_on; }));
+    v.push_back(number("schedule.psi_on", "s", "time Psi~ compensation switches on", C::Finite,
+                       [](Scenario& s) -> double& { return s.schedule.psi_on; }));
+    v.push_back(choice<SolverKind>(
+        "solver.kind", "cvode (BDF, regularized observers), euler (explicit, fixed step) or sampled (experiment emulation)",
+        {{"cvode", SolverKind::Cvode}, {"euler", SolverKind::Euler}, {"sampled", SolverKind::Sampled}},
+        [](Scenario& s) -> SolverKind& { return s.solver.kind; }));
+    v.push_back(choice<Switching>(
+        "solver.switching", "observers' switching function (cvode needs tanh or boundary_layer)",
+        {{"sign", Switching::Sign}, {"tanh", Switching::Tanh}, {"boundary_layer", Switching::BoundaryLayer}},
+        [](Scenario& s) -> Switching& { return s.solver.phi.kind; }));
+    v.push_back(number("solver.epsilon", "m", "boundary layer of tanh/boundary_layer", C::NonNegative,
+                       [](Scenario& s) -> double& { return s.solver.phi.epsilon; }));
+    v.push_back(number("solver.rtol", "", "CVODE relative tolerance", C::Positive,
+                       [](Scenario& s) -> double& { return s.solver.cvode.rtol; }));
+    v.push_back(number("solver.atol_scale", "", "CVODE absolute tolerance scale", C::Positive,
+                       [](Scenario& s) -> double& { return s.solver.cvode.atol_scale; }));
+    v.push_back(number("solver.max_step", "s", "CVODE largest step, 0 = no limit", C::NonNegative,
+                       [](Scenario& s) -> double& { return s.solver.cvode.max_step; }));
+    v.push_back(integer("solver.max_num_steps", "", "CVODE step limit between stops", 1, 1'000'000'000'000L,
+                        [](const Scenario& s) { return s.solver.cvode.max_num_steps; },
+                        [](Scenario& s, long x) { s.solver.cvode.max_num_steps = x; }));
+    v.push_back(integer("solver.max_err_test_fails", "", "CVODE error-test failures allowed per step", 1, 1000,
+                        [](const Scenario& s) { return long(s.solver.cvode.max_err_test_fails); },
+                        [](Scenario& s, long x) { s.solver.cvode.max_err_test_fails = static_cast<int>(x); }));
+    v.push_back(integer("solver.max_order", "", "CVODE BDF order limit", 1, 5,
+                        [](const Scenario& s) { return long(s.solver.cvode.max_order); },
+                        [](Scenario& s, long x) { s.solver.cvode.max_order = static_cast<int>(x); }));
+    {
+      ScenarioKey k = number("solver.ts", "s", "step of euler and sample time of sampled", C::Positive,
+                             [](Scenario& s) -> double& { return s.solver.euler_ts; });
+      k.get = [](const Scenario& s) -> std::optional<ScenarioValue> {
+        return s.solver.kind == SolverKind::Sampled ? s.solver.sampled.ts : s.solver.euler_ts;
+      };
+      k.set = [](Scenario& s, const ScenarioValue& x) {
+        s.solver.euler_ts = s.solver.sampled.ts = std::get<double>(x);
+      };
+      v.push_back(k);
+    }
+    v.push_back(choice<SampledDiscretization>(
+        "sampled.discretization", "observers by Euler; filters by Euler or exact ZOH",
+        {{"euler", SampledDiscretization::Euler}, {"zoh_filters", SampledDiscretization::ZohFilters}},
+        [](Scenario& s) -> SampledDiscretization& { return s.solver.sampled.discretization; }));
+    v.push_back(number("sampled.plant_max_step", "s", "largest RK4 substep of the plant", C::Positive,
+                       [](Scenario& s) -> double& { return s.solver.sampled.plant_max_step; }));
+    v.push_back(number("sampled.encoder_resolution", "m", "encoder resolution on x1, x3; 0 = off", C::NonNegative,
+                       [](Scenario& s) -> double& { return s.solver.sampled.sensors.encoder_resolution; }));
+    v.push_back(number("sampled.noise_std", "m", "measurement noise standard deviation", C::NonNegative,
+                       [](Scenario& s) -> double& { return s.solver.sampled.sensors.noise_std; }));
+    v.push_back(integer("sampled.noise_seed", "", "seed of the noise stream", 0, 1'000'000'000'000'000L,
+                        [](const Scenario& s) { return static_cast<long>(s.solver.sampled.sensors.noise_seed); },
+                        [](Scenario& s, long x) { s.solver.sampled.sensors.noise_seed = static_cast<std::uint64_t>(x); }));
+    v.push_back(number("sampled.u_max", "V", "amplifier limit; 0 = none", C::NonNegative,
+                       [](Scenario& s) -> double& { return s.solver.sampled.actuator.u_max; }));
+    v.push_back(integer("sampled.dac_bits", "bit", "DAC resolution over [-u_max, u_max]; 0 = off", 0, 32,
+                        [](const Scenario& s) { return long(s.solver.sampled.actuator.dac_bits); },
+                        [](Scenario& s, long x) { s.solver.sampled.actuator.dac_bits = static_cast<int>(x); }));
+    {
+      ScenarioKey k{"sampled.delay", ScenarioKey::Type::Boolean, "", "one-sample computation delay",
+                    ScenarioKey::Constraint::None, {}, {}, {}};
+      k.get = [](const Scenario& s) -> std::optional<ScenarioValue> {
+        return s.solver.sampled.actuator.one_sample_delay;
+      };
+      k.set = [](Scenario& s, const ScenarioValue& x) {
+        s.solver.sampled.actuator.one_sample_delay = std::get<bool>(x);
+      };
+      v.push_back(k);
+    }
+    v.push_back(number("simulation.t_final", "s", "horizon", C::Positive,
+                       [](Scenario& s) -> double& { return s.simulation.t_final; }));
+    v.push_back(number("simulation.output_dt", "s", "output step (<= t_final)", C::Positive,
+                       [](Scenario& s) -> double& { return s.simulation.output_dt; }));
+    v.push_back(number("simulation.divergence_limit", "m, m/s", "bound on |plant state|", C::Positive,
+                       [](Scenario& s) -> double& { return s.simulation.divergence_limit; }));
+    return v;
+  }();
+  return keys;
+}
+
+inline const ScenarioKey* find_scenario_key(const std::string& key) {
+  for (const auto& k : scenario_keys())
+    if (k.key == key) return &k;
+  return nullptr;
+}
+
+/// The valid key closest to `key` by edit distance (for "did you mean").
+inline std::string nearest_scenario_key(const std::string& key) {
+  auto distance = [](const std::string& a, const std::string& b) {
+    std::vector<std::size_t> row(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+      std::size_t diag = row[0];
+      row[0] = i;
+      for (std::size_t j = 1; j <= b.size(); ++j) {
+        const std::size_t up = row[j];
+        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+        diag = up;
+      }
+    }
+    return row[b.size()];
+  };
+  std::string best;
+  std::size_t best_d = ~std::size_t(0);
+  for (const auto& k : scenario_keys()) {
+    // Compare with the whole key and, for a key given without its group, with the last part.
+    std::size_t d = distance(key, k.key);
+    const auto dot = k.key.find('.');
+    if (key.find('.') == std::string::npos && dot != std::string::npos)
+      d = std::min(d, distance(key, k.key.substr(dot + 1)) + 1);
+    if (d < best_d) {
+      best_d = d;
+      best = k.key;
+    }
+  }
+  return best;
+}
+
+}  // namespace adrc::sim

@@ -1,0 +1,142 @@
+// adrc-sim — run any closed-loop scenario from a JSON scenario file (src/scenario_file.hpp).
+//
+//   adrc-sim SCENARIO.json [--set key=value ...] --out DIR
+//   adrc-sim --print-scenario NAME         a built-in paper scenario as an editable file
+//   adrc-sim --list-keys [--markdown]      every key with type, unit, default and constraint
+// Writes DIR/<name>.csv and DIR/<name>.json (the examples' CSV and summary JSON) atomically and
+// prints a one-screen summary. DIR must exist and be writable; it is checked before the run.
+// Exit codes: 0 success; 2 bad usage or input (file, key, value, constraint named); 3 solver
+// failure (t, flag name, last good state); 1 anything else (I/O: unwritable, disk full).
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+#include "scenario_file.hpp"
+
+namespace {
+
+void check_output_dir(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    throw adrc::io_error("output directory '" + dir + "' does not exist (create it first)");
+  if (::access(dir.c_str(), W_OK) != 0)
+    throw adrc::io_error("output directory '" + dir + "' is not writable");
+}
+
+std::string run_names() {
+  std::string s;
+  for (const auto& r : adrc::sim::paper_runs()) s += "\n  " + r.name;
+  return s;
+}
+
+int run(const std::string& file, const std::vector<std::string>& sets, const std::string& out) {
+  adrc::sim::Scenario sc = adrc_cli::load_scenario_file(file);
+  for (const auto& a : sets) adrc_cli::apply_override(sc, a);
+  try {
+    sc.validate();
+  } catch (const adrc::invalid_argument& e) {
+    throw adrc::invalid_argument(file + " with --set: " + e.what());
+  }
+  check_output_dir(out);
+  const bool tty = ::isatty(STDERR_FILENO) != 0;
+  const auto start = std::chrono::steady_clock::now();
+  auto last = start;
+  bool shown = false;
+  const double horizon = sc.simulation.t_final;
+  auto progress = [&](double t) {
+    if (!tty) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last < std::chrono::milliseconds(200)) return;
+    const double el = std::chrono::duration<double>(now - start).count();
+    if (el < 2.0) return;  // short runs stay quiet
+    last = now;
+    shown = true;
+    const double frac = t / horizon;
+    std::fprintf(stderr, "\r  t = %.1f / %.1f s  (%.0f %%)  ETA %.0f s   ", t, horizon, 100 * frac,
+                 frac > 0 ? el * (1 - frac) / frac : 0.0);
+  };
+  const adrc::sim::RunResult res = adrc::sim::run_scenario(sc, progress);
+  if (shown) std::fprintf(stderr, "\n");
+  const std::filesystem::path dir(out);
+  adrc::sim::write_csv((dir / (sc.name + ".csv")).string(), res.rows);
+  adrc::sim::write_file_atomically((dir / (sc.name + ".json")).string(), adrc::sim::summary_json(res));
+  const char* kind = sc.solver.kind == adrc::sim::SolverKind::Cvode   ? "CVODE BDF"
+                     : sc.solver.kind == adrc::sim::SolverKind::Euler ? "explicit Euler"
+                                                                      : "sampled-data emulation";
+  std::printf("%s: %s, d = %g m, %s reference, %.1f s simulated in %.2f s wall\n", sc.name.c_str(),
+              kind, sc.plant.d, adrc::sim::to_string(sc.reference.kind), sc.simulation.t_final,
+              res.wall_s);
+  for (const auto& p : res.phases)
+    std::printf("  %-10s [%5.1f, %5.1f] s  max|e1| = %.4e m  max|u| = %.3f V\n", p.name.c_str(),
+                p.t0, p.t1, p.max_abs_e1, p.max_abs_u);
+  if (sc.paper_error > 0)
+    std::printf("  paper (%s): %s\n", sc.figure.c_str(), sc.paper_claim.c_str());
+  std::printf("wrote %s/%s.csv (%zu rows) and %s/%s.json\n", out.c_str(), sc.name.c_str(),
+              res.rows.size(), out.c_str(), sc.name.c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::signal(SIGXFSZ, SIG_IGN);  // a file-size limit shows up as a write error, not a kill
+  CLI::App app{"adrc-sim: run a closed-loop scenario of the 2DOF mass-spring-damper with backlash "
+               "under ADRC.\nKeys, units and defaults: adrc-sim --list-keys (docs/cli.md)."};
+  std::string file, out, print_name;
+  std::vector<std::string> sets;
+  bool list_keys = false, markdown = false;
+  app.add_option("scenario", file, "scenario file (JSON); see --print-scenario for an example");
+  app.add_option("--set", sets, "override one key, e.g. --set plant.d=0.005 (repeatable)")
+      ->type_name("KEY=VALUE");
+  app.add_option("--out", out, "output directory (must exist): DIR/<name>.csv and DIR/<name>.json")
+      ->type_name("DIR");
+  app.add_option("--print-scenario", print_name,
+                 "print a built-in paper scenario as an editable file; one of:" + run_names())
+      ->type_name("NAME");
+  app.add_flag("--list-keys", list_keys, "list every scenario key with type, unit, default, constraint");
+  app.add_flag("--markdown", markdown, "with --list-keys: as the markdown table of docs/cli.md");
+  app.footer(
+      "Exit codes: 0 success; 2 bad usage or input; 3 solver failure (t, flag, last good state);\n"
+      "1 other errors (I/O).");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  try {
+    if (list_keys) {
+      if (markdown) {
+        std::fputs(adrc_cli::keys_markdown().c_str(), stdout);
+      } else {
+        for (const auto& k : adrc::sim::scenario_keys())
+          std::printf("%-28s %-22s %-8s default %-14s %s%s%s\n", k.key.c_str(), k.type_name().c_str(),
+                      k.unit.c_str(), adrc_cli::default_text(k).c_str(), k.help.c_str(),
+                      k.constraint_text().empty() ? "" : "; ", k.constraint_text().c_str());
+      }
+      return 0;
+    }
+    if (!print_name.empty()) {
+      std::fputs(adrc_cli::scenario_json(adrc::sim::paper_scenario(print_name)).c_str(), stdout);
+      return 0;
+    }
+    if (file.empty()) throw adrc::invalid_argument("no scenario file given (see --help)");
+    if (out.empty()) throw adrc::invalid_argument("--out DIR is required");
+    return run(file, sets, out);
+  } catch (const adrc::invalid_argument& e) {
+    std::fprintf(stderr, "adrc-sim: error: %s\n", e.what());
+    return 2;
+  } catch (const adrc::solver_error& e) {
+    std::fprintf(stderr, "adrc-sim: solver failure: %s\n", e.what());
+    return 3;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "adrc-sim: error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,89 @@
+#!/usr/bin/env bash
+# adrc-sim from the shell: every bad input of docs/cli.md gives its exit code and a message that
+# names the problem, and no output file is left behind; a printed paper scenario runs unchanged.
+# usage: sim_cli_test.sh ADRC_SIM WORKDIR
+set -u
+tool=$1
+work=$2
+rm -rf "$work" && mkdir -p "$work/out" && cd "$work" || exit 1
+fails=0
+check() {  # check EXPECTED_RC EXPECTED_TEXT -- ARGS...   (also: out/ must stay empty on failure)
+  local want=$1 text=$2
+  shift 3
+  "$tool" "$@" >stdout.txt 2>stderr.txt
+  local rc=$?
+  if [[ $rc != "$want" ]]; then echo "FAIL ($*): exit $rc, expected $want"; cat stderr.txt; fails=$((fails + 1)); fi
+  if ! grep -qF -- "$text" stderr.txt stdout.txt; then echo "FAIL ($*): no '$text' in:"; cat stderr.txt; fails=$((fails + 1)); fi
+  if [[ $want != 0 && -n "$(ls -A out)" ]]; then echo "FAIL ($*): left output: $(ls -A out)"; fails=$((fails + 1)); rm -f out/*; fi
+}
+"$tool" --print-scenario fig08_tracking_d0.001 >fig08.json || { echo "FAIL: --print-scenario"; exit 1; }
+short=(--set simulation.t_final=1)
+
+# Success: the printed scenario runs; outputs are the examples' CSV and JSON.
+check 0 "wrote out/fig08_tracking_d0.001.csv (1001 rows)" -- fig08.json "${short[@]}" --out out
+head -1 out/fig08_tracking_d0.001.csv | grep -q '^t \[s\],r \[m\]' || { echo "FAIL: CSV header"; fails=$((fails + 1)); }
+grep -q '"max_abs_e1"' out/fig08_tracking_d0.001.json || { echo "FAIL: summary JSON"; fails=$((fails + 1)); }
+rm -f out/*
+check 0 "--print-scenario" -- --help
+check 0 "plant.m1" -- --list-keys
+
+# Files: missing, unreadable (a directory), malformed with line and column.
+check 2 "nope.json: cannot read the scenario file" -- nope.json --out out
+mkdir -p adir
+check 2 "adir: cannot read the scenario file: it is a directory" -- adir --out out
+printf '{\n  "plant": {\n    "m1": 0.5,\n    "d": \n  }\n}\n' >syntax.json
+check 2 "syntax.json:5:3: malformed JSON" -- syntax.json --out out
+printf '{"plant": {"m1": NaN}}' >nan.json
+check 2 "nan.json:1:18: malformed JSON" -- nan.json --out out
+printf '[1, 2]' >array.json
+check 2 "a scenario file is one JSON object" -- array.json --out out
+
+# Keys: unknown with a suggestion, wrong types.
+printf '{"plant": {"mass1": 0.5}}' >typo.json
+check 2 "unknown key 'plant.mass1' (did you mean 'plant.m1'?)" -- typo.json --out out
+printf '{"kp2": 100}' >toplevel.json
+check 2 "unknown key 'kp2' (did you mean 'gains.kp2'?)" -- toplevel.json --out out
+check 2 "unknown key 'gains.kpp2' (did you mean 'gains.kp2'?)" -- fig08.json --set gains.kpp2=1 --out out
+printf '{"plant": {"m1": "heavy"}}' >type.json
+check 2 "type.json: plant.m1 = \"heavy\": expected a number" -- type.json --out out
+printf '{"reference": {"kind": "square"}}' >choice.json
+check 2 "reference.kind = \"square\": expected one of sine|pulse|smooth_pulse" -- choice.json --out out
+printf '{"solver": {"max_order": 2.5}}' >int.json
+check 2 "solver.max_order = 2.5: expected an integer" -- int.json --out out
+
+# Values: NaN, infinity, non-positive masses, springs, d, negative gains, omega_c <= 0.
+check 2 "plant.m1 = nan: nominal mass m1 [kg] must be > 0 and finite" -- fig08.json --set plant.m1=nan --out out
+check 2 "truth.k1 = inf: true spring constant k1" -- fig08.json --set truth.k1=inf --out out
+check 2 "plant.m2 = 0: nominal mass m2 [kg] must be > 0" -- fig08.json --set plant.m2=0 --out out
+check 2 "plant.k2 = -77.81: nominal spring constant k2" -- fig08.json --set plant.k2=-77.81 --out out
+check 2 "plant.d = 0: nominal backlash length d [m] must be > 0" -- fig08.json --set plant.d=0 --out out
+check 2 "gains.kd1 = -1: outer gain kd1 of (35) [1/s] must be >= 0" -- fig08.json --set gains.kd1=-1 --out out
+check 2 "filter.omega_c = 0: Butterworth cut-off" -- fig08.json --set filter.omega_c=0 --out out
+check 2 "solver.max_order = 7: CVODE BDF order limit must be in 1..5" -- fig08.json --set solver.max_order=7 --out out
+check 2 "tanh or boundary_layer with the cvode solver" -- fig08.json --set solver.switching=sign --out out
+
+# Horizons <= 0, output step larger than the horizon.
+check 2 "simulation.t_final = 0: horizon [s] must be > 0" -- fig08.json --set simulation.t_final=0 --out out
+check 2 "SimulationOptions.output_dt = 100: output step [s] must be <= t_final" -- fig08.json --set simulation.output_dt=100 --out out
+
+# Output: missing and unwritable directories, a device in place of the CSV, a full disk.
+check 1 "output directory 'no/such' does not exist" -- fig08.json "${short[@]}" --out no/such
+check 1 "cannot" -- fig08.json "${short[@]}" --out /proc
+ln -s /dev/full out/fig08_tracking_d0.001.csv
+"$tool" fig08.json "${short[@]}" --out out >stdout.txt 2>stderr.txt
+rc=$?
+[[ $rc == 1 ]] && grep -qF "refusing to replace" stderr.txt || { echo "FAIL: /dev/full target: exit $rc"; cat stderr.txt; fails=$((fails + 1)); }
+[[ -c /dev/full ]] || { echo "FAIL: /dev/full was replaced"; fails=$((fails + 1)); }
+rm -f out/*
+(ulimit -f 64; "$tool" fig08.json --set simulation.t_final=20 --out out >stdout.txt 2>stderr.txt; echo $? >rc.txt)
+[[ $(cat rc.txt) == 1 ]] && grep -qF "File too large" stderr.txt || { echo "FAIL: full disk: exit $(cat rc.txt)"; cat stderr.txt; fails=$((fails + 1)); }
+[[ -z "$(ls -A out)" ]] || { echo "FAIL: full disk left $(ls -A out)"; fails=$((fails + 1)); rm -f out/*; }
+
+# Solver failures: divergence (unstable gains), too much work, repeated error-test failures.
+check 3 "DIVERGED at t = 1.52" -- fig08.json --set gains.kp2=0 --set gains.kd2=0 --out out
+check 3 "last good state at t = 1.52 s: x1 =" -- fig08.json --set gains.kp2=0 --set gains.kd2=0 --out out
+check 3 "CV_TOO_MUCH_WORK" -- fig08.json --set solver.max_num_steps=5 --out out
+check 3 "CV_ERR_FAILURE" -- fig08.json --set solver.max_err_test_fails=1 --out out
+
+if [[ $fails != 0 ]]; then echo "$fails failure(s)"; exit 1; fi
+echo "all adrc-sim CLI checks passed"
