@@ -60,8 +60,9 @@ std::vector<sim::PhaseMetrics> bands(const adrc::ClosedLoop<double>& loop, const
   return sim::phase_metrics(rows, run.kind, loop.config().schedule, t_final, loop.events(0.0, t_final));
 }
 
-std::vector<sim::PhaseMetrics> run_cvode(double t_final) {
-  const sim::SolverSettings s;
+std::vector<sim::PhaseMetrics> run_cvode(double t_final, double epsilon = 0.0) {
+  sim::SolverSettings s;
+  if (epsilon > 0) s.phi.epsilon = epsilon;
   const adrc::ClosedLoop<double> loop(sim::paper_config(sim::paper_run(kRun), s));
   sim::SimulationOptions opt;
   opt.t_final = t_final;
@@ -155,6 +156,10 @@ std::vector<sim::PhaseMetrics> run_odeint(bool rosenbrock, double t_final, long*
 
 void BM_PaperRunCvode(benchmark::State& st) {
   for (auto _ : st) benchmark::DoNotOptimize(run_cvode(60.0));
+}
+/// The same with the boundary layer ε = 1e-5 m instead of the reproduction's 1e-6 m.
+void BM_PaperRunCvodeEps1e5(benchmark::State& st) {
+  for (auto _ : st) benchmark::DoNotOptimize(run_cvode(60.0, 1e-5));
 }
 void BM_PaperRunEuler(benchmark::State& st) {
   for (auto _ : st) benchmark::DoNotOptimize(run_euler(60.0, 1e-5));
@@ -310,6 +315,7 @@ void write_accuracy(const std::string& path) {
 }  // namespace
 
 BENCHMARK(BM_PaperRunCvode)->Name("PaperRun/cvode")->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_PaperRunCvodeEps1e5)->Name("PaperRun/cvode_eps1e-5")->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_PaperRunEuler)->Name("PaperRun/euler_1e-5")->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_PaperRunOdeintDopri5)->Name("PaperRun/odeint_dopri5")->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_OdeintRosenbrockShort)->Name("Odeint/rosenbrock4_0.5s")->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(1);

@@ -3,9 +3,12 @@
 // written by the example path has the right columns and no NaN.
 //
 // The stored values were produced by this code with ./scripts/reproduce.sh (BDF order <= 2,
-// eps = 1e-6 m, atol = eps/100 on positions); they are the numbers of docs/reproduction.md. They guard against
+// eps = 1e-5 m, atol = eps/100 on positions); they are the numbers of docs/reproduction.md. They guard against
 // unintended changes, not against the paper: the paper comparison is in docs/reproduction.md.
 #include <gtest/gtest.h>
+
+#include <cctype>
+#include <string>
 
 #include <cmath>
 #include <filesystem>
@@ -23,10 +26,12 @@ struct Stored {
 };
 
 const Stored kStored[] = {
-    {"fig08_tracking_d0.001", {3.24165e-4, 1.06723e-4, 1.02362e-4}, {3.62674, 4.3501, 1.03015}},
-    {"fig09_tracking_d0.01", {2.54015e-3, 3.47665e-3, 2.89725e-3}, {3.59947, 14.1069, 3.12404}},
-    {"fig11_regulation_d0.001", {1.43540e-5, 3.44458e-4, 2.86074e-4}, {65.3889, 65.292, 65.2831}},
-    {"fig13_regulation_d0.01", {1.02773e-3, 3.44316e-3, 2.85941e-3}, {65.48, 71.3036, 65.5215}},
+    // Stored at ε = 1e-5 m (changed from 1e-6 m; the bands moved by at most 1.2 %, max|u| in
+    // the chattering fig09 Γ̃+Ψ̃ phase by −4 %: docs/reproduction.md, convergence).
+    {"fig08_tracking_d0.001", {3.24051e-4, 1.06884e-4, 1.02749e-4}, {3.6262, 4.34772, 1.03076}},
+    {"fig09_tracking_d0.01", {2.54038e-3, 3.48726e-3, 2.90693e-3}, {3.59874, 14.0999, 2.9955}},
+    {"fig11_regulation_d0.001", {1.45310e-5, 3.45541e-4, 2.87055e-4}, {65.3889, 65.2913, 65.2837}},
+    {"fig13_regulation_d0.01", {1.02835e-3, 3.45357e-3, 2.86898e-3}, {65.4785, 71.3031, 65.5147}},
 };
 
 class Regression : public ::testing::TestWithParam<Stored> {};
@@ -62,6 +67,12 @@ TEST_P(Regression, PhaseBandsCsvColumnsAndNoNaN) {
   std::filesystem::remove(path);
 }
 
-INSTANTIATE_TEST_SUITE_P(PaperRuns, Regression, ::testing::ValuesIn(kStored));
+INSTANTIATE_TEST_SUITE_P(PaperRuns, Regression, ::testing::ValuesIn(kStored),
+                         [](const ::testing::TestParamInfo<Stored>& i) {
+                           std::string n = i.param.run;
+                           for (char& c : n)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return n;
+                         });
 
 }  // namespace

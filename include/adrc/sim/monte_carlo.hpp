@@ -6,7 +6,7 @@
 // U ∈ [0, 1) per parameter and p_true = p_nominal·(1 + s·(2U − 1)), s the parameter's relative
 // spread. Run i therefore depends only on (seed, i, spec): the same on any thread count, shard
 // or machine. The noise seed of a sampled run (if noise is on) is seed_for(seed, i) as well.
-// Models: Continuous — the CVODE closed loop of the reproduction (tanh, ε = 1e-6 m);
+// Models: Continuous — the CVODE closed loop of the reproduction (tanh, ε = 1e-5 m);
 //         Sampled    — the experiment emulation (SampledOptions::experiment(): Ts = 1e-5 s,
 //                      encoder, ±10 V, DAC, play backlash).
 // Per run: each phase's error band (adrc/sim/metrics.hpp), max|u| [V], whether the run

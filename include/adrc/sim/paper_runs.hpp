@@ -100,11 +100,12 @@ inline const PaperRun& paper_run(const std::string& name) {
 enum class SolverKind { Cvode, Euler, Sampled };
 
 /// How a run is integrated. The defaults are the reproduction's settings (docs/reproduction.md,
-/// "Evidence that the numbers are converged").
+/// "Evidence that the numbers are converged"): ε = 1e-5 m puts every band within 0.5 % of the
+/// paper's Euler at 1e-5 s and of ε = 1e-8 m, with 1.2–1.7× fewer steps than ε = 1e-6 m.
 struct SolverSettings {
   SolverKind kind = SolverKind::Cvode;
   CvodeOptions cvode{};
-  SwitchingFunction<double> phi{Switching::Tanh, 1e-6};  ///< CVODE: regularized; Euler: Sign
+  SwitchingFunction<double> phi{Switching::Tanh, 1e-5};  ///< CVODE: regularized; Euler: Sign
   double euler_ts = 1e-5;                                 ///< [s]
   SampledOptions sampled = SampledOptions::experiment();  ///< SolverKind::Sampled only
 };
