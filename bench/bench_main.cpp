@@ -157,9 +157,9 @@ std::vector<sim::PhaseMetrics> run_odeint(bool rosenbrock, double t_final, long*
 void BM_PaperRunCvode(benchmark::State& st) {
   for (auto _ : st) benchmark::DoNotOptimize(run_cvode(60.0));
 }
-/// The same with the boundary layer ε = 1e-5 m instead of the reproduction's 1e-6 m.
-void BM_PaperRunCvodeEps1e5(benchmark::State& st) {
-  for (auto _ : st) benchmark::DoNotOptimize(run_cvode(60.0, 1e-5));
+/// The same with the previous reproduction boundary layer ε = 1e-6 m (now 1e-5 m).
+void BM_PaperRunCvodeEps1e6(benchmark::State& st) {
+  for (auto _ : st) benchmark::DoNotOptimize(run_cvode(60.0, 1e-6));
 }
 void BM_PaperRunEuler(benchmark::State& st) {
   for (auto _ : st) benchmark::DoNotOptimize(run_euler(60.0, 1e-5));
@@ -315,7 +315,7 @@ void write_accuracy(const std::string& path) {
 }  // namespace
 
 BENCHMARK(BM_PaperRunCvode)->Name("PaperRun/cvode")->Unit(benchmark::kMillisecond)->Iterations(3);
-BENCHMARK(BM_PaperRunCvodeEps1e5)->Name("PaperRun/cvode_eps1e-5")->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_PaperRunCvodeEps1e6)->Name("PaperRun/cvode_eps1e-6")->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_PaperRunEuler)->Name("PaperRun/euler_1e-5")->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_PaperRunOdeintDopri5)->Name("PaperRun/odeint_dopri5")->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_OdeintRosenbrockShort)->Name("Odeint/rosenbrock4_0.5s")->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(1);
