@@ -103,6 +103,12 @@ inline Scenario parse_scenario(const std::string& text, const std::string& origi
     const auto p = what.find("syntax error");
     throw adrc::invalid_argument(origin + ":" + line_column(text, e.byte == 0 ? 0 : e.byte - 1) +
                                  ": malformed JSON: " + (p == std::string::npos ? what : what.substr(p)));
+  } catch (const nlohmann::json::exception& e) {
+    // e.g. out_of_range 406 for a number like 1e9999 (found by tests/fuzz/fuzz_scenario).
+    std::string what = e.what();
+    const auto p = what.find("] ");
+    throw adrc::invalid_argument(origin + ": malformed JSON: " +
+                                 (p == std::string::npos ? what : what.substr(p + 2)));
   }
   if (!j.is_object()) throw adrc::invalid_argument(origin + ": a scenario file is one JSON object");
   Scenario s;
@@ -153,6 +159,16 @@ inline Scenario load_scenario_file(const std::string& path) {
   return parse_scenario(ss.str(), path);
 }
 
+/// JSON text parsed, or `fallback` when it is not valid JSON.
+inline nlohmann::json parse_or(const std::string& text, nlohmann::json fallback) {
+  try {
+    nlohmann::json v = nlohmann::json::parse(text, nullptr, false);
+    return v.is_discarded() ? fallback : v;
+  } catch (const nlohmann::json::exception&) {
+    return fallback;
+  }
+}
+
 /// Applies "key=value" (from --set); the value is parsed as JSON when it is one, else as a
 /// bare string (so --set solver.kind=euler works without quotes).
 inline void apply_override(Scenario& s, const std::string& assignment) {
@@ -180,11 +196,9 @@ inline void apply_override(Scenario& s, const std::string& assignment) {
         k.set(s, value);
         return;
       }
-      v = nlohmann::json::parse(text, nullptr, false);
-      if (v.is_discarded()) v = x;
+      v = parse_or(text, nlohmann::json(x));
     } else {
-      v = nlohmann::json::parse(text, nullptr, false);
-      if (v.is_discarded()) v = text;
+      v = parse_or(text, nlohmann::json(text));
     }
   }
   set_json(s, k, v, "--set");

@@ -27,11 +27,14 @@ struct Stored {
 
 const Stored kStored[] = {
     // Stored at ε = 1e-5 m (changed from 1e-6 m; the bands moved by at most 1.2 %, max|u| in
-    // the chattering fig09 Γ̃+Ψ̃ phase by −4 %: docs/reproduction.md, convergence).
-    {"fig08_tracking_d0.001", {3.24051e-4, 1.06884e-4, 1.02749e-4}, {3.6262, 4.34772, 1.03076}},
-    {"fig09_tracking_d0.01", {2.54038e-3, 3.48726e-3, 2.90693e-3}, {3.59874, 14.0999, 2.9955}},
-    {"fig11_regulation_d0.001", {1.45310e-5, 3.45541e-4, 2.87055e-4}, {65.3889, 65.2913, 65.2837}},
-    {"fig13_regulation_d0.01", {1.02835e-3, 3.45357e-3, 2.86898e-3}, {65.4785, 71.3031, 65.5147}},
+    // the chattering fig09 Γ̃+Ψ̃ phase by −4 %: docs/reproduction.md, convergence), after the
+    // cancellation-free Sat inside the gap: that moved fig11's uncompensated band, 1.5e-5 m and
+    // the most sensitive number here (CVODE's step sequence changes with rounding-level
+    // differences of the right-hand side), by +3.2 %; all others by < 0.2 %.
+    {"fig08_tracking_d0.001", {3.24109e-4, 1.06903e-4, 1.02818e-4}, {3.6262, 4.34782, 1.03068}},
+    {"fig09_tracking_d0.01", {2.54027e-3, 3.48720e-3, 2.90695e-3}, {3.59874, 14.0993, 2.99301}},
+    {"fig11_regulation_d0.001", {1.50007e-5, 3.45566e-4, 2.87053e-4}, {65.3889, 65.2952, 65.2818}},
+    {"fig13_regulation_d0.01", {1.02826e-3, 3.45353e-3, 2.86897e-3}, {65.4776, 71.2972, 65.5126}},
 };
 
 class Regression : public ::testing::TestWithParam<Stored> {};

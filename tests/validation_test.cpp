@@ -99,6 +99,11 @@ TEST(Validation, BacklashFilterAndPlay) {
             "SmoothBacklash.d = 0: backlash length [m] must be > 0 and finite");
   EXPECT_EQ(message_of([] { adrc::SmoothBacklash<double>(0.001, -1.0); }),
             "SmoothBacklash.rho = -1: smoothness rho [1/m] must be > 0 and finite");
+  // Found by tests/fuzz/fuzz_numerics: rho·d overflowing made paper_sat return NaN.
+  EXPECT_EQ(message_of([] { adrc::SmoothBacklash<double>(1e99, 2.4e295); }),
+            "SmoothBacklash.rho = 2.4e+295: smoothness rho [1/m] must be such that rho*d is finite "
+            "and rho*d/2 >= 1.2e-38");
+  EXPECT_THROW(adrc::SmoothBacklash<double>(4e-17, 2e-305), adrc::invalid_argument);
   EXPECT_EQ(message_of([] { adrc::ButterworthLowPass2<double>({-50.0}); }),
             "ButterworthParameters.omega_c = -50: cut-off frequency omega_c [rad/s] must be > 0 and finite");
   EXPECT_EQ(message_of([] { adrc::PlayOperator<double>(NAN); }),

@@ -20,6 +20,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "adrc/detail/scalar.hpp"
 #include "adrc/detail/validation.hpp"
@@ -55,7 +56,14 @@ class SmoothBacklash {
     detail::require_positive("SmoothBacklash", "rho", rho_, "smoothness rho [1/m]");
     using std::exp;
     half_rho_d_ = rho_ * d_ / Scalar(2);
+    // ρ·d overflowing would turn (z − h) into inf − inf = NaN in paper_sat, and a subnormal ρd/2
+    // loses the digits that make |Sat| <= d/2 (both found by tests/fuzz/fuzz_numerics).
+    const double h = static_cast<double>(detail::value_of(half_rho_d_));
+    if (!std::isfinite(h) || h < static_cast<double>(std::numeric_limits<float>::min()))
+      detail::fail("SmoothBacklash", "rho", detail::value_of(rho_), "smoothness rho [1/m]",
+                   "such that rho*d is finite and rho*d/2 >= 1.2e-38");
     exp_minus_4h_ = exp(Scalar(-4) * half_rho_d_);
+    one_minus_exp_minus_4h_ = -detail::expm1<Scalar>(Scalar(-4) * half_rho_d_);
   }
 
   Scalar d() const { return d_; }
@@ -65,27 +73,32 @@ class SmoothBacklash {
   ///
   /// Evaluated for z = ρ|Δx| ≥ 0, h = ρd/2, with log cosh w = |w| + log1p(e^{−2|w|}) − log 2:
   ///   log cosh(z − h) − log cosh(z + h) = −2·min(z, h) + log1p(e1) − log1p(e2),
-  ///   e1 = e^{−2|z−h|}, e2 = e^{−2(z+h)} = e1·e^{−4h} (z ≥ h) or e^{−4h}/e1 (z < h),
+  ///   e1 = e^{−2|z−h|}, e2 = e^{−2(z+h)},
   ///   log1p(e1) − log1p(e2) = log1p((e1 − e2)/(1 + e2)),
-  /// so one exp and one log1p per call (e^{−4h} is computed once). There are no large
-  /// cancelling terms (accurate also at |Δx|/d = 1e6 in float), and the result stays finite
-  /// when ρ|Δx| overflows to +inf (e1 = e2 = 0).
+  /// with the difference formed without cancellation:
+  ///   z ≥ h: e2 = e1·e^{−4h},  e1 − e2 = e1·(1 − e^{−4h})   (1 − e^{−4h} = −expm1(−4h), once);
+  ///   z < h: e1 − e2 = e1·(1 − e^{−4z}) = −e1·expm1(−4z),  e2 = e1 − (e1 − e2).
+  /// So one exp and one log1p per call outside the gap and one more expm1 inside it. There are
+  /// no large cancelling terms (accurate also at |Δx|/d = 1e6 in float, and for ρd ≪ 1 where
+  /// e1 and e2 are both ≈ 1), and the result stays finite when ρ|Δx| overflows to +inf.
   Scalar paper_sat(const Scalar& dx) const {
     using std::exp;
     const bool negative = dx < Scalar(0);
     const Scalar z = negative ? Scalar(-rho_ * dx) : Scalar(rho_ * dx);
     const Scalar h = half_rho_d_;
-    Scalar m, e1, e2;
+    Scalar m, e2, diff;
     if (z >= h) {
       m = h;
-      e1 = exp(Scalar(-2) * (z - h));
+      const Scalar e1 = exp(Scalar(-2) * (z - h));
       e2 = e1 * exp_minus_4h_;
+      diff = e1 * one_minus_exp_minus_4h_;
     } else {
       m = z;
-      e1 = exp(Scalar(-2) * (h - z));  // >= e^{-2h}
-      e2 = exp_minus_4h_ > Scalar(0) ? Scalar(exp_minus_4h_ / e1) : Scalar(0);
+      const Scalar e1 = exp(Scalar(-2) * (h - z));
+      diff = -e1 * detail::expm1<Scalar>(Scalar(-4) * z);  // in [0, e1]: never inf·0
+      e2 = e1 - diff;
     }
-    const Scalar v = (Scalar(-2) * m + detail::log1p(Scalar((e1 - e2) / (Scalar(1) + e2)))) /
+    const Scalar v = (Scalar(-2) * m + detail::log1p(Scalar(diff / (Scalar(1) + e2)))) /
                      (Scalar(2) * rho_);
     return negative ? Scalar(-v) : v;
   }
@@ -127,6 +140,7 @@ class SmoothBacklash {
   Scalar rho_;
   Scalar half_rho_d_;    // h = ρd/2
   Scalar exp_minus_4h_;  // e^{−4h}
+  Scalar one_minus_exp_minus_4h_;  // 1 − e^{−4h}
 };
 
 using SmoothBacklashd = SmoothBacklash<double>;

@@ -5,6 +5,7 @@
 // operations that the standard library and Eigen 3.4 do not provide uniformly:
 //   value_of(x)  the plain double value of x (recursing through nested AutoDiff);
 //   log1p(x)     Eigen 3.4's AutoDiffScalar has no log1p; d/dx log1p(x) = 1/(1+x);
+//   expm1(x)     likewise missing; d/dx expm1(x) = e^x;
 //   sign(x)      sign with sign(0) = 0, derivative 0 almost everywhere.
 // It does not include <unsupported/Eigen/AutoDiff>: AutoDiff types are detected by
 // their derivatives() member, so the core target depends on Eigen's core only.
@@ -44,6 +45,18 @@ T log1p(const T& x) {
     return T(detail::log1p(v), x.derivatives() * slope);
   } else {
     return std::log1p(x);
+  }
+}
+
+/// expm1(x) = e^x − 1 without cancellation; AutoDiff: d/dx expm1(x) = e^x.
+template <typename T>
+T expm1(const T& x) {
+  if constexpr (is_autodiff_v<T>) {
+    using Value = std::decay_t<decltype(x.value())>;
+    const Value v = x.value();
+    return T(detail::expm1(v), x.derivatives() * Value(std::exp(v)));
+  } else {
+    return std::expm1(x);
   }
 }
 
