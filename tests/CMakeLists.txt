@@ -28,6 +28,10 @@ if(TARGET adrc_sim)
     target_link_libraries(${name}_test PRIVATE adrc::sim GTest::gtest_main adrc_warnings)
     gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS sim TIMEOUT 300)
   endforeach()
+  # One hour of simulated time: stability and no drift (label "long"; a few seconds).
+  add_executable(long_run_test long_run_test.cpp)
+  target_link_libraries(long_run_test PRIVATE adrc::sim GTest::gtest_main adrc_warnings)
+  gtest_discover_tests(long_run_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS long TIMEOUT 900)
   # The summary JSON of an example is valid JSON with the specified keys.
   add_test(NAME example.summary_json_keys
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_summary.py
