@@ -50,7 +50,7 @@ endif()
 # --- our own targets: warnings are private to them, never leaked to consumers ----------------
 if(PROJECT_IS_TOP_LEVEL)
   add_library(adrc_warnings INTERFACE)
-  target_compile_options(adrc_warnings INTERFACE -Wall -Wextra -Wpedantic)
+  target_compile_options(adrc_warnings INTERFACE -Wall -Wextra -Wpedantic -Wconversion)
   option(ADRC_WERROR "Treat warnings as errors in adrc's own targets (CI)" OFF)
   if(ADRC_WERROR)
     target_compile_options(adrc_warnings INTERFACE -Werror)

@@ -32,7 +32,7 @@ Result run(SlidingModeObserverParameters<S> p, double h) {
   Result r{0, 0, 0};
   const long n = static_cast<long>(6.0 / h);
   for (long i = 0; i < n; ++i) {
-    const double t = i * h;
+    const double t = static_cast<double>(i) * h;
     const double w = 0.8 * std::sin(2 * t) + 0.3;
     const double yref = 0.005 * std::sin(3 * t);
     const double drift = k * (yref - y);
