@@ -63,15 +63,10 @@ long parse_long(const std::string& flag, const std::string& text) {
 
 /// Fails now, before hours of computation, if `path` cannot be created later.
 void check_writable(const std::string& path) {
-  namespace fs = std::filesystem;
-  const fs::path p(path);
-  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  const std::filesystem::path p(path);
+  adrc::sim::require_writable_directory(p.has_parent_path() ? p.parent_path().string() : ".");
   std::error_code ec;
-  if (!fs::is_directory(dir, ec))
-    throw adrc::io_error("cannot write '" + path + "': directory '" + dir.string() + "' does not exist");
-  if (::access(dir.c_str(), W_OK) != 0)
-    throw adrc::io_error("cannot write '" + path + "': directory '" + dir.string() + "' is not writable");
-  if (fs::exists(p, ec) && !fs::is_regular_file(p, ec))
+  if (std::filesystem::exists(p, ec) && !std::filesystem::is_regular_file(p, ec))
     throw adrc::io_error("refusing to replace '" + path + "': it exists and is not a regular file");
 }
 

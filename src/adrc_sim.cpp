@@ -21,15 +21,6 @@
 
 namespace {
 
-void check_output_dir(const std::string& dir) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec))
-    throw adrc::io_error("output directory '" + dir + "' does not exist (create it first)");
-  if (::access(dir.c_str(), W_OK) != 0)
-    throw adrc::io_error("output directory '" + dir + "' is not writable");
-}
-
 std::string run_names() {
   std::string s;
   for (const auto& r : adrc::sim::paper_runs()) s += "\n  " + r.name;
@@ -44,7 +35,7 @@ int run(const std::string& file, const std::vector<std::string>& sets, const std
   } catch (const adrc::invalid_argument& e) {
     throw adrc::invalid_argument(file + " with --set: " + e.what());
   }
-  check_output_dir(out);
+  adrc::sim::require_writable_directory(out);
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   const auto start = std::chrono::steady_clock::now();
   auto last = start;

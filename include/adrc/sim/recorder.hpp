@@ -104,6 +104,16 @@ class Recorder {
   std::vector<Row> rows_;
 };
 
+/// Throws adrc::io_error unless `dir` is an existing, writable directory: for tools that must
+/// refuse bad output paths before a long computation rather than after it.
+inline void require_writable_directory(const std::string& dir) {
+  struct stat st {};
+  if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
+    throw io_error("output directory '" + dir + "' does not exist (create it first)");
+  if (::access(dir.c_str(), W_OK) != 0)
+    throw io_error("output directory '" + dir + "' is not writable");
+}
+
 /// Writes `contents` to `path` atomically (temporary file + rename). Throws adrc::io_error.
 inline void write_file_atomically(const std::string& path, const std::string& contents) {
   // Renaming onto a device or directory would replace it: only regular files are targets.

@@ -145,20 +145,6 @@ namespace detail_sampled {
 
 inline double quantize(double y, double q) { return q > 0.0 ? q * std::nearbyint(y / q) : y; }
 
-inline void check_plant(const Eigen::Vector4d& x, double t, double limit) {
-  static const char* names[4] = {"x1", "x2", "x3", "x4"};
-  for (int i = 0; i < 4; ++i) {
-    if (!std::isfinite(x(i)))
-      throw solver_error("simulate_sampled", "NON_FINITE_STATE", t,
-                         std::string("plant state ") + names[i] + " is not finite");
-    if (std::abs(x(i)) > limit)
-      throw solver_error("simulate_sampled", "DIVERGED", t,
-                         std::string("plant state ") + names[i] + " = " +
-                             adrc::detail::format_value(x(i)) + " exceeds the divergence limit " +
-                             adrc::detail::format_value(limit));
-  }
-}
-
 }  // namespace detail_sampled
 
 /// Runs the sampled-data loop of cfg (nominal plant, gains, observer gains, filter, switching
@@ -214,7 +200,7 @@ SampledStats simulate_sampled(const ClosedLoopConfig<double>& cfg, const Sampled
 
   for (long k = 0; k <= n_samples; ++k) {
     const double t = static_cast<double>(k) * ts;
-    detail_sampled::check_plant(x, t, opt.divergence_limit);
+    detail_sim::check_plant(x, t, opt.divergence_limit, "simulate_sampled");
     if (k == n_samples && k % stride != 0) break;
     // 1. sensors
     double y1 = x(0), y2 = x(2);
@@ -226,7 +212,9 @@ SampledStats simulate_sampled(const ClosedLoopConfig<double>& cfg, const Sampled
     y2 = detail_sampled::quantize(y2, q);
     // 2.–3. controller, observers, filters
     const ReferenceSample<double> ref = model.reference(t);
-    const auto zk = ctrl.state();
+    const bool record = k % stride == 0;
+    typename SampledController<double>::State zk;  // z_k, for the recorded row only
+    if (record) zk = ctrl.state();
     const SampledStep<double> s = ctrl.step(t, y1, y2, ref);
     ++st.samples;
     // 4. actuator
@@ -241,7 +229,7 @@ SampledStats simulate_sampled(const ClosedLoopConfig<double>& cfg, const Sampled
     } else {
       u_applied = v;
     }
-    if (k % stride == 0) {
+    if (record) {
       using SC = SampledController<double>;
       const Compensation comp = cfg.schedule.at(t);
       const Eigen::Vector4d xd = plant.derivative(x, u_applied);

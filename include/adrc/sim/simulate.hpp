@@ -54,18 +54,29 @@ inline State12 closed_loop_atol(double epsilon) {
 }
 
 namespace detail_sim {
-inline void check_state(const State12& X, double t, double limit) {
+/// Throws solver_error(function, NON_FINITE_STATE | DIVERGED, t) naming the plant state that is
+/// not finite or exceeds `limit` (|x1|, |x3| in m, |x2|, |x4| in m/s).
+template <typename Plant>
+void check_plant(const Plant& x, double t, double limit, const char* function) {
   static const char* names[4] = {"x1", "x2", "x3", "x4"};
-  for (int i = 0; i < 12; ++i)
+  for (int i = 0; i < 4; ++i) {
+    if (!std::isfinite(x(i)))
+      throw solver_error(function, "NON_FINITE_STATE", t,
+                         std::string("plant state ") + names[i] + " is not finite");
+    if (std::abs(x(i)) > limit)
+      throw solver_error(function, "DIVERGED", t,
+                         std::string("plant state ") + names[i] + " = " +
+                             adrc::detail::format_value(x(i)) + " exceeds the divergence limit " +
+                             adrc::detail::format_value(limit));
+  }
+}
+
+inline void check_state(const State12& X, double t, double limit) {
+  for (int i = 4; i < 12; ++i)
     if (!std::isfinite(X(i)))
       throw solver_error("simulate", "NON_FINITE_STATE", t,
                          "state X[" + std::to_string(i) + "] is not finite");
-  for (int i = 0; i < 4; ++i)
-    if (std::abs(X(i)) > limit)
-      throw solver_error("simulate", "DIVERGED", t,
-                         std::string("plant state ") + names[i] + " = " +
-                             adrc::detail::format_value(X(i)) + " exceeds the divergence limit " +
-                             adrc::detail::format_value(limit));
+  check_plant(X.head<4>(), t, limit, "simulate");
 }
 }  // namespace detail_sim
 
