@@ -5,21 +5,25 @@ add_test(NAME example.gain_analysis COMMAND gain_analysis)
 set_tests_properties(example.gain_analysis PROPERTIES LABELS example)
 
 if(TARGET adrc_sim)
+  # The shared main() of the paper runs and run_paper(), compiled once (paper_run.cpp): every
+  # program below would otherwise instantiate the whole simulation stack again.
+  add_library(adrc_example_runs STATIC paper_run.cpp)
+  target_link_libraries(adrc_example_runs PUBLIC adrc::sim PRIVATE adrc_warnings)
   # One program per paper run; each is also a ctest smoke test on a shortened horizon.
   foreach(ex fig08_tracking_d0001 fig09_tracking_d001 fig11_regulation_d0001 fig13_regulation_d001
              fig10_tracking_d0001_exp fig11_regulation_d0001_exp fig12_tracking_d001_exp
              fig13_regulation_d001_exp)
     add_executable(${ex} ${ex}.cpp)
-    target_link_libraries(${ex} PRIVATE adrc::sim adrc_warnings)
+    target_link_libraries(${ex} PRIVATE adrc_example_runs adrc_warnings)
     add_test(NAME example.${ex}.smoke
              COMMAND ${ex} --t-final 2 --out ${CMAKE_CURRENT_BINARY_DIR}/smoke)
     set_tests_properties(example.${ex}.smoke PROPERTIES LABELS example FIXTURES_SETUP smoke_${ex})
   endforeach()
   find_package(Threads REQUIRED)
   add_executable(convergence_study convergence_study.cpp)
-  target_link_libraries(convergence_study PRIVATE adrc::sim Threads::Threads adrc_warnings)
+  target_link_libraries(convergence_study PRIVATE adrc_example_runs Threads::Threads adrc_warnings)
   add_executable(experiment_ablation experiment_ablation.cpp)
-  target_link_libraries(experiment_ablation PRIVATE adrc::sim Threads::Threads adrc_warnings)
+  target_link_libraries(experiment_ablation PRIVATE adrc_example_runs Threads::Threads adrc_warnings)
   add_executable(gain_scan gain_scan.cpp)
   target_link_libraries(gain_scan PRIVATE adrc::sim Threads::Threads adrc_warnings)
 endif()

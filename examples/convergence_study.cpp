@@ -5,7 +5,7 @@
 // 1e-6 s). Writes a markdown table (--out FILE, default stdout only) with every phase's
 // max|e1| and the relative difference of the reproduction settings from Euler at 1e-5 s.
 // Uses two threads; the runs are independent.
-#include <adrc/sim/paper_runs.hpp>
+#include "run_paper.hpp"
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -83,7 +83,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> errors(cases.size());
   examples::parallel_for(cases.size(), [&](std::size_t i) {
     try {
-      cases[i].result = adrc::sim::run_paper(adrc::sim::paper_run(cases[i].run), cases[i].solver);
+      cases[i].result = examples::run_paper(adrc::sim::paper_run(cases[i].run), cases[i].solver);
     } catch (const std::exception& e) {
       errors[i] = e.what();
     }

@@ -3,7 +3,7 @@
 // fig11_regulation_d0.001_exp with one realistic effect at a time on top of the ideal sampled
 // loop (Ts = 1e-5 s, Euler, exact sign, nominal plant, smooth backlash), then with all of them.
 // Prints (and with --out FILE writes) a markdown table of each phase's max|e1| and max|u|.
-#include <adrc/sim/paper_runs.hpp>
+#include "run_paper.hpp"
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -63,11 +63,11 @@ int main(int argc, char** argv) {
     try {
       adrc::sim::RunResult res;
       if (c.v->mismatch) {
-        res = adrc::sim::run_paper(run, solver);
+        res = examples::run_paper(run, solver);
       } else {
         adrc::sim::PaperRun nominal = run;
         nominal.experiment = false;  // no mismatch; the solver stays the sampled emulation
-        res = adrc::sim::run_paper(nominal, solver);
+        res = examples::run_paper(nominal, solver);
       }
       char buf[160];
       const auto& ph = res.phases;

@@ -6,105 +6,14 @@
 // Writes DIR/csv/<run>.csv and DIR/summary/<run>.json (DIR defaults to build/reproduce) and
 // prints the per-phase error bands. Exit codes: 0 ok, 2 bad usage/input, 3 solver failure,
 // 1 anything else (I/O).
+//
+// Only a declaration: the definition (paper_run.cpp) is compiled once into adrc_example_runs,
+// and the programs that include this header do not parse the simulation headers at all.
 #pragma once
-
-#include <adrc/sim/scenario.hpp>
-
-#include <cstdio>
-#include <cstdlib>
-#include <filesystem>
-#include <string>
 
 namespace examples {
 
-inline double parse_number(const std::string& flag, const char* text) {
-  char* end = nullptr;
-  const double v = std::strtod(text, &end);
-  if (end == text || *end != '\0')
-    throw adrc::invalid_argument(flag + " expects a number, got '" + text + "'");
-  return v;
-}
-
-inline int paper_run_main(const char* name, int argc, char** argv) {
-  try {
-    const adrc::sim::PaperRun& run = adrc::sim::paper_run(name);
-    std::string out = "build/reproduce";
-    // The same scenario definition as `adrc-sim --print-scenario <run>`.
-    adrc::sim::Scenario scenario = adrc::sim::paper_scenario(run);
-    adrc::sim::SolverSettings& solver = scenario.solver;
-    adrc::sim::SimulationOptions& opt = scenario.simulation;
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto next = [&]() -> const char* {
-        if (i + 1 >= argc) throw adrc::invalid_argument(a + " needs a value");
-        return argv[++i];
-      };
-      if (a == "--out") {
-        out = next();
-      } else if (a == "--solver") {
-        const std::string s = next();
-        if (s == "euler")
-          solver = adrc::sim::euler_settings(solver.euler_ts);
-        else if (s == "sampled")
-          solver = adrc::sim::experiment_settings(solver.sampled);
-        else if (s == "cvode")
-          solver = adrc::sim::SolverSettings{};
-        else
-          throw adrc::invalid_argument("--solver must be cvode, euler or sampled, got '" + s + "'");
-      } else if (a == "--epsilon") {
-        solver.phi.epsilon = parse_number(a, next());
-      } else if (a == "--rtol") {
-        solver.cvode.rtol = parse_number(a, next());
-      } else if (a == "--ts") {
-        solver.euler_ts = solver.sampled.ts = parse_number(a, next());
-      } else if (a == "--t-final") {
-        opt.t_final = parse_number(a, next());
-      } else if (a == "--help" || a == "-h") {
-        std::printf("usage: %s [--out DIR] [--solver cvode|euler|sampled] [--epsilon E] [--rtol R] "
-                    "[--ts TS] [--t-final T]\n", argv[0]);
-        return 0;
-      } else {
-        throw adrc::invalid_argument("unknown option '" + a + "' (see --help)");
-      }
-    }
-    const std::filesystem::path dir(out);
-    std::error_code ec;
-    for (const char* sub : {"csv", "summary"}) {
-      std::filesystem::create_directories(dir / sub, ec);
-      if (ec) throw adrc::io_error("cannot create '" + (dir / sub).string() + "': " + ec.message());
-    }
-    const auto res = adrc::sim::run_scenario(scenario);
-    adrc::sim::write_csv((dir / "csv" / (run.name + ".csv")).string(), res.rows);
-    adrc::sim::write_file_atomically((dir / "summary" / (run.name + ".json")).string(),
-                                     adrc::sim::summary_json(res));
-    const char* kind = solver.kind == adrc::sim::SolverKind::Cvode   ? "CVODE"
-                       : solver.kind == adrc::sim::SolverKind::Euler ? "Euler"
-                                                                     : "sampled-data emulation";
-    std::printf("%s (%s, d = %g m, %s): %.2f s wall", run.name.c_str(), run.figure.c_str(), run.d,
-                kind, res.wall_s);
-    if (solver.kind == adrc::sim::SolverKind::Cvode)
-      std::printf(", %ld steps, %ld rhs, %ld jac", res.stats.steps, res.stats.rhs_evals,
-                  res.stats.jac_evals);
-    if (solver.kind == adrc::sim::SolverKind::Sampled)
-      std::printf(", %ld samples, limit active in %.3f %%, max|u command| = %.2f V",
-                  res.sampled.samples,
-                  100.0 * double(res.sampled.saturated_samples) / double(res.sampled.samples),
-                  res.sampled.max_abs_u_command);
-    std::printf("\n");
-    for (const auto& p : res.phases)
-      std::printf("  %-10s [%4.0f, %4.0f] s  max|e1| = %.4e m  max|u| = %.3f V\n", p.name.c_str(),
-                  p.t0, p.t1, p.max_abs_e1, p.max_abs_u);
-    return 0;
-  } catch (const adrc::invalid_argument& e) {
-    std::fprintf(stderr, "%s: error: %s\n", name, e.what());
-    return 2;
-  } catch (const adrc::solver_error& e) {
-    std::fprintf(stderr, "%s: solver failure: %s\n", name, e.what());
-    return 3;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s: error: %s\n", name, e.what());
-    return 1;
-  }
-}
+/// The whole program of one paper-run example: options, run, CSV + summary JSON, report.
+int paper_run_main(const char* name, int argc, char** argv);
 
 }  // namespace examples

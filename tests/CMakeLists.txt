@@ -1,15 +1,26 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One test binary per header, as tests/<name>_test.cpp.
+# One test file per header (tests/<name>_test.cpp), one test binary per label. Most of the
+# compile time is the instantiation of the same templates (the closed loop, its AutoDiff
+# Jacobian, the CVODE driver) in every file, so the files of a binary are compiled as a unity
+# build in ADRC_TEST_UNITY_BATCH-sized batches: each template is instantiated once per batch,
+# and two batches keep both cores of the CI machine busy.
+set(ADRC_TEST_UNITY_BATCH 7 CACHE STRING "test files per unity-build TU (0 = one TU per binary)")
+function(adrc_test_binary name)
+  add_executable(${name} ${ARGN})
+  set_target_properties(${name} PROPERTIES UNITY_BUILD ON
+                        UNITY_BUILD_BATCH_SIZE ${ADRC_TEST_UNITY_BATCH})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main adrc_warnings)
+endfunction()
+
 set(ADRC_CORE_TESTS
   saturation play_operator plant butterworth sliding_mode_observer reference controller
   validation autodiff cascade_analysis sampled_controller float emulated_plant)
-foreach(name IN LISTS ADRC_CORE_TESTS)
-  add_executable(${name}_test ${name}_test.cpp)
-  target_link_libraries(${name}_test PRIVATE adrc::adrc GTest::gtest_main adrc_warnings)
-  gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
-endforeach()
+list(TRANSFORM ADRC_CORE_TESTS APPEND _test.cpp)
+adrc_test_binary(adrc_core_tests ${ADRC_CORE_TESTS})
+target_link_libraries(adrc_core_tests PRIVATE adrc::adrc)
+gtest_discover_tests(adrc_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
 
 # Packaging: install the tree and build a consumer project against it with find_package.
 add_test(NAME packaging.find_package_consumer
@@ -23,15 +34,16 @@ set_tests_properties(packaging.find_package_consumer PROPERTIES LABELS packaging
 
 # The CVODE harness and the paper runs.
 if(TARGET adrc_sim)
-  foreach(name cvode_integrator simulate recorder regression sampled_simulation monte_carlo)
-    add_executable(${name}_test ${name}_test.cpp)
-    target_link_libraries(${name}_test PRIVATE adrc::sim GTest::gtest_main adrc_warnings)
-    gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS sim TIMEOUT 300)
-  endforeach()
+  set(ADRC_SIM_TESTS cvode_integrator simulate recorder regression sampled_simulation monte_carlo
+                     long_run)
+  list(TRANSFORM ADRC_SIM_TESTS APPEND _test.cpp)
+  adrc_test_binary(adrc_sim_tests ${ADRC_SIM_TESTS})
+  target_link_libraries(adrc_sim_tests PRIVATE adrc::sim)
+  gtest_discover_tests(adrc_sim_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-LongRun.*"
+                       PROPERTIES LABELS sim TIMEOUT 300)
   # One hour of simulated time: stability and no drift (label "long"; a few seconds).
-  add_executable(long_run_test long_run_test.cpp)
-  target_link_libraries(long_run_test PRIVATE adrc::sim GTest::gtest_main adrc_warnings)
-  gtest_discover_tests(long_run_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS long TIMEOUT 900)
+  gtest_discover_tests(adrc_sim_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "LongRun.*"
+                       PROPERTIES LABELS long TIMEOUT 900)
   # The summary JSON of an example is valid JSON with the specified keys.
   add_test(NAME example.summary_json_keys
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_summary.py
