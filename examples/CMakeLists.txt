@@ -19,6 +19,11 @@ if(TARGET adrc_sim)
              COMMAND ${ex} --t-final 2 --out ${CMAKE_CURRENT_BINARY_DIR}/smoke)
     set_tests_properties(example.${ex}.smoke PROPERTIES LABELS example FIXTURES_SETUP smoke_${ex})
   endforeach()
+endif()
+
+# The studies of reproduce.sh (not run by ctest; the ASan preset skips them).
+option(ADRC_BUILD_STUDIES "Build the study programs of reproduce.sh (convergence, ablation, gain scan)" ON)
+if(TARGET adrc_sim AND ADRC_BUILD_STUDIES)
   find_package(Threads REQUIRED)
   add_executable(convergence_study convergence_study.cpp)
   target_link_libraries(convergence_study PRIVATE adrc_example_runs Threads::Threads adrc_warnings)
