@@ -19,11 +19,12 @@ target_compile_features(adrc INTERFACE cxx_std_17)
 # --- adrc::sim: the SUNDIALS CVODE harness --------------------------------------------------
 find_package(SUNDIALS QUIET COMPONENTS cvode nvecserial sunlinsoldense sunmatrixdense)
 if(SUNDIALS_FOUND)
+  find_package(Threads REQUIRED)  # CsvWriter formats on a second thread
   add_library(adrc_sim INTERFACE)
   add_library(adrc::sim ALIAS adrc_sim)
   set_target_properties(adrc_sim PROPERTIES EXPORT_NAME sim)
   target_link_libraries(adrc_sim INTERFACE adrc SUNDIALS::cvode SUNDIALS::nvecserial
-                        SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense)
+                        SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense Threads::Threads)
 else()
   message(STATUS "adrc: SUNDIALS not found; adrc::sim, examples and simulation tests are off")
 endif()

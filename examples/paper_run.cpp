@@ -72,8 +72,14 @@ int paper_run_main(const char* name, int argc, char** argv) {
       std::filesystem::create_directories(dir / sub, ec);
       if (ec) throw adrc::io_error("cannot create '" + (dir / sub).string() + "': " + ec.message());
     }
-    const auto res = adrc::sim::run_scenario(scenario);
-    adrc::sim::write_csv((dir / "csv" / (run.name + ".csv")).string(), res.rows);
+    // The rows stream into the CSV file as they are produced (constant memory); the file
+    // appears when the run has finished.
+    adrc::sim::CsvWriter csv((dir / "csv" / (run.name + ".csv")).string());
+    adrc::sim::RunOutput output;
+    output.keep_rows = false;
+    output.on_row = [&csv](const adrc::sim::Row& r) { csv.write(r); };
+    const auto res = adrc::sim::run_scenario(scenario, output);
+    csv.commit();
     adrc::sim::write_file_atomically((dir / "summary" / (run.name + ".json")).string(),
                                      adrc::sim::summary_json(res));
     const char* kind = solver.kind == adrc::sim::SolverKind::Cvode   ? "CVODE"

@@ -53,10 +53,16 @@ int run(const std::string& file, const std::vector<std::string>& sets, const std
     std::fprintf(stderr, "\r  t = %.1f / %.1f s  (%.0f %%)  ETA %.0f s   ", t, horizon, 100 * frac,
                  frac > 0 ? el * (1 - frac) / frac : 0.0);
   };
-  const adrc::sim::RunResult res = adrc::sim::run_scenario(sc, progress);
-  if (shown) std::fprintf(stderr, "\n");
   const std::filesystem::path dir(out);
-  adrc::sim::write_csv((dir / (sc.name + ".csv")).string(), res.rows);
+  // Rows stream into the CSV file (constant memory); it appears only when the run completes.
+  adrc::sim::CsvWriter csv((dir / (sc.name + ".csv")).string());
+  adrc::sim::RunOutput output;
+  output.keep_rows = false;
+  output.on_row = [&csv](const adrc::sim::Row& r) { csv.write(r); };
+  output.progress = progress;
+  const adrc::sim::RunResult res = adrc::sim::run_scenario(sc, output);
+  if (shown) std::fprintf(stderr, "\n");
+  csv.commit();
   adrc::sim::write_file_atomically((dir / (sc.name + ".json")).string(), adrc::sim::summary_json(res));
   const char* kind = sc.solver.kind == adrc::sim::SolverKind::Cvode   ? "CVODE BDF"
                      : sc.solver.kind == adrc::sim::SolverKind::Euler ? "explicit Euler"
@@ -70,7 +76,7 @@ int run(const std::string& file, const std::vector<std::string>& sets, const std
   if (sc.paper_error > 0)
     std::printf("  paper (%s): %s\n", sc.figure.c_str(), sc.paper_claim.c_str());
   std::printf("wrote %s/%s.csv (%zu rows) and %s/%s.json\n", out.c_str(), sc.name.c_str(),
-              res.rows.size(), out.c_str(), sc.name.c_str());
+              csv.rows(), out.c_str(), sc.name.c_str());
   return 0;
 }
 

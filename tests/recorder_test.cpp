@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <csignal>
+#include <cstdlib>
+#include <cstring>
 #include <cstdio>
 #include <sys/resource.h>
 #include <filesystem>
@@ -202,6 +204,141 @@ TEST(Csv, RefusesNonFiniteValues) {
     EXPECT_STREQ(e.what(), "refusing to write a non-finite value in column 'e1 [m]' at t = 0.5 s");
   }
   EXPECT_TRUE(std::filesystem::is_empty(dir));
+}
+
+// A fresh directory per test (mkdtemp), so that parallel or repeated runs never share files.
+std::filesystem::path unique_dir(const char* stem) {
+  std::string t = (std::filesystem::temp_directory_path() / (std::string(stem) + ".XXXXXX")).string();
+  if (!::mkdtemp(t.data())) throw std::runtime_error("mkdtemp failed");
+  return t;
+}
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  for (std::string cell; std::getline(ss, cell, ',');) out.push_back(cell);
+  return out;
+}
+
+TEST(Csv, EveryCellParsesBackToTheExactDouble) {
+  // Values that a fixed precision would round: thirds, sums with representation error,
+  // subnormals, the extremes, negative zero, and a recorded trajectory.
+  const double awkward[] = {1.0 / 3.0, 0.1 + 0.2, -2.0 / 7.0, 5e-324, 2.2250738585072014e-308,
+                            1.7976931348623157e308, -0.0, 1e-5, 123456789.123456789,
+                            -9.87654321e-12, 0.001, 65.38912345678901};
+  std::vector<Row> rows;
+  for (double a : awkward) {
+    Row r = row_at(a, -a, a / 3.0);
+    r.psi = std::nextafter(a, 1.0);
+    rows.push_back(r);
+  }
+  for (const Row& r : smooth_run(false)) {
+    if (rows.size() > 3000) break;
+    rows.push_back(r);
+  }
+  const auto dir = unique_dir("adrc_csv_roundtrip");
+  const std::string path = (dir / "r.csv").string();
+  adrc::sim::write_csv(path, rows);
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);  // header
+  std::size_t k = 0;
+  for (; std::getline(in, line); ++k) {
+    ASSERT_LT(k, rows.size());
+    const auto cells = split(line);
+    ASSERT_EQ(cells.size(), static_cast<std::size_t>(Row::kColumns)) << line;
+    const auto v = rows[k].values();
+    for (int i = 0; i < Row::kColumns; ++i) {
+      const double back = std::strtod(cells[static_cast<std::size_t>(i)].c_str(), nullptr);
+      ASSERT_EQ(std::memcmp(&back, &v[static_cast<std::size_t>(i)], sizeof back), 0)
+          << "row " << k << " column " << i << ": '" << cells[static_cast<std::size_t>(i)] << "'";
+    }
+  }
+  EXPECT_EQ(k, rows.size());
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Csv, StreamedFileAppearsOnlyAtCommitAndHoldsEveryRow) {
+  const auto dir = unique_dir("adrc_csv_stream");
+  const std::string path = (dir / "s.csv").string();
+  const std::size_t n = 10 * adrc::sim::CsvWriter::kBlock + 17;  // many blocks and a partial one
+  {
+    adrc::sim::CsvWriter w(path);
+    for (std::size_t i = 0; i < n; ++i) w.write(row_at(static_cast<double>(i) * 1e-3, 1e-4, 0.5));
+    EXPECT_FALSE(std::filesystem::exists(path)) << "visible before commit()";
+    w.commit();
+    EXPECT_EQ(w.rows(), n);
+  }
+  std::ifstream in(path);
+  std::size_t lines = 0;
+  std::string line, last;
+  while (std::getline(in, line)) {
+    ++lines;
+    last = line;
+  }
+  EXPECT_EQ(lines, n + 1);
+  EXPECT_DOUBLE_EQ(std::strtod(split(last)[0].c_str(), nullptr), static_cast<double>(n - 1) * 1e-3);
+  std::size_t files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    (void)e;
+    ++files;
+  }
+  EXPECT_EQ(files, 1u);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Csv, StreamedNonFiniteValueFailsTheWriteAndLeavesNothing) {
+  const auto dir = unique_dir("adrc_csv_stream_nan");
+  std::string what;
+  try {
+    adrc::sim::CsvWriter w((dir / "n.csv").string());
+    for (std::size_t i = 0; i < 3 * adrc::sim::CsvWriter::kBlock; ++i) {
+      Row r = row_at(static_cast<double>(i) * 1e-3, 0, 0);
+      if (i == 5000) r.x3 = INFINITY;
+      w.write(r);
+    }
+    w.commit();
+  } catch (const adrc::io_error& e) {
+    what = e.what();
+  }
+  EXPECT_EQ(what, "refusing to write a non-finite value in column 'x3 [m]' at t = 5 s");
+  EXPECT_TRUE(std::filesystem::is_empty(dir));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Csv, AbandonedStreamLeavesNothing) {
+  const auto dir = unique_dir("adrc_csv_stream_abandon");
+  {
+    adrc::sim::CsvWriter w((dir / "a.csv").string());
+    for (std::size_t i = 0; i < 5 * adrc::sim::CsvWriter::kBlock; ++i) w.write(row_at(0, 0, 0));
+  }  // no commit(): a run that failed or was stopped
+  EXPECT_TRUE(std::filesystem::is_empty(dir));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Csv, StreamedWriteOnAFullDiskThrowsAndLeavesNothing) {
+  const auto dir = unique_dir("adrc_csv_stream_full");
+  struct rlimit old {};
+  ASSERT_EQ(getrlimit(RLIMIT_FSIZE, &old), 0);
+  struct rlimit small = old;
+  small.rlim_cur = 64 * 1024;
+  auto* previous = std::signal(SIGXFSZ, SIG_IGN);
+  ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &small), 0);
+  std::string what;
+  try {
+    adrc::sim::CsvWriter w((dir / "big.csv").string());
+    for (std::size_t i = 0; i < 20 * adrc::sim::CsvWriter::kBlock; ++i)
+      w.write(row_at(1.0 / 3.0, 1.0 / 7.0, 1.0 / 9.0));
+    w.commit();
+  } catch (const adrc::io_error& e) {
+    what = e.what();
+  }
+  setrlimit(RLIMIT_FSIZE, &old);
+  std::signal(SIGXFSZ, previous);
+  EXPECT_NE(what.find("cannot write"), std::string::npos) << what;
+  EXPECT_NE(what.find("File too large"), std::string::npos) << what;
+  EXPECT_TRUE(std::filesystem::is_empty(dir));
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Json, WritesNestedStructureAndRejectsNonFinite) {

@@ -6,6 +6,8 @@
 //   adrc::solver_error      a numerical integrator failed (see adrc/sim/cvode_integrator.hpp);
 //                           carries the SUNDIALS function, its flag name and the time t [s].
 //   adrc::io_error          an output file could not be written completely.
+//   adrc::run_stopped       a run was stopped on request (a wall-time limit) before its
+//                           horizon; carries the simulated time t [s] reached.
 #pragma once
 
 #include <cstdio>
@@ -48,6 +50,15 @@ class solver_error : public std::runtime_error {
   std::string function_;
   std::string flag_name_;
   std::string detail_;
+  double t_;
+};
+
+class run_stopped : public std::runtime_error {
+ public:
+  run_stopped(const std::string& why, double t) : std::runtime_error(why), t_(t) {}
+  double t() const noexcept { return t_; }
+
+ private:
   double t_;
 };
 

@@ -6,6 +6,8 @@
 //                   regulation (pulse): max |e1| over the last 1 s of every plateau of r in the
 //                   phase (plateaus are delimited by the pulse edges and the phase bounds).
 //   max_abs_u [V]:  max |u| over the whole phase.
+//   max_abs_u_band [V]: max |u| over the windows of max_abs_e1 (what the u-limits of the
+//                   design goals refer to: the pulse-edge jumps are outside them).
 // Both are taken over the recorded samples (1 ms in the paper runs). Every interval is
 // half-open [a, b) except that the last phase and its tracking window include t_final. The
 // plateau windows [b − 1, b) are always half-open: r jumps at b (also at b = t_final = 60 s,
@@ -27,6 +29,7 @@ struct PhaseMetrics {
   double t0, t1;
   double max_abs_e1;
   double max_abs_u;
+  double max_abs_u_band;  ///< max |u| over the band windows of max_abs_e1 [V]
 };
 
 enum class ReferenceKind { Tracking, Regulation };
@@ -35,44 +38,73 @@ inline const char* to_string(ReferenceKind k) {
   return k == ReferenceKind::Tracking ? "sine" : "pulse";
 }
 
+/// The phase metrics computed online, one sample at a time, so that a run need not keep its
+/// rows: add(t, e1, u) for every recorded sample in time order, then result().
+class PhaseAccumulator {
+ public:
+  /// @param edges the reference's discontinuity times in (0, t_final) (regulation only).
+  PhaseAccumulator(ReferenceKind kind, const CompensationSchedule& sched, double t_final,
+                   const std::vector<double>& edges) {
+    phases_ = {{"none", 0.0, sched.gamma_on, 0, 0, 0},
+               {"gamma", sched.gamma_on, sched.psi_on, 0, 0, 0},
+               {"gamma+psi", sched.psi_on, t_final, 0, 0, 0}};
+    // A shortened horizon drops the phases it does not reach and truncates the one it ends in.
+    while (!phases_.empty() && phases_.back().t0 >= t_final) phases_.pop_back();
+    if (!phases_.empty()) phases_.back().t1 = t_final;
+    for (std::size_t ip = 0; ip < phases_.size(); ++ip) {
+      const PhaseMetrics& ph = phases_[ip];
+      const bool last = ip + 1 == phases_.size();
+      if (kind == ReferenceKind::Tracking) {
+        windows_.push_back({ip, std::max(ph.t0, ph.t1 - 10.0), ph.t1, last});
+      } else {
+        std::vector<double> bounds = {ph.t0};
+        for (double e : edges)
+          if (e > ph.t0 && e < ph.t1) bounds.push_back(e);
+        bounds.push_back(ph.t1);
+        for (std::size_t i = 0; i + 1 < bounds.size(); ++i)
+          windows_.push_back({ip, std::max(bounds[i], bounds[i + 1] - 1.0), bounds[i + 1], false});
+      }
+    }
+  }
+
+  void add(double t, double e1, double u) {
+    for (std::size_t ip = 0; ip < phases_.size(); ++ip) {
+      PhaseMetrics& ph = phases_[ip];
+      if (inside(t, ph.t0, ph.t1, ip + 1 == phases_.size()))
+        ph.max_abs_u = std::max(ph.max_abs_u, std::abs(u));
+    }
+    for (const Window& w : windows_)
+      if (inside(t, w.a, w.b, w.closed)) {
+        PhaseMetrics& ph = phases_[w.phase];
+        ph.max_abs_e1 = std::max(ph.max_abs_e1, std::abs(e1));
+        ph.max_abs_u_band = std::max(ph.max_abs_u_band, std::abs(u));
+      }
+  }
+  void add(const Row& r) { add(r.t, r.e1, r.u); }
+
+  const std::vector<PhaseMetrics>& result() const { return phases_; }
+
+ private:
+  struct Window {
+    std::size_t phase;
+    double a, b;
+    bool closed;
+  };
+  static bool inside(double t, double a, double b, bool closed) {
+    return t >= a && (closed ? t <= b : t < b);
+  }
+  std::vector<PhaseMetrics> phases_;
+  std::vector<Window> windows_;
+};
+
+/// The metrics of recorded rows (PhaseAccumulator over all of them).
 /// @param edges the reference's discontinuity times in (0, t_final) (regulation only).
 inline std::vector<PhaseMetrics> phase_metrics(const std::vector<Row>& rows, ReferenceKind kind,
                                                const CompensationSchedule& sched, double t_final,
                                                const std::vector<double>& edges) {
-  struct Window {
-    double a, b;
-    bool closed;
-  };
-  std::vector<PhaseMetrics> out = {{"none", 0.0, sched.gamma_on, 0, 0},
-                                   {"gamma", sched.gamma_on, sched.psi_on, 0, 0},
-                                   {"gamma+psi", sched.psi_on, t_final, 0, 0}};
-  // A shortened horizon drops the phases it does not reach and truncates the one it ends in.
-  while (!out.empty() && out.back().t0 >= t_final) out.pop_back();
-  if (!out.empty()) out.back().t1 = t_final;
-  for (std::size_t ip = 0; ip < out.size(); ++ip) {
-    PhaseMetrics& ph = out[ip];
-    const bool last = ip + 1 == out.size();
-    std::vector<Window> windows;
-    if (kind == ReferenceKind::Tracking) {
-      windows.push_back({std::max(ph.t0, ph.t1 - 10.0), ph.t1, last});
-    } else {
-      std::vector<double> bounds = {ph.t0};
-      for (double e : edges)
-        if (e > ph.t0 && e < ph.t1) bounds.push_back(e);
-      bounds.push_back(ph.t1);
-      for (std::size_t i = 0; i + 1 < bounds.size(); ++i)
-        windows.push_back({std::max(bounds[i], bounds[i + 1] - 1.0), bounds[i + 1], false});
-    }
-    auto inside = [](double t, double a, double b, bool closed) {
-      return t >= a && (closed ? t <= b : t < b);
-    };
-    for (const Row& r : rows) {
-      if (inside(r.t, ph.t0, ph.t1, last)) ph.max_abs_u = std::max(ph.max_abs_u, std::abs(r.u));
-      for (const Window& w : windows)
-        if (inside(r.t, w.a, w.b, w.closed)) ph.max_abs_e1 = std::max(ph.max_abs_e1, std::abs(r.e1));
-    }
-  }
-  return out;
+  PhaseAccumulator acc(kind, sched, t_final, edges);
+  for (const Row& r : rows) acc.add(r);
+  return acc.result();
 }
 
 }  // namespace adrc::sim

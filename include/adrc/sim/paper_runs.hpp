@@ -21,6 +21,7 @@
 #include <chrono>
 #include <cstdio>
 #include <functional>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -150,7 +151,7 @@ struct RunResult {
   SolverSettings solver;
   ClosedLoopConfig<double> config;
   SimulationOptions options;
-  std::vector<Row> rows;
+  std::vector<Row> rows;  ///< empty unless RunOutput::keep_rows
   std::vector<PhaseMetrics> phases;
   SolverStats stats;  ///< CVODE only
   SampledStats sampled{};  ///< SolverKind::Sampled only
@@ -160,44 +161,61 @@ struct RunResult {
 /// Called with the simulated time [s] of every recorded sample (for progress displays).
 using RunProgress = std::function<void(double t)>;
 
+/// What a run does with the rows it produces. The metrics are always computed online
+/// (PhaseAccumulator), so a run that streams its rows (on_row, e.g. CsvWriter::write) and does
+/// not keep them runs in memory independent of the horizon.
+struct RunOutput {
+  bool keep_rows = true;                   ///< store every row in RunResult::rows
+  std::function<void(const Row&)> on_row;  ///< each row, in time order, as it is produced
+  RunProgress progress;                    ///< the simulated time of each row
+  double max_wall_s = 0;  ///< > 0: throw adrc::run_stopped once the run took longer [s]
+};
+
 /// Runs the closed loop cfg with solver s over opt; `meta` names the run and gives the
 /// reference kind for the error bands and the paper's numbers for the summary. A solver
-/// failure is rethrown as adrc::solver_error with the last recorded (good) state appended.
+/// failure is rethrown as adrc::solver_error with the last recorded (good) state appended; a
+/// wall-time stop throws adrc::run_stopped with the simulated time reached.
 inline RunResult run_config(const PaperRun& meta, const ClosedLoopConfig<double>& cfg,
-                            const SolverSettings& s, const SimulationOptions& opt = {},
-                            const RunProgress& progress = {}) {
+                            const SolverSettings& s, const SimulationOptions& opt,
+                            const RunOutput& out) {
   RunResult res{meta, s, cfg, opt, {}, {}, {}, {}, 0};
   const ClosedLoop<double> loop(res.config);
+  opt.validate();
+  const double t_final = static_cast<double>(opt.num_outputs()) * opt.output_dt;
+  PhaseAccumulator metrics(meta.kind, res.config.schedule, t_final, loop.events(0.0, t_final));
+  if (out.keep_rows) res.rows.reserve(static_cast<std::size_t>(opt.num_outputs() + 1));
   const auto start = std::chrono::steady_clock::now();
+  std::optional<Row> last_good;
+  long count = 0;
+  auto take = [&](const Row& r) {
+    metrics.add(r);
+    if (out.keep_rows) res.rows.push_back(r);
+    if (out.on_row) out.on_row(r);
+    if (out.progress) out.progress(r.t);
+    last_good = r;
+    if (out.max_wall_s > 0 && ++count % 64 == 0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > out.max_wall_s) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "stopped after the wall-time limit of %g s at t = %.9g s of %g s",
+                    out.max_wall_s, r.t, t_final);
+      throw run_stopped(buf, r.t);
+    }
+  };
   try {
     if (s.kind == SolverKind::Sampled) {
-      res.rows.reserve(static_cast<std::size_t>(opt.num_outputs() + 1));
-      res.sampled = simulate_sampled(res.config, s.sampled, opt, [&](const SampledRow& r) {
-        res.rows.push_back(r.row);
-        if (progress) progress(r.row.t);
-      });
+      res.sampled = simulate_sampled(res.config, s.sampled, opt, [&](const SampledRow& r) { take(r.row); });
     } else {
-      Recorder rec(loop);
-      rec.reserve(static_cast<std::size_t>(opt.num_outputs() + 1));
+      const Recorder rec(loop);
       const State12 x0 = State12::Zero();
-      auto on_sample = [&](double t, const State12& X) {
-        rec.sample(t, X);
-        if (progress) progress(t);
-      };
-      try {
-        if (s.kind == SolverKind::Cvode)
-          res.stats = simulate_cvode(loop, x0, opt, s.cvode, on_sample);
-        else
-          simulate_euler(loop, x0, opt, s.euler_ts, on_sample);
-      } catch (const solver_error&) {
-        res.rows = rec.rows();
-        throw;
-      }
-      res.rows = rec.rows();
+      auto on_sample = [&](double t, const State12& X) { take(rec.row(t, X)); };
+      if (s.kind == SolverKind::Cvode)
+        res.stats = simulate_cvode(loop, x0, opt, s.cvode, on_sample);
+      else
+        simulate_euler(loop, x0, opt, s.euler_ts, on_sample);
     }
   } catch (const solver_error& e) {
-    if (res.rows.empty()) throw;
-    const Row& g = res.rows.back();
+    if (!last_good) throw;
+    const Row& g = *last_good;
     char buf[256];
     std::snprintf(buf, sizeof buf,
                   "; last good state at t = %.9g s: x1 = %.6g m, x2 = %.6g m/s, x3 = %.6g m, "
@@ -206,10 +224,16 @@ inline RunResult run_config(const PaperRun& meta, const ClosedLoopConfig<double>
     throw solver_error(e.function(), e.flag_name(), e.t(), e.detail() + buf);
   }
   res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const double t_final = static_cast<double>(opt.num_outputs()) * opt.output_dt;
-  res.phases = phase_metrics(res.rows, meta.kind, res.config.schedule, t_final,
-                             loop.events(0.0, t_final));
+  res.phases = metrics.result();
   return res;
+}
+
+inline RunResult run_config(const PaperRun& meta, const ClosedLoopConfig<double>& cfg,
+                            const SolverSettings& s, const SimulationOptions& opt = {},
+                            const RunProgress& progress = {}) {
+  RunOutput out;
+  out.progress = progress;
+  return run_config(meta, cfg, s, opt, out);
 }
 
 /// Runs `run` with solver `s` over `opt` (default: the paper's 60 s at 1 ms output).
@@ -294,6 +318,7 @@ inline std::string summary_json(const RunResult& r) {
     w.begin_object();
     w.field("name", p.name).field("t0", p.t0).field("t1", p.t1);
     w.field("max_abs_e1", p.max_abs_e1).field("max_abs_u", p.max_abs_u);
+    w.field("max_abs_u_band", p.max_abs_u_band);
     w.end_object();
   }
   w.end_array();

@@ -9,19 +9,30 @@
 // AutoDiff over (X, t): ẍ1r = ∇_X ẋ1r · Ẋ + ∂ẋ1r/∂t. With the exact sign, the impulsive part of
 // ẍ1r (from the switching of x̃4) has zero derivative almost everywhere and is not included.
 //
-// write_csv() writes to "<path>.tmp.<pid>", checks every write, flushes and renames onto
-// <path>: the file either appears complete or not at all. An existing <path> that is not a
-// regular file (a device, a directory) is never replaced. Failures throw adrc::io_error naming
-// the path and the reason.
+// ẍ1r costs one directional AutoDiff pass (1 derivative component) per row.
+//
+// Output: CsvWriter streams rows (formatted on a second thread) to "<path>.tmp.<pid>", renames it onto
+// <path> at commit(): the file either appears complete or not at all, and memory does not grow
+// with the horizon. Numbers are std::to_chars' shortest round-trip form (a cell parses back to
+// the exact double). An existing <path> that is not a regular file (a device, a directory) is
+// never replaced. Failures throw adrc::io_error naming the path and the reason.
 #pragma once
 
 #include <Eigen/Core>
 #include <unsupported/Eigen/AutoDiff>
 #include <array>
+#include <charconv>
+#include <cmath>
 #include <cerrno>
+#include <condition_variable>
+#include <deque>
+#include <exception>
+#include <mutex>
+#include <thread>
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <utility>
 #include <vector>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -53,24 +64,25 @@ inline const std::array<const char*, Row::kColumns>& csv_columns() {
 
 class Recorder {
  public:
-  using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, 13, 1>>;
+  /// One directional derivative: ẍ1r = ∇_(X,t) ẋ1r · (Ẋ, 1) needs a single forward-mode pass
+  /// seeded with the direction (Ẋ, 1), not the 13-component gradient.
+  using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, 1, 1>>;
 
   explicit Recorder(const ClosedLoop<double>& loop)
       : loop_(loop), ad_loop_(loop.template cast<AD>()) {}
 
   void reserve(std::size_t n) { rows_.reserve(n); }
 
-  void sample(double t, const Eigen::Matrix<double, 12, 1>& X) {
+  /// The recorded signals at (t, X), without storing them.
+  Row row(double t, const Eigen::Matrix<double, 12, 1>& X) const {
     using CL = ClosedLoop<double>;
     const auto s = loop_.evaluate(t, X);
     const auto& p = loop_.config().nominal;
-    // ẍ1r by AutoDiff over (X, t).
+    // ẍ1r by one directional AutoDiff pass along the flow (Ẋ, ṫ = 1).
     Eigen::Matrix<AD, 12, 1> Xa;
-    for (int i = 0; i < 12; ++i) Xa(i) = AD(X(i), 13, i);
-    const AD ta(t, 13, 12);
-    const AD x1r_dot = ad_loop_.evaluate(ta, Xa).x1r_dot;
-    const auto& g = x1r_dot.derivatives();
-    const double x1r_ddot = g.head<12>().dot(s.xdot) + g(12);
+    for (int i = 0; i < 12; ++i) Xa(i) = AD(X(i), Eigen::Matrix<double, 1, 1>(s.xdot(i)));
+    const AD ta(t, Eigen::Matrix<double, 1, 1>(1.0));
+    const double x1r_ddot = ad_loop_.evaluate(ta, Xa).x1r_dot.derivatives()(0);
     const Eigen::Vector4d xp = X.head<4>();
     Row r;
     r.t = t;
@@ -93,8 +105,11 @@ class Recorder {
     r.gamma = loop_.plant().Gamma(xp, s.ctrl.u);
     r.psi = loop_.plant().PsiPlant(xp, s.ctrl.u) - p.b1 / p.m1 * s.x1r_dot - x1r_ddot;
     r.e4 = X(CL::kX2) - s.x1r_dot;
-    rows_.push_back(r);
+    return r;
   }
+
+  /// row(t, X), stored.
+  void sample(double t, const Eigen::Matrix<double, 12, 1>& X) { rows_.push_back(row(t, X)); }
 
   const std::vector<Row>& rows() const { return rows_; }
 
@@ -114,55 +129,213 @@ inline void require_writable_directory(const std::string& dir) {
     throw io_error("output directory '" + dir + "' is not writable");
 }
 
-/// Writes `contents` to `path` atomically (temporary file + rename). Throws adrc::io_error.
+/// A file that appears complete at `path` or not at all: written to "<path>.tmp.<pid>", every
+/// write checked, then flushed, fsync'ed and renamed onto <path> by commit(). An existing <path>
+/// that is not a regular file (a device, a directory) is never replaced. Destroyed without
+/// commit() (an exception, a stopped run), it removes the temporary file. Throws adrc::io_error
+/// naming the path and the reason.
+class AtomicFile {
+ public:
+  explicit AtomicFile(std::string path) : path_(std::move(path)) {
+    // Renaming onto a device or directory would replace it: only regular files are targets.
+    struct stat st {};
+    if (::stat(path_.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
+      throw io_error("refusing to replace '" + path_ + "': it exists and is not a regular file");
+    tmp_ = path_ + ".tmp." + std::to_string(::getpid());
+    f_ = std::fopen(tmp_.c_str(), "wb");
+    if (!f_) throw io_error("cannot open '" + tmp_ + "' for writing: " + std::strerror(errno));
+  }
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+  ~AtomicFile() { discard(); }
+
+  const std::string& path() const { return path_; }
+
+  void write(const char* data, std::size_t n) {
+    if (!f_) throw io_error("'" + tmp_ + "' is already closed");
+    if (std::fwrite(data, 1, n, f_) != n) fail_write(errno);
+  }
+  void write(const std::string& s) { write(s.data(), s.size()); }
+
+  /// Flushes, syncs, closes and renames the temporary file onto path().
+  void commit() {
+    if (!f_) throw io_error("'" + tmp_ + "' is already closed");
+    const bool ok = std::fflush(f_) == 0 && ::fsync(::fileno(f_)) == 0;
+    const int err = errno;
+    const bool closed = std::fclose(f_) == 0;
+    f_ = nullptr;
+    if (!ok || !closed) {
+      std::remove(tmp_.c_str());
+      throw io_error("cannot write '" + tmp_ + "': " + std::strerror(ok ? errno : err));
+    }
+    if (std::rename(tmp_.c_str(), path_.c_str()) != 0) {
+      const int e = errno;
+      std::remove(tmp_.c_str());
+      throw io_error("cannot rename '" + tmp_ + "' to '" + path_ + "': " + std::strerror(e));
+    }
+  }
+
+ private:
+  [[noreturn]] void fail_write(int err) {
+    discard();
+    throw io_error("cannot write '" + tmp_ + "': " + std::strerror(err));
+  }
+  void discard() noexcept {
+    if (!f_) return;
+    std::fclose(f_);
+    f_ = nullptr;
+    std::remove(tmp_.c_str());
+  }
+
+  std::string path_, tmp_;
+  std::FILE* f_ = nullptr;
+};
+
+/// Writes `contents` to `path` atomically (AtomicFile). Throws adrc::io_error.
 inline void write_file_atomically(const std::string& path, const std::string& contents) {
-  // Renaming onto a device or directory would replace it: only regular files are targets.
-  struct stat st {};
-  if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
-    throw io_error("refusing to replace '" + path + "': it exists and is not a regular file");
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) throw io_error("cannot open '" + tmp + "' for writing: " + std::strerror(errno));
-  const bool ok = std::fwrite(contents.data(), 1, contents.size(), f) == contents.size() &&
-                  std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
-  const int err = errno;
-  if (std::fclose(f) != 0 || !ok) {
-    std::remove(tmp.c_str());
-    throw io_error("cannot write '" + tmp + "': " + std::strerror(ok ? errno : err));
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int e = errno;
-    std::remove(tmp.c_str());
-    throw io_error("cannot rename '" + tmp + "' to '" + path + "': " + std::strerror(e));
-  }
+  AtomicFile f(path);
+  f.write(contents);
+  f.commit();
 }
 
-/// The CSV text of rows (header with units, %.10g). Throws adrc::io_error on a non-finite value.
-inline std::string csv_text(const std::vector<Row>& rows) {
+/// The CSV header line (names with units, Row order, '\n'-terminated).
+inline std::string csv_header() {
   std::string out;
-  out.reserve(rows.size() * Row::kColumns * 16 + 512);
   const auto& cols = csv_columns();
   for (int i = 0; i < Row::kColumns; ++i) {
     out += cols[i];
     out += i + 1 < Row::kColumns ? ',' : '\n';
   }
-  char buf[32];
-  for (const Row& r : rows) {
-    const auto v = r.values();
-    for (int i = 0; i < Row::kColumns; ++i) {
-      if (!std::isfinite(v[i]))
-        throw io_error(std::string("refusing to write a non-finite value in column '") + cols[i] +
-                       "' at t = " + adrc::detail::format_value(r.t) + " s");
-      const int n = std::snprintf(buf, sizeof buf, "%.10g", v[i]);
-      out.append(buf, static_cast<std::size_t>(n));
-      out += i + 1 < Row::kColumns ? ',' : '\n';
-    }
-  }
   return out;
 }
 
+/// Appends one CSV line of `r` to `out`. Numbers are std::to_chars' shortest round-trip form:
+/// parsing a cell back (strtod, Python's float) gives exactly the recorded double. Throws
+/// adrc::io_error on a non-finite value, naming the column and t.
+inline void append_csv_row(std::string& out, const Row& r) {
+  const auto v = r.values();
+  char buf[Row::kColumns * 32];
+  char* p = buf;
+  for (int i = 0; i < Row::kColumns; ++i) {
+    if (!std::isfinite(v[i]))
+      throw io_error(std::string("refusing to write a non-finite value in column '") +
+                     csv_columns()[i] + "' at t = " + adrc::detail::format_value(r.t) + " s");
+    p = std::to_chars(p, buf + sizeof buf, v[i]).ptr;  // at most 24 characters per double
+    *p++ = i + 1 < Row::kColumns ? ',' : '\n';
+  }
+  out.append(buf, static_cast<std::size_t>(p - buf));
+}
+
+/// The CSV text of rows (header with units, shortest round-trip numbers).
+inline std::string csv_text(const std::vector<Row>& rows) {
+  std::string out = csv_header();
+  for (const Row& r : rows) append_csv_row(out, r);
+  return out;
+}
+
+/// A CSV file written row by row as a run produces them, so that memory does not grow with the
+/// horizon; atomic like AtomicFile (commit() at the end, nothing left behind otherwise).
+///
+/// Formatting the numbers costs about as much as the CVODE run itself (≈ 35 ns per number,
+/// 20 per row), so it runs on a second thread: write() appends the row to a block of kBlock
+/// rows; a full block goes to the writer thread, which formats it and writes it to the
+/// temporary file while the simulation goes on. At most kBlocksInFlight blocks wait, so memory
+/// stays bounded. An error of the writer thread (a non-finite value, a failed write) is
+/// rethrown by the next write() or by commit(), with the message it would have had inline.
+class CsvWriter {
+ public:
+  static constexpr std::size_t kBlock = 4096;        ///< rows per block handed to the writer
+  static constexpr std::size_t kBlocksInFlight = 4;  ///< blocks queued at most
+
+  explicit CsvWriter(const std::string& path) : file_(path) {
+    file_.write(csv_header());
+    block_.reserve(kBlock);
+    thread_ = std::thread([this] { drain(); });
+  }
+  CsvWriter(const CsvWriter&) = delete;
+  CsvWriter& operator=(const CsvWriter&) = delete;
+  ~CsvWriter() { stop(/*discard=*/true); }  // then AtomicFile removes the temporary file
+
+  void write(const Row& r) {
+    block_.push_back(r);
+    ++rows_;
+    if (block_.size() == kBlock) hand_over();
+  }
+  std::size_t rows() const { return rows_; }
+  const std::string& path() const { return file_.path(); }
+
+  /// Writes the remaining rows, waits for the writer thread, and renames the file into place.
+  void commit() {
+    hand_over();
+    stop();
+    if (error_) std::rethrow_exception(error_);
+    file_.commit();
+  }
+
+ private:
+  void hand_over() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    room_.wait(lock, [this] { return queue_.size() < kBlocksInFlight || error_; });
+    if (error_) {
+      lock.unlock();
+      stop();
+      std::rethrow_exception(error_);
+    }
+    if (!block_.empty()) queue_.push_back(std::move(block_));
+    block_ = {};
+    block_.reserve(kBlock);
+    work_.notify_one();
+  }
+  void stop(bool discard = false) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      done_ = true;
+      if (discard) queue_.clear();
+    }
+    work_.notify_one();
+    if (thread_.joinable()) thread_.join();
+  }
+  void drain() {
+    std::string text;
+    for (;;) {
+      std::vector<Row> rows;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        work_.wait(lock, [this] { return !queue_.empty() || done_; });
+        if (queue_.empty()) return;  // done_ and nothing left
+        rows = std::move(queue_.front());
+        queue_.pop_front();
+      }
+      room_.notify_one();
+      try {
+        text.clear();
+        for (const Row& r : rows) append_csv_row(text, r);
+        file_.write(text);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        error_ = std::current_exception();
+        queue_.clear();
+        room_.notify_one();
+        return;
+      }
+    }
+  }
+
+  AtomicFile file_;
+  std::vector<Row> block_;
+  std::size_t rows_ = 0;
+  std::mutex mutex_;
+  std::condition_variable work_, room_;
+  std::deque<std::vector<Row>> queue_;
+  bool done_ = false;
+  std::exception_ptr error_;
+  std::thread thread_;
+};
+
 inline void write_csv(const std::string& path, const std::vector<Row>& rows) {
-  write_file_atomically(path, csv_text(rows));
+  CsvWriter w(path);
+  for (const Row& r : rows) w.write(r);
+  w.commit();
 }
 
 }  // namespace adrc::sim

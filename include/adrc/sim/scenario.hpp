@@ -155,9 +155,15 @@ inline Scenario paper_scenario(const PaperRun& run) {
 
 inline Scenario paper_scenario(const std::string& name) { return paper_scenario(paper_run(name)); }
 
-inline RunResult run_scenario(const Scenario& s, const RunProgress& progress = {}) {
+inline RunResult run_scenario(const Scenario& s, const RunOutput& out) {
   s.validate();
-  return run_config(s.meta(), s.config(), s.solver, s.simulation, progress);
+  return run_config(s.meta(), s.config(), s.solver, s.simulation, out);
+}
+
+inline RunResult run_scenario(const Scenario& s, const RunProgress& progress = {}) {
+  RunOutput out;
+  out.progress = progress;
+  return run_scenario(s, out);
 }
 
 // --- the key table ----------------------------------------------------------------------------
