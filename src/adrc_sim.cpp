@@ -5,8 +5,11 @@
 //   adrc-sim --list-keys [--markdown]      every key with type, unit, default and constraint
 // Writes DIR/<name>.csv and DIR/<name>.json (the examples' CSV and summary JSON) atomically and
 // prints a one-screen summary. DIR must exist and be writable; it is checked before the run.
-// Exit codes: 0 success; 2 bad usage or input (file, key, value, constraint named); 3 solver
-// failure (t, flag name, last good state); 1 anything else (I/O: unwritable, disk full).
+// Exit codes: 0 success; 2 bad usage or input (file, key, value, constraint named; an output
+// that would not fit the output directory's free space); 3 solver failure (t, flag name, last
+// good state); 4 stopped by --max-wall (the simulated time reached is printed, no files
+// written); 1 anything else (I/O: unwritable, disk full).
+// Memory does not grow with the horizon: rows stream to the CSV file as they are produced.
 #include <CLI/CLI.hpp>
 
 #include <chrono>
@@ -27,7 +30,8 @@ std::string run_names() {
   return s;
 }
 
-int run(const std::string& file, const std::vector<std::string>& sets, const std::string& out) {
+int run(const std::string& file, const std::vector<std::string>& sets, const std::string& out,
+        double max_wall) {
   adrc::sim::Scenario sc = adrc_cli::load_scenario_file(file);
   for (const auto& a : sets) adrc_cli::apply_override(sc, a);
   try {
@@ -36,6 +40,7 @@ int run(const std::string& file, const std::vector<std::string>& sets, const std
     throw adrc::invalid_argument(file + " with --set: " + e.what());
   }
   adrc::sim::require_writable_directory(out);
+  adrc::sim::require_space_for_csv(out, sc.simulation.num_outputs() + 1);
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   const auto start = std::chrono::steady_clock::now();
   auto last = start;
@@ -60,6 +65,7 @@ int run(const std::string& file, const std::vector<std::string>& sets, const std
   output.keep_rows = false;
   output.on_row = [&csv](const adrc::sim::Row& r) { csv.write(r); };
   output.progress = progress;
+  output.max_wall_s = max_wall;
   const adrc::sim::RunResult res = adrc::sim::run_scenario(sc, output);
   if (shown) std::fprintf(stderr, "\n");
   csv.commit();
@@ -88,6 +94,7 @@ int main(int argc, char** argv) {
                "under ADRC.\nKeys, units and defaults: adrc-sim --list-keys (docs/cli.md)."};
   std::string file, out, print_name;
   std::vector<std::string> sets;
+  double max_wall = 0;
   bool list_keys = false, markdown = false;
   app.add_option("scenario", file, "scenario file (JSON); see --print-scenario for an example");
   app.add_option("--set", sets, "override one key, e.g. --set plant.d=0.005 (repeatable)")
@@ -97,11 +104,15 @@ int main(int argc, char** argv) {
   app.add_option("--print-scenario", print_name,
                  "print a built-in paper scenario as an editable file; one of:" + run_names())
       ->type_name("NAME");
+  app.add_option("--max-wall", max_wall,
+                 "stop the run after this many seconds of wall time (exit 4, no output files)")
+      ->type_name("SECONDS")
+      ->check(CLI::PositiveNumber);
   app.add_flag("--list-keys", list_keys, "list every scenario key with type, unit, default, constraint");
   app.add_flag("--markdown", markdown, "with --list-keys: as the markdown table of docs/cli.md");
   app.footer(
       "Exit codes: 0 success; 2 bad usage or input; 3 solver failure (t, flag, last good state);\n"
-      "1 other errors (I/O).");
+      "4 stopped by --max-wall (simulated time reached); 1 other errors (I/O).");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -113,9 +124,10 @@ int main(int argc, char** argv) {
         std::fputs(adrc_cli::keys_markdown().c_str(), stdout);
       } else {
         for (const auto& k : adrc::sim::scenario_keys())
-          std::printf("%-28s %-22s %-8s default %-14s %s%s%s\n", k.key.c_str(), k.type_name().c_str(),
+          std::printf("%-28s %-22s %-8s default %-14s %s%s%s%s%s\n", k.key.c_str(), k.type_name().c_str(),
                       k.unit.c_str(), adrc_cli::default_text(k).c_str(), k.help.c_str(),
-                      k.constraint_text().empty() ? "" : "; ", k.constraint_text().c_str());
+                      k.constraint_text().empty() ? "" : "; ", k.constraint_text().c_str(),
+                      k.applies_to.empty() ? "" : "; only with ", k.applies_to.c_str());
       }
       return 0;
     }
@@ -125,13 +137,16 @@ int main(int argc, char** argv) {
     }
     if (file.empty()) throw adrc::invalid_argument("no scenario file given (see --help)");
     if (out.empty()) throw adrc::invalid_argument("--out DIR is required");
-    return run(file, sets, out);
+    return run(file, sets, out, max_wall);
   } catch (const adrc::invalid_argument& e) {
     std::fprintf(stderr, "adrc-sim: error: %s\n", e.what());
     return 2;
   } catch (const adrc::solver_error& e) {
     std::fprintf(stderr, "adrc-sim: solver failure: %s\n", e.what());
     return 3;
+  } catch (const adrc::run_stopped& e) {
+    std::fprintf(stderr, "adrc-sim: %s; no output written\n", e.what());
+    return 4;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "adrc-sim: error: %s\n", e.what());
     return 1;

@@ -90,7 +90,7 @@ inline void set_json(Scenario& s, const ScenarioKey& k, const nlohmann::json& v,
   } catch (const adrc::invalid_argument& e) {
     throw adrc::invalid_argument(origin + ": " + e.what());
   }
-  k.set(s, value);
+  adrc::sim::assign(s, k, value);
 }
 
 /// Parses a scenario from JSON text; origin names it in errors (usually the file name).
@@ -193,7 +193,7 @@ inline void apply_override(Scenario& s, const std::string& assignment) {
         } catch (const adrc::invalid_argument& e) {
           throw adrc::invalid_argument("--set: " + std::string(e.what()));
         }
-        k.set(s, value);
+        adrc::sim::assign(s, k, value);
         return;
       }
       v = parse_or(text, nlohmann::json(x));
@@ -204,13 +204,15 @@ inline void apply_override(Scenario& s, const std::string& assignment) {
   set_json(s, k, v, "--set");
 }
 
-/// The scenario as a JSON file that parse_scenario() reads back to the same scenario.
+/// The scenario as a JSON file that parse_scenario() reads back to the same scenario: every key
+/// that takes effect with the scenario's solver, with its value (keys the solver would ignore
+/// are left out, so the file never shows a setting that does nothing).
 inline std::string scenario_json(const Scenario& s) {
   nlohmann::ordered_json j;
   j["name"] = s.name;
   for (const ScenarioKey& k : adrc::sim::scenario_keys()) {
     const auto v = k.get(s);
-    if (!v) continue;
+    if (!v || !adrc::sim::key_applies(k, s)) continue;  // only keys that take effect
     const auto dot = k.key.find('.');
     auto& slot = j[k.key.substr(0, dot)][k.key.substr(dot + 1)];
     std::visit([&](const auto& x) { slot = x; }, *v);
@@ -239,7 +241,8 @@ inline std::string default_text(const ScenarioKey& k) {
 
 /// The key reference of docs/cli.md, generated from the table.
 inline std::string keys_markdown() {
-  std::string out = "| key | type | unit | default | constraint | meaning |\n|---|---|---|---|---|---|\n";
+  std::string out = "| key | type | unit | default | constraint | applies with | meaning |\n"
+                    "|---|---|---|---|---|---|---|\n";
   auto cell = [](std::string t) {  // '|' separates choices but also markdown cells
     std::string o;
     for (char c : t) o += c == '|' ? std::string("\\|") : std::string(1, c);
@@ -247,7 +250,8 @@ inline std::string keys_markdown() {
   };
   for (const ScenarioKey& k : adrc::sim::scenario_keys())
     out += "| `" + k.key + "` | " + cell(k.type_name()) + " | " + k.unit + " | " + default_text(k) +
-           " | " + cell(k.constraint_text()) + " | " + cell(k.help) + " |\n";
+           " | " + cell(k.constraint_text()) + " | " + (k.applies_to.empty() ? "any solver" : cell(k.applies_to)) +
+           " | " + cell(k.help) + " |\n";
   return out;
 }
 

@@ -85,5 +85,37 @@ check 3 "last good state at t = 1.52 s: x1 =" -- fig08.json --set gains.kp2=0 --
 check 3 "CV_TOO_MUCH_WORK" -- fig08.json --set solver.max_num_steps=5 --out out
 check 3 "CV_ERR_FAILURE" -- fig08.json --set solver.max_err_test_fails=1 --out out
 
+# No key silently ignored: a solver-specific key set for a solver that would ignore it is
+# refused with the key, the solver and the remedy; --print-scenario shows only keys that apply.
+"$tool" --print-scenario fig12_tracking_d0.01_exp >fig12exp.json || { echo "FAIL: --print-scenario exp"; exit 1; }
+grep -q '"backlash"' fig08.json && { echo "FAIL: CVODE scenario prints truth.backlash"; fails=$((fails + 1)); }
+grep -q '"sampled"' fig08.json && { echo "FAIL: CVODE scenario prints sampled.*"; fails=$((fails + 1)); }
+grep -q '"rtol"' fig12exp.json && { echo "FAIL: sampled scenario prints solver.rtol"; fails=$((fails + 1)); }
+grep -q '"epsilon"' fig12exp.json && { echo "FAIL: sign-switching scenario prints solver.epsilon"; fails=$((fails + 1)); }
+grep -q '"backlash": "play"' fig12exp.json || { echo "FAIL: sampled scenario lacks truth.backlash"; fails=$((fails + 1)); }
+for key in truth.backlash=play sampled.discretization=zoh_filters sampled.plant_max_step=1e-6 \
+           sampled.encoder_resolution=1e-6 sampled.noise_std=1e-6 sampled.noise_seed=3 sampled.u_max=3 \
+           sampled.dac_bits=12 sampled.delay=true solver.ts=1e-4; do
+  check 2 "${key%%=*} is set but has no effect with solver.kind = cvode" -- fig08.json "${short[@]}" --set "$key" --out out
+done
+for key in solver.rtol=1e-6 solver.atol_scale=2 solver.max_step=0.1 solver.max_num_steps=99 \
+           solver.max_err_test_fails=3 solver.max_order=3; do
+  check 2 "${key%%=*} is set but has no effect with solver.kind = sampled, solver.switching = sign: it applies only with solver.kind = cvode" \
+    -- fig12exp.json "${short[@]}" --set "$key" --out out
+done
+check 2 "solver.epsilon is set but has no effect" -- fig12exp.json "${short[@]}" --set solver.epsilon=1e-4 --out out
+check 0 "wrote out/" -- fig12exp.json --set simulation.t_final=0.2 --set sampled.u_max=3 --out out
+rm -f out/*
+# The same keys are honoured where they apply: switching the printed CVODE run to the sampled
+# solver means removing its CVODE keys first, as the message says.
+check 2 "remove the key or change the solver" -- fig08.json "${short[@]}" --set solver.kind=sampled --set solver.switching=sign --out out
+
+# Requests refused before the run: an output that cannot fit, a reference the grid cannot show.
+check 2 "the output would not fit: 1e+15 rows" -- fig08.json --set simulation.t_final=1e12 --out out
+check 2 "the output would not fit: 6e+10 rows" -- fig08.json --set simulation.output_dt=1e-9 --out out
+check 2 "omega*output_dt = 1000000 > 1" -- fig08.json --set reference.omega=1e9 --out out
+# --max-wall stops a run cleanly: its own exit code, the simulated time reached, no files.
+check 4 "stopped after the wall-time limit of 0.02 s at t =" -- fig08.json --set simulation.t_final=600 --max-wall 0.02 --out out
+
 if [[ $fails != 0 ]]; then echo "$fails failure(s)"; exit 1; fi
 echo "all adrc-sim CLI checks passed"

@@ -35,6 +35,7 @@
 #include <utility>
 #include <vector>
 #include <sys/stat.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include "adrc/closed_loop.hpp"
@@ -127,6 +128,30 @@ inline void require_writable_directory(const std::string& dir) {
     throw io_error("output directory '" + dir + "' does not exist (create it first)");
   if (::access(dir.c_str(), W_OK) != 0)
     throw io_error("output directory '" + dir + "' is not writable");
+}
+
+/// The longest CSV line of one row: 20 cells of at most 24 characters (std::to_chars' shortest
+/// form of a double, sign and exponent included) and their separators [bytes].
+inline constexpr long kCsvRowMaxBytes = Row::kColumns * 25;
+
+/// Throws adrc::invalid_argument, with the numbers, unless the free space of directory `dir`
+/// holds `rows` CSV rows at their longest (kCsvRowMaxBytes): a run whose output cannot fit is
+/// refused before it starts rather than failing after hours.
+inline void require_space_for_csv(const std::string& dir, long rows) {
+  struct statvfs fs {};
+  // Unknown (no statvfs, or a pseudo file system such as /proc that reports no blocks): the
+  // writes themselves will tell.
+  if (::statvfs(dir.c_str(), &fs) != 0 || fs.f_blocks == 0) return;
+  const double free_bytes = static_cast<double>(fs.f_bavail) * static_cast<double>(fs.f_frsize);
+  const double need = static_cast<double>(rows) * static_cast<double>(kCsvRowMaxBytes);
+  if (need > free_bytes) {
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  "the output would not fit: %.6g rows x up to %ld bytes = %.3g GB, but '%s' has "
+                  "%.3g GB free; shorten simulation.t_final or raise simulation.output_dt",
+                  static_cast<double>(rows), kCsvRowMaxBytes, need / 1e9, dir.c_str(), free_bytes / 1e9);
+    throw invalid_argument(buf);
+  }
 }
 
 /// A file that appears complete at `path` or not at all: written to "<path>.tmp.<pid>", every

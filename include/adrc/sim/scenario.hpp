@@ -15,6 +15,7 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <set>
 #include <optional>
 #include <string>
 #include <variant>
@@ -72,6 +73,9 @@ struct Scenario {
   CompensationSchedule schedule{};
   SolverSettings solver{};
   SimulationOptions simulation{};
+  /// Keys set explicitly (by a scenario file or --set; see assign()): each must apply to the
+  /// solver the scenario runs with, or validate() rejects it rather than ignore it.
+  std::set<std::string> given;
 
   PlantParameters<double> true_plant() const {
     PlantParameters<double> t = plant;
@@ -121,7 +125,18 @@ struct Scenario {
     if (solver.kind == SolverKind::Euler)
       detail::require_positive("Scenario", "solver.ts", solver.euler_ts, "Euler step [s]");
     if (solver.kind == SolverKind::Sampled) solver.sampled.validate();
+    if (reference.kind == ReferenceShape::Sine && reference.omega * simulation.output_dt > 1.0)
+      throw adrc::invalid_argument(
+          "reference.omega = " + detail::format_value(reference.omega) + " rad/s with simulation.output_dt = " +
+          detail::format_value(simulation.output_dt) + " s: the output grid cannot show the reference "
+          "(omega*output_dt = " + detail::format_value(reference.omega * simulation.output_dt) +
+          " > 1, fewer than 6.3 samples per period); lower omega or output_dt");
+    require_given_keys_apply();
   }
+
+  /// Throws adrc::invalid_argument for the first key in `given` that the scenario's solver
+  /// would ignore, naming the key, the solver and what to do (defined after scenario_keys()).
+  void require_given_keys_apply() const;
 };
 
 /// The paper run `run` as a scenario, with its default solver (CVODE, or the experiment
@@ -182,6 +197,10 @@ struct ScenarioKey {
   std::function<std::optional<ScenarioValue>(const Scenario&)> get;  ///< nullopt: not set
   std::function<void(Scenario&, const ScenarioValue&)> set;
   long int_min = 0, int_max = 0;  ///< Type::Integer: allowed range
+  /// When the key has an effect; empty: always. applies_to says when, in words ("solver.kind =
+  /// sampled"), for errors, --list-keys and docs/cli.md.
+  std::function<bool(const Scenario&)> applies;
+  std::string applies_to;
 
   std::string type_name() const {
     switch (type) {
@@ -271,6 +290,15 @@ K choice(std::string key, std::string help, std::vector<std::pair<std::string, E
   return k;
 }
 
+/// k, with effect only for the listed solvers.
+inline K only_for(K k, std::vector<SolverKind> kinds, std::string when) {
+  k.applies = [kinds](const Scenario& s) {
+    return std::find(kinds.begin(), kinds.end(), s.solver.kind) != kinds.end();
+  };
+  k.applies_to = std::move(when);
+  return k;
+}
+
 }  // namespace detail_scenario
 
 inline const std::vector<ScenarioKey>& scenario_keys() {
@@ -310,10 +338,10 @@ inline const std::vector<ScenarioKey>& scenario_keys() {
       k.set = [n](Scenario& s, const ScenarioValue& x) { s.truth[n] = std::get<double>(x); };
       v.push_back(k);
     }
-    v.push_back(choice<BacklashModel>(
+    v.push_back(only_for(choice<BacklashModel>(
         "truth.backlash", "true backlash model (sampled solver only; the controller always uses (4))",
         {{"smooth", BacklashModel::Smooth}, {"dead_zone", BacklashModel::DeadZone}, {"play", BacklashModel::Play}},
-        [](Scenario& s) -> BacklashModel& { return s.solver.sampled.backlash; }));
+        [](Scenario& s) -> BacklashModel& { return s.solver.sampled.backlash; }), {SolverKind::Sampled}, "solver.kind = sampled (cvode and euler integrate the smooth model (4))"));
     v.push_back(number("forces.f1", "N", "constant external force on m1", C::Finite,
                        [](Scenario& s) -> double& { return s.forces.f1; }));
     v.push_back(number("forces.f2", "N", "constant external force on m2", C::Finite,
@@ -373,23 +401,28 @@ inline const std::vector<ScenarioKey>& scenario_keys() {
         "solver.switching", "observers' switching function (cvode needs tanh or boundary_layer)",
         {{"sign", Switching::Sign}, {"tanh", Switching::Tanh}, {"boundary_layer", Switching::BoundaryLayer}},
         [](Scenario& s) -> Switching& { return s.solver.phi.kind; }));
-    v.push_back(number("solver.epsilon", "m", "boundary layer of tanh/boundary_layer", C::NonNegative,
-                       [](Scenario& s) -> double& { return s.solver.phi.epsilon; }));
-    v.push_back(number("solver.rtol", "", "CVODE relative tolerance", C::Positive,
-                       [](Scenario& s) -> double& { return s.solver.cvode.rtol; }));
-    v.push_back(number("solver.atol_scale", "", "CVODE absolute tolerance scale", C::Positive,
-                       [](Scenario& s) -> double& { return s.solver.cvode.atol_scale; }));
-    v.push_back(number("solver.max_step", "s", "CVODE largest step, 0 = no limit", C::NonNegative,
-                       [](Scenario& s) -> double& { return s.solver.cvode.max_step; }));
-    v.push_back(integer("solver.max_num_steps", "", "CVODE step limit between stops", 1, 1'000'000'000'000L,
+    {
+      ScenarioKey k = number("solver.epsilon", "m", "boundary layer of tanh/boundary_layer", C::NonNegative,
+                             [](Scenario& s) -> double& { return s.solver.phi.epsilon; });
+      k.applies = [](const Scenario& s) { return s.solver.phi.kind != Switching::Sign; };
+      k.applies_to = "solver.switching = tanh or boundary_layer";
+      v.push_back(k);
+    }
+    v.push_back(only_for(number("solver.rtol", "", "CVODE relative tolerance", C::Positive,
+                       [](Scenario& s) -> double& { return s.solver.cvode.rtol; }), {SolverKind::Cvode}, "solver.kind = cvode"));
+    v.push_back(only_for(number("solver.atol_scale", "", "CVODE absolute tolerance scale", C::Positive,
+                       [](Scenario& s) -> double& { return s.solver.cvode.atol_scale; }), {SolverKind::Cvode}, "solver.kind = cvode"));
+    v.push_back(only_for(number("solver.max_step", "s", "CVODE largest step, 0 = no limit", C::NonNegative,
+                       [](Scenario& s) -> double& { return s.solver.cvode.max_step; }), {SolverKind::Cvode}, "solver.kind = cvode"));
+    v.push_back(only_for(integer("solver.max_num_steps", "", "CVODE step limit between stops", 1, 1'000'000'000'000L,
                         [](const Scenario& s) { return s.solver.cvode.max_num_steps; },
-                        [](Scenario& s, long x) { s.solver.cvode.max_num_steps = x; }));
-    v.push_back(integer("solver.max_err_test_fails", "", "CVODE error-test failures allowed per step", 1, 1000,
+                        [](Scenario& s, long x) { s.solver.cvode.max_num_steps = x; }), {SolverKind::Cvode}, "solver.kind = cvode"));
+    v.push_back(only_for(integer("solver.max_err_test_fails", "", "CVODE error-test failures allowed per step", 1, 1000,
                         [](const Scenario& s) { return long(s.solver.cvode.max_err_test_fails); },
-                        [](Scenario& s, long x) { s.solver.cvode.max_err_test_fails = static_cast<int>(x); }));
-    v.push_back(integer("solver.max_order", "", "CVODE BDF order limit", 1, 5,
+                        [](Scenario& s, long x) { s.solver.cvode.max_err_test_fails = static_cast<int>(x); }), {SolverKind::Cvode}, "solver.kind = cvode"));
+    v.push_back(only_for(integer("solver.max_order", "", "CVODE BDF order limit", 1, 5,
                         [](const Scenario& s) { return long(s.solver.cvode.max_order); },
-                        [](Scenario& s, long x) { s.solver.cvode.max_order = static_cast<int>(x); }));
+                        [](Scenario& s, long x) { s.solver.cvode.max_order = static_cast<int>(x); }), {SolverKind::Cvode}, "solver.kind = cvode"));
     {
       ScenarioKey k = number("solver.ts", "s", "step of euler and sample time of sampled", C::Positive,
                              [](Scenario& s) -> double& { return s.solver.euler_ts; });
@@ -399,26 +432,26 @@ inline const std::vector<ScenarioKey>& scenario_keys() {
       k.set = [](Scenario& s, const ScenarioValue& x) {
         s.solver.euler_ts = s.solver.sampled.ts = std::get<double>(x);
       };
-      v.push_back(k);
+      v.push_back(only_for(k, {SolverKind::Euler, SolverKind::Sampled}, "solver.kind = euler or sampled"));
     }
-    v.push_back(choice<SampledDiscretization>(
+    v.push_back(only_for(choice<SampledDiscretization>(
         "sampled.discretization", "observers by Euler; filters by Euler or exact ZOH",
         {{"euler", SampledDiscretization::Euler}, {"zoh_filters", SampledDiscretization::ZohFilters}},
-        [](Scenario& s) -> SampledDiscretization& { return s.solver.sampled.discretization; }));
-    v.push_back(number("sampled.plant_max_step", "s", "largest RK4 substep of the plant", C::Positive,
-                       [](Scenario& s) -> double& { return s.solver.sampled.plant_max_step; }));
-    v.push_back(number("sampled.encoder_resolution", "m", "encoder resolution on x1, x3; 0 = off", C::NonNegative,
-                       [](Scenario& s) -> double& { return s.solver.sampled.sensors.encoder_resolution; }));
-    v.push_back(number("sampled.noise_std", "m", "measurement noise standard deviation", C::NonNegative,
-                       [](Scenario& s) -> double& { return s.solver.sampled.sensors.noise_std; }));
-    v.push_back(integer("sampled.noise_seed", "", "seed of the noise stream", 0, 1'000'000'000'000'000L,
+        [](Scenario& s) -> SampledDiscretization& { return s.solver.sampled.discretization; }), {SolverKind::Sampled}, "solver.kind = sampled"));
+    v.push_back(only_for(number("sampled.plant_max_step", "s", "largest RK4 substep of the plant", C::Positive,
+                       [](Scenario& s) -> double& { return s.solver.sampled.plant_max_step; }), {SolverKind::Sampled}, "solver.kind = sampled"));
+    v.push_back(only_for(number("sampled.encoder_resolution", "m", "encoder resolution on x1, x3; 0 = off", C::NonNegative,
+                       [](Scenario& s) -> double& { return s.solver.sampled.sensors.encoder_resolution; }), {SolverKind::Sampled}, "solver.kind = sampled"));
+    v.push_back(only_for(number("sampled.noise_std", "m", "measurement noise standard deviation", C::NonNegative,
+                       [](Scenario& s) -> double& { return s.solver.sampled.sensors.noise_std; }), {SolverKind::Sampled}, "solver.kind = sampled"));
+    v.push_back(only_for(integer("sampled.noise_seed", "", "seed of the noise stream", 0, 1'000'000'000'000'000L,
                         [](const Scenario& s) { return static_cast<long>(s.solver.sampled.sensors.noise_seed); },
-                        [](Scenario& s, long x) { s.solver.sampled.sensors.noise_seed = static_cast<std::uint64_t>(x); }));
-    v.push_back(number("sampled.u_max", "V", "amplifier limit; 0 = none", C::NonNegative,
-                       [](Scenario& s) -> double& { return s.solver.sampled.actuator.u_max; }));
-    v.push_back(integer("sampled.dac_bits", "bit", "DAC resolution over [-u_max, u_max]; 0 = off", 0, 32,
+                        [](Scenario& s, long x) { s.solver.sampled.sensors.noise_seed = static_cast<std::uint64_t>(x); }), {SolverKind::Sampled}, "solver.kind = sampled"));
+    v.push_back(only_for(number("sampled.u_max", "V", "amplifier limit; 0 = none", C::NonNegative,
+                       [](Scenario& s) -> double& { return s.solver.sampled.actuator.u_max; }), {SolverKind::Sampled}, "solver.kind = sampled"));
+    v.push_back(only_for(integer("sampled.dac_bits", "bit", "DAC resolution over [-u_max, u_max]; 0 = off", 0, 32,
                         [](const Scenario& s) { return long(s.solver.sampled.actuator.dac_bits); },
-                        [](Scenario& s, long x) { s.solver.sampled.actuator.dac_bits = static_cast<int>(x); }));
+                        [](Scenario& s, long x) { s.solver.sampled.actuator.dac_bits = static_cast<int>(x); }), {SolverKind::Sampled}, "solver.kind = sampled"));
     {
       ScenarioKey k{"sampled.delay", ScenarioKey::Type::Boolean, "", "one-sample computation delay",
                     ScenarioKey::Constraint::None, {}, {}, {}};
@@ -428,7 +461,7 @@ inline const std::vector<ScenarioKey>& scenario_keys() {
       k.set = [](Scenario& s, const ScenarioValue& x) {
         s.solver.sampled.actuator.one_sample_delay = std::get<bool>(x);
       };
-      v.push_back(k);
+      v.push_back(only_for(k, {SolverKind::Sampled}, "solver.kind = sampled"));
     }
     v.push_back(number("simulation.t_final", "s", "horizon", C::Positive,
                        [](Scenario& s) -> double& { return s.simulation.t_final; }));
@@ -445,6 +478,27 @@ inline const ScenarioKey* find_scenario_key(const std::string& key) {
   for (const auto& k : scenario_keys())
     if (k.key == key) return &k;
   return nullptr;
+}
+
+/// Sets key k to v (already type-checked) and records it in s.given.
+inline void assign(Scenario& s, const ScenarioKey& k, const ScenarioValue& v) {
+  k.set(s, v);
+  s.given.insert(k.key);
+}
+
+/// Whether key k has an effect in scenario s.
+inline bool key_applies(const ScenarioKey& k, const Scenario& s) { return !k.applies || k.applies(s); }
+
+inline void Scenario::require_given_keys_apply() const {
+  for (const std::string& name : given) {
+    const ScenarioKey* k = find_scenario_key(name);
+    if (!k || key_applies(*k, *this)) continue;
+    const std::string solver_text = std::string("solver.kind = ") +
+        (solver.kind == SolverKind::Cvode ? "cvode" : solver.kind == SolverKind::Euler ? "euler" : "sampled") +
+        (solver.phi.kind == Switching::Sign ? ", solver.switching = sign" : "");
+    throw adrc::invalid_argument(name + " is set but has no effect with " + solver_text + ": it applies only with " +
+                                 k->applies_to + "; remove the key or change the solver");
+  }
 }
 
 /// The valid key closest to `key` by edit distance (for "did you mean").
