@@ -28,10 +28,15 @@ def main():
     def get(name):
         return med.get(name)
 
+    e2e_path = os.path.join(root, "e2e.json")
+    e2e = json.load(open(e2e_path)) if os.path.exists(e2e_path) else {}
     cv, eu, od = get("PaperRun/cvode"), get("PaperRun/euler_1e-5"), get("PaperRun/odeint_dopri5")
     mc1, mc2 = get("MonteCarlo/threads/1"), get("MonteCarlo/threads/2")
     out = {
         "paper_run_wall_s": cv,
+        "example_fig08_wall_s": e2e.get("cvode", {}).get("median_s"),
+        "example_fig08_euler_wall_s": e2e.get("euler", {}).get("median_s"),
+        "example_fig08_note": "whole process, CSV (60 001 rows) and summary JSON written; median of 5",
         "euler_1e-5_wall_s": eu,
         "cvode_vs_euler_ratio": eu / cv if cv and eu else None,
         "cvode_vs_euler_error_band_max_rel_diff": acc["cvode_vs_euler_max_rel_diff"],
@@ -77,6 +82,10 @@ def main():
     rows = [
         ("paper_run_wall_s (CVODE, fig08, 60 s)", fmt(cv, "s")),
         ("euler_1e-5_wall_s (exact-sign Euler, Ts = 1e-5 s)", fmt(eu, "s")),
+        ("example_fig08_wall_s (whole process, CVODE, CSV written; target <= 0.1 s)",
+         fmt(out["example_fig08_wall_s"], "s")),
+        ("example_fig08_euler_wall_s (whole process, Euler 1e-5 s, CSV written)",
+         fmt(out["example_fig08_euler_wall_s"], "s")),
         ("cvode_vs_euler_ratio (target >= 10)", fmt(out["cvode_vs_euler_ratio"], "x")),
         ("error bands CVODE vs Euler, max rel. diff (must be <= 1 %)", f"{100 * acc['cvode_vs_euler_max_rel_diff']:.3f} %"),
         ("the same CVODE run with the former eps = 1e-6 m", fmt(get("PaperRun/cvode_eps1e-6"), "s")),

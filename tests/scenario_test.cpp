@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -41,20 +42,30 @@ TEST(Scenario, PrintedScenarioReadsBackUnchanged) {
 }
 
 TEST(Scenario, EveryKeyReadsBackWhatItSet) {
+  // All keys are set first, each to a value no other key gets, and only then read back: two
+  // keys bound to one field would make the earlier one read the later one's value.
   Scenario s;
+  s.solver.kind = SolverKind::Sampled;  // solver.ts reads the sampled sample time
+  std::vector<ScenarioValue> set;
+  long n = 0;
   for (const ScenarioKey& k : scenario_keys()) {
+    ++n;
     ScenarioValue v;
     switch (k.type) {
-      case ScenarioKey::Type::Number: v = 0.123; break;
-      case ScenarioKey::Type::Integer: v = k.int_max; break;
+      case ScenarioKey::Type::Number: v = 0.125 + 0.001 * static_cast<double>(n); break;
+      case ScenarioKey::Type::Integer: v = std::min(k.int_max, k.int_min + n); break;
       case ScenarioKey::Type::Boolean: v = true; break;
       case ScenarioKey::Type::Choice: v = k.choices.back(); break;
     }
-    if (k.key == "solver.ts") s.solver.kind = SolverKind::Euler;
+    if (k.key == "solver.kind") v = std::string("sampled");
     k.set(s, v);
+    set.push_back(v);
+  }
+  for (std::size_t i = 0; i < scenario_keys().size(); ++i) {
+    const ScenarioKey& k = scenario_keys()[i];
     const auto got = k.get(s);
     ASSERT_TRUE(got.has_value()) << k.key;
-    EXPECT_EQ(*got, v) << k.key;
+    EXPECT_EQ(*got, set[i]) << k.key;
   }
   // Keys are unique and grouped.
   for (std::size_t i = 0; i < scenario_keys().size(); ++i) {
@@ -82,6 +93,45 @@ TEST(Scenario, BaseAndOverridesCompose) {
   EXPECT_EQ(o.solver.cvode.max_order, 3);
   EXPECT_THROW(adrc_cli::apply_override(o, "sampled.delay=maybe"), adrc::invalid_argument);
   EXPECT_THROW(adrc_cli::apply_override(o, "noequals"), adrc::invalid_argument);
+}
+
+TEST(Scenario, KeysThatDoNotApplyAreRefusedAndNotPrinted) {
+  // Each solver-specific key, set for a solver that ignores it, fails validate() naming the key;
+  // for the solver it applies to, it passes and is printed.
+  struct Case {
+    const char* assignment;
+    const char* base_ignoring;  // a paper run whose default solver ignores the key
+    const char* base_using;     // one whose default solver uses it
+  };
+  const Case cases[] = {
+      {"truth.backlash=dead_zone", "fig09_tracking_d0.01", "fig12_tracking_d0.01_exp"},
+      {"sampled.u_max=3", "fig09_tracking_d0.01", "fig12_tracking_d0.01_exp"},
+      {"sampled.delay=true", "fig08_tracking_d0.001", "fig10_tracking_d0.001_exp"},
+      {"solver.ts=2e-5", "fig08_tracking_d0.001", "fig10_tracking_d0.001_exp"},
+      {"solver.rtol=1e-7", "fig12_tracking_d0.01_exp", "fig09_tracking_d0.01"},
+      {"solver.max_order=3", "fig12_tracking_d0.01_exp", "fig09_tracking_d0.01"},
+      {"solver.epsilon=1e-4", "fig12_tracking_d0.01_exp", "fig09_tracking_d0.01"},
+  };
+  for (const Case& c : cases) {
+    const std::string key = std::string(c.assignment).substr(0, std::string(c.assignment).find('='));
+    Scenario bad = paper_scenario(c.base_ignoring);
+    adrc_cli::apply_override(bad, c.assignment);
+    try {
+      bad.validate();
+      ADD_FAILURE() << c.assignment << " accepted for " << c.base_ignoring;
+    } catch (const adrc::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(key + " is set but has no effect with solver.kind = ", 0), 0u)
+          << e.what();
+    }
+    EXPECT_EQ(adrc_cli::scenario_json(paper_scenario(c.base_ignoring)).find("\"" + key.substr(key.find('.') + 1) + "\""),
+              std::string::npos)
+        << key << " printed for " << c.base_ignoring;
+    Scenario good = paper_scenario(c.base_using);
+    adrc_cli::apply_override(good, c.assignment);
+    EXPECT_NO_THROW(good.validate()) << c.assignment << " for " << c.base_using;
+    EXPECT_NE(adrc_cli::scenario_json(good).find("\"" + key.substr(key.find('.') + 1) + "\""), std::string::npos)
+        << key << " not printed for " << c.base_using;
+  }
 }
 
 TEST(Scenario, DocsCarryTheGeneratedKeyTable) {
