@@ -199,8 +199,8 @@ struct ScenarioKey {
   long int_min = 0, int_max = 0;  ///< Type::Integer: allowed range
   /// When the key has an effect; empty: always. applies_to says when, in words ("solver.kind =
   /// sampled"), for errors, --list-keys and docs/cli.md.
-  std::function<bool(const Scenario&)> applies;
-  std::string applies_to;
+  std::function<bool(const Scenario&)> applies{};
+  std::string applies_to{};
 
   std::string type_name() const {
     switch (type) {
