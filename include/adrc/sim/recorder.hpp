@@ -34,6 +34,7 @@
 #include <string>
 #include <utility>
 #include <vector>
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <sys/statvfs.h>
 #include <unistd.h>
@@ -179,6 +180,15 @@ class AtomicFile {
   void write(const char* data, std::size_t n) {
     if (!f_) throw io_error("'" + tmp_ + "' is already closed");
     if (std::fwrite(data, 1, n, f_) != n) fail_write(errno);
+#ifdef __linux__
+    // Start the write-back of every further MiB now (asynchronously), so that the fsync of
+    // commit() waits only for the tail instead of the whole file.
+    if ((unsynced_ += n) >= (std::size_t(1) << 20)) {
+      if (std::fflush(f_) != 0) fail_write(errno);
+      ::sync_file_range(::fileno(f_), 0, 0, SYNC_FILE_RANGE_WRITE);
+      unsynced_ = 0;
+    }
+#endif
   }
   void write(const std::string& s) { write(s.data(), s.size()); }
 
@@ -214,6 +224,7 @@ class AtomicFile {
 
   std::string path_, tmp_;
   std::FILE* f_ = nullptr;
+  std::size_t unsynced_ = 0;  ///< bytes written since the last write-back was started
 };
 
 /// Writes `contents` to `path` atomically (AtomicFile). Throws adrc::io_error.
@@ -307,8 +318,15 @@ class CsvWriter {
       std::rethrow_exception(error_);
     }
     if (!block_.empty()) queue_.push_back(std::move(block_));
-    block_ = {};
-    block_.reserve(kBlock);
+    // Reuse a block the writer has finished with: a fresh 0.6 MB allocation per block would be
+    // a new mmap and a page fault per 4 KiB every time.
+    if (!free_.empty()) {
+      block_ = std::move(free_.back());
+      free_.pop_back();
+    } else {
+      block_ = {};
+      block_.reserve(kBlock);
+    }
     work_.notify_one();
   }
   void stop(bool discard = false) {
@@ -336,6 +354,9 @@ class CsvWriter {
         text.clear();
         for (const Row& r : rows) append_csv_row(text, r);
         file_.write(text);
+        rows.clear();  // keeps its capacity for the next block
+        std::lock_guard<std::mutex> lock(mutex_);
+        free_.push_back(std::move(rows));
       } catch (...) {
         std::lock_guard<std::mutex> lock(mutex_);
         error_ = std::current_exception();
@@ -352,6 +373,7 @@ class CsvWriter {
   std::mutex mutex_;
   std::condition_variable work_, room_;
   std::deque<std::vector<Row>> queue_;
+  std::vector<std::vector<Row>> free_;  ///< formatted blocks, returned for reuse
   bool done_ = false;
   std::exception_ptr error_;
   std::thread thread_;
