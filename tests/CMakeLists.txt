@@ -44,12 +44,21 @@ if(TARGET adrc_sim)
   # One hour of simulated time: stability and no drift (label "long"; a few seconds).
   gtest_discover_tests(adrc_sim_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "LongRun.*"
                        PROPERTIES LABELS long TIMEOUT 900)
-  # The summary JSON of an example is valid JSON with the specified keys.
-  add_test(NAME example.summary_json_keys
-    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_summary.py
-            ${PROJECT_BINARY_DIR}/examples/smoke/summary/fig08_tracking_d0.001.json)
-  set_tests_properties(example.summary_json_keys PROPERTIES LABELS example
-                       FIXTURES_REQUIRED smoke_fig08_tracking_d0001)
+  # The summary JSON of every example smoke run is valid JSON with the specified keys.
+  set(ADRC_SMOKE_RUNS fig08_tracking_d0001:fig08_tracking_d0.001 fig09_tracking_d001:fig09_tracking_d0.01
+      fig11_regulation_d0001:fig11_regulation_d0.001 fig13_regulation_d001:fig13_regulation_d0.01
+      fig10_tracking_d0001_exp:fig10_tracking_d0.001_exp fig11_regulation_d0001_exp:fig11_regulation_d0.001_exp
+      fig12_tracking_d001_exp:fig12_tracking_d0.01_exp fig13_regulation_d001_exp:fig13_regulation_d0.01_exp)
+  foreach(pair IN LISTS ADRC_SMOKE_RUNS)
+    string(REPLACE ":" ";" pair "${pair}")
+    list(GET pair 0 ex)
+    list(GET pair 1 run)
+    add_test(NAME example.${ex}.summary_json_keys
+      COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_summary.py
+              ${PROJECT_BINARY_DIR}/examples/smoke/summary/${run}.json)
+    set_tests_properties(example.${ex}.summary_json_keys PROPERTIES LABELS example
+                         FIXTURES_REQUIRED smoke_${ex})
+  endforeach()
 endif()
 
 # The command-line tools from the shell: exit codes, messages, no partial output.

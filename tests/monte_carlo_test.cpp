@@ -186,3 +186,51 @@ TEST(MonteCarlo, BadSpecsAreNamed) {
 }
 
 }  // namespace
+
+namespace {
+
+// Known-answer vectors, so that "the same numbers on any machine" is tested rather than assumed.
+// The expected values come from an independent Python implementation of the published
+// algorithms (arbitrary-precision integers, IEEE doubles), itself checked against the authors'
+// vectors: SplitMix64 from state 0 gives 0xe220a8397b1dcdaf, 0x6e789e6aa1b965f4,
+// 0x06c45d188009454f; xoshiro256** from the state {1, 2, 3, 4} gives 11520, 0, 1509978240,
+// 1215971899390074240 (the latter is not reachable through the seeding constructor, so the
+// SplitMix64-seeded stream is checked instead).
+TEST(Random, KnownAnswerVectors) {
+  std::uint64_t state = 0;
+  EXPECT_EQ(adrc::sim::splitmix64(state), 0xe220a8397b1dcdafULL);
+  EXPECT_EQ(adrc::sim::splitmix64(state), 0x6e789e6aa1b965f4ULL);
+  EXPECT_EQ(adrc::sim::splitmix64(state), 0x06c45d188009454fULL);
+  adrc::sim::Xoshiro256ss x(42);
+  EXPECT_EQ(x.next(), 0x15780b2e0c2ec716ULL);
+  EXPECT_EQ(x.next(), 0x6104d9866d113a7eULL);
+  EXPECT_EQ(x.next(), 0xae17533239e499a1ULL);
+  EXPECT_EQ(adrc::sim::seed_for(1, 0), 0x5e41ab087439611eULL);
+  EXPECT_EQ(adrc::sim::seed_for(1, 1), 0x23a7f6b5d2d552d8ULL);
+  EXPECT_EQ(adrc::sim::seed_for(1, 2), 0x2d826501f134ef03ULL);
+}
+
+TEST(Random, DrawParametersKnownAnswers) {
+  adrc::sim::MonteCarloSpec spec;  // seed 1, ±10 % on all eight parameters
+  adrc::PlantParameters<double> nominal;
+  nominal.m1 = 0.49;
+  nominal.m2 = 0.49;
+  nominal.k1 = 121.61;
+  nominal.k2 = 77.81;
+  nominal.b1 = 1.73;
+  nominal.b2 = 1.84;
+  nominal.ka = 1.19;
+  nominal.d = 0.001;
+  const double want[2][8] = {
+      {0.4779457614810081, 0.5304536410130649, 110.0186541211646, 71.45561043860049,
+       1.6928275440323626, 1.7170414415296356, 1.1597788616304812, 0.0010147670681825058},
+      {0.5182542360483676, 0.4840713483783034, 133.3817521702059, 76.22332957659897,
+       1.7913551709859032, 1.8586612915936915, 1.0804765221995267, 0.0010170506605960252}};
+  for (long i = 0; i < 2; ++i) {
+    const auto t = adrc::sim::draw_parameters(spec, nominal, i);
+    const double got[8] = {t.m1, t.m2, t.k1, t.k2, t.b1, t.b2, t.ka, t.d};
+    for (int j = 0; j < 8; ++j) EXPECT_EQ(got[j], want[i][j]) << "run " << i << " parameter " << j;
+  }
+}
+
+}  // namespace
