@@ -5,7 +5,9 @@
 # a crash leaves its reproducer in build-fuzz/ and fails the script.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-./scripts/install-deps.sh
+# clang++ with the libFuzzer and sanitizer runtimes (on a fresh Debian 12 machine already; a
+# machine without them gets them from apt like every other dependency).
+ADRC_EXTRA_PACKAGES="clang libclang-rt-14-dev" ./scripts/install-deps.sh
 seconds=${FUZZ_SECONDS:-30}
 out=build-fuzz
 mkdir -p "$out"

@@ -22,6 +22,13 @@ adrc_test_binary(adrc_core_tests ${ADRC_CORE_TESTS})
 target_link_libraries(adrc_core_tests PRIVATE adrc::adrc)
 gtest_discover_tests(adrc_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
 
+# The committed fuzz corpus, replayed through each target's entry point (no libFuzzer needed).
+add_executable(fuzz_numerics_replay fuzz/fuzz_numerics.cpp fuzz/replay_main.cpp)
+target_link_libraries(fuzz_numerics_replay PRIVATE adrc::adrc adrc_warnings)
+add_test(NAME fuzz.numerics.corpus
+         COMMAND fuzz_numerics_replay ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/numerics)
+set_tests_properties(fuzz.numerics.corpus PROPERTIES LABELS fuzz)
+
 # Packaging: install the tree and build a consumer project against it with find_package.
 add_test(NAME packaging.find_package_consumer
   COMMAND ${CMAKE_COMMAND}
@@ -74,6 +81,12 @@ if(TARGET adrc-sim)
   target_compile_definitions(scenario_test PRIVATE ADRC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(scenario_test PRIVATE adrc::sim nlohmann_json::nlohmann_json GTest::gtest_main adrc_warnings)
   gtest_discover_tests(scenario_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli)
+  add_executable(fuzz_scenario_replay fuzz/fuzz_scenario.cpp fuzz/replay_main.cpp)
+  target_include_directories(fuzz_scenario_replay PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(fuzz_scenario_replay PRIVATE adrc::sim nlohmann_json::nlohmann_json adrc_warnings)
+  add_test(NAME fuzz.scenario.corpus
+           COMMAND fuzz_scenario_replay ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/scenario)
+  set_tests_properties(fuzz.scenario.corpus PROPERTIES LABELS fuzz)
   add_test(NAME cli.sim
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sim_cli_test.sh
             $<TARGET_FILE:adrc-sim> ${CMAKE_CURRENT_BINARY_DIR}/cli-sim)

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "temp_dir.hpp"
+
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -23,9 +25,8 @@ MonteCarloSpec short_spec() {
 }
 
 std::string tmp_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() /
-          ("adrc_mc_" + std::to_string(::getpid()) + "_" + name))
-      .string();
+  static const adrc_test::TempDir dir("adrc_mc");  // one fresh directory per test process
+  return (dir / name).string();
 }
 
 TEST(MonteCarlo, SameSeedIsBitForBitOnOneAndTwoThreads) {

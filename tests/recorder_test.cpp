@@ -17,6 +17,7 @@
 #include "adrc/sim/json.hpp"
 #include "adrc/sim/metrics.hpp"
 #include "adrc/sim/simulate.hpp"
+#include "temp_dir.hpp"
 
 namespace {
 
@@ -133,8 +134,8 @@ std::string read(const std::string& path) {
 }
 
 TEST(Csv, HeaderCarriesUnitsAndFileAppearsAtomically) {
-  const auto dir = std::filesystem::temp_directory_path() / "adrc_csv_test";
-  std::filesystem::create_directories(dir);
+  const adrc_test::TempDir tmp("adrc_csv_test");
+  const auto& dir = tmp.path();
   const std::string path = (dir / "a.csv").string();
   std::vector<Row> rows = {row_at(0, 0.5, 1), row_at(0.001, -0.25, 2)};
   adrc::sim::write_csv(path, rows);
@@ -170,9 +171,8 @@ TEST(Csv, NeverReplacesADevice) {
 TEST(Csv, FullDiskThrowsAndLeavesNoFile) {
   // A full file system, simulated without privileges by a file-size limit: writes past 4 KiB
   // fail with EFBIG (SIGXFSZ ignored). Neither the target nor the temporary file may remain.
-  const auto dir = std::filesystem::temp_directory_path() / "adrc_csv_test_full";
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
+  const adrc_test::TempDir tmp("adrc_csv_test_full");
+  const auto& dir = tmp.path();
   struct rlimit old {};
   ASSERT_EQ(getrlimit(RLIMIT_FSIZE, &old), 0);
   struct rlimit small = old;
@@ -193,9 +193,8 @@ TEST(Csv, FullDiskThrowsAndLeavesNoFile) {
 }
 
 TEST(Csv, RefusesNonFiniteValues) {
-  const auto dir = std::filesystem::temp_directory_path() / "adrc_csv_test_nan";
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
+  const adrc_test::TempDir tmp("adrc_csv_test_nan");
+  const auto& dir = tmp.path();
   Row r = row_at(0.5, NAN, 0);
   try {
     adrc::sim::write_csv((dir / "n.csv").string(), {r});
@@ -204,13 +203,6 @@ TEST(Csv, RefusesNonFiniteValues) {
     EXPECT_STREQ(e.what(), "refusing to write a non-finite value in column 'e1 [m]' at t = 0.5 s");
   }
   EXPECT_TRUE(std::filesystem::is_empty(dir));
-}
-
-// A fresh directory per test (mkdtemp), so that parallel or repeated runs never share files.
-std::filesystem::path unique_dir(const char* stem) {
-  std::string t = (std::filesystem::temp_directory_path() / (std::string(stem) + ".XXXXXX")).string();
-  if (!::mkdtemp(t.data())) throw std::runtime_error("mkdtemp failed");
-  return t;
 }
 
 std::vector<std::string> split(const std::string& line) {
@@ -236,7 +228,8 @@ TEST(Csv, EveryCellParsesBackToTheExactDouble) {
     if (rows.size() > 3000) break;
     rows.push_back(r);
   }
-  const auto dir = unique_dir("adrc_csv_roundtrip");
+  const adrc_test::TempDir tmp("adrc_csv_roundtrip");
+  const auto& dir = tmp.path();
   const std::string path = (dir / "r.csv").string();
   adrc::sim::write_csv(path, rows);
   std::ifstream in(path);
@@ -255,11 +248,11 @@ TEST(Csv, EveryCellParsesBackToTheExactDouble) {
     }
   }
   EXPECT_EQ(k, rows.size());
-  std::filesystem::remove_all(dir);
 }
 
 TEST(Csv, StreamedFileAppearsOnlyAtCommitAndHoldsEveryRow) {
-  const auto dir = unique_dir("adrc_csv_stream");
+  const adrc_test::TempDir tmp("adrc_csv_stream");
+  const auto& dir = tmp.path();
   const std::string path = (dir / "s.csv").string();
   const std::size_t n = 10 * adrc::sim::CsvWriter::kBlock + 17;  // many blocks and a partial one
   {
@@ -284,11 +277,11 @@ TEST(Csv, StreamedFileAppearsOnlyAtCommitAndHoldsEveryRow) {
     ++files;
   }
   EXPECT_EQ(files, 1u);
-  std::filesystem::remove_all(dir);
 }
 
 TEST(Csv, StreamedNonFiniteValueFailsTheWriteAndLeavesNothing) {
-  const auto dir = unique_dir("adrc_csv_stream_nan");
+  const adrc_test::TempDir tmp("adrc_csv_stream_nan");
+  const auto& dir = tmp.path();
   std::string what;
   try {
     adrc::sim::CsvWriter w((dir / "n.csv").string());
@@ -303,21 +296,21 @@ TEST(Csv, StreamedNonFiniteValueFailsTheWriteAndLeavesNothing) {
   }
   EXPECT_EQ(what, "refusing to write a non-finite value in column 'x3 [m]' at t = 5 s");
   EXPECT_TRUE(std::filesystem::is_empty(dir));
-  std::filesystem::remove_all(dir);
 }
 
 TEST(Csv, AbandonedStreamLeavesNothing) {
-  const auto dir = unique_dir("adrc_csv_stream_abandon");
+  const adrc_test::TempDir tmp("adrc_csv_stream_abandon");
+  const auto& dir = tmp.path();
   {
     adrc::sim::CsvWriter w((dir / "a.csv").string());
     for (std::size_t i = 0; i < 5 * adrc::sim::CsvWriter::kBlock; ++i) w.write(row_at(0, 0, 0));
   }  // no commit(): a run that failed or was stopped
   EXPECT_TRUE(std::filesystem::is_empty(dir));
-  std::filesystem::remove_all(dir);
 }
 
 TEST(Csv, StreamedWriteOnAFullDiskThrowsAndLeavesNothing) {
-  const auto dir = unique_dir("adrc_csv_stream_full");
+  const adrc_test::TempDir tmp("adrc_csv_stream_full");
+  const auto& dir = tmp.path();
   struct rlimit old {};
   ASSERT_EQ(getrlimit(RLIMIT_FSIZE, &old), 0);
   struct rlimit small = old;
@@ -338,7 +331,6 @@ TEST(Csv, StreamedWriteOnAFullDiskThrowsAndLeavesNothing) {
   EXPECT_NE(what.find("cannot write"), std::string::npos) << what;
   EXPECT_NE(what.find("File too large"), std::string::npos) << what;
   EXPECT_TRUE(std::filesystem::is_empty(dir));
-  std::filesystem::remove_all(dir);
 }
 
 TEST(Json, WritesNestedStructureAndRejectsNonFinite) {

@@ -7,6 +7,8 @@
 // unintended changes, not against the paper: the paper comparison is in docs/reproduction.md.
 #include <gtest/gtest.h>
 
+#include "temp_dir.hpp"
+
 #include <cctype>
 #include <string>
 
@@ -48,7 +50,8 @@ TEST_P(Regression, PhaseBandsCsvColumnsAndNoNaN) {
     EXPECT_NEAR(res.phases[k].max_abs_u, s.u[k], 0.03 * s.u[k]) << s.run << " " << res.phases[k].name;
   }
   EXPECT_EQ(res.rows.size(), 60001u);
-  const auto path = std::filesystem::temp_directory_path() / (std::string(s.run) + "_regression.csv");
+  const adrc_test::TempDir tmp("adrc_regression");
+  const auto path = tmp / (std::string(s.run) + ".csv");
   adrc::sim::write_csv(path.string(), res.rows);
   std::ifstream f(path);
   std::string line;
