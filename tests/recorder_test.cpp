@@ -168,25 +168,34 @@ TEST(Csv, NeverReplacesADevice) {
   }
 }
 
-TEST(Csv, FullDiskThrowsAndLeavesNoFile) {
-  // A full file system, simulated without privileges by a file-size limit: writes past 4 KiB
-  // fail with EFBIG (SIGXFSZ ignored). Neither the target nor the temporary file may remain.
-  const adrc_test::TempDir tmp("adrc_csv_test_full");
-  const auto& dir = tmp.path();
+// Runs write() under a file-size limit of `limit` bytes (a full file system, simulated without
+// privileges: writes past it fail with EFBIG, SIGXFSZ ignored) and returns the io_error's message.
+template <typename Write>
+std::string io_error_under_file_limit(rlim_t limit, Write&& write) {
   struct rlimit old {};
-  ASSERT_EQ(getrlimit(RLIMIT_FSIZE, &old), 0);
+  if (getrlimit(RLIMIT_FSIZE, &old) != 0) return "getrlimit failed";
   struct rlimit small = old;
-  small.rlim_cur = 4096;
+  small.rlim_cur = limit;
   auto* previous = std::signal(SIGXFSZ, SIG_IGN);
-  ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &small), 0);
+  if (setrlimit(RLIMIT_FSIZE, &small) != 0) return "setrlimit failed";
   std::string what;
   try {
-    adrc::sim::write_file_atomically((dir / "big.csv").string(), std::string(1 << 20, 'x'));
+    write();
   } catch (const adrc::io_error& e) {
     what = e.what();
   }
   setrlimit(RLIMIT_FSIZE, &old);
   std::signal(SIGXFSZ, previous);
+  return what;
+}
+
+TEST(Csv, FullDiskThrowsAndLeavesNoFile) {
+  // Neither the target nor the temporary file may remain.
+  const adrc_test::TempDir tmp("adrc_csv_test_full");
+  const auto& dir = tmp.path();
+  const std::string what = io_error_under_file_limit(4096, [&] {
+    adrc::sim::write_file_atomically((dir / "big.csv").string(), std::string(1 << 20, 'x'));
+  });
   EXPECT_NE(what.find("cannot write"), std::string::npos) << what;
   EXPECT_NE(what.find("File too large"), std::string::npos) << what;
   EXPECT_TRUE(std::filesystem::is_empty(dir));
@@ -311,23 +320,12 @@ TEST(Csv, AbandonedStreamLeavesNothing) {
 TEST(Csv, StreamedWriteOnAFullDiskThrowsAndLeavesNothing) {
   const adrc_test::TempDir tmp("adrc_csv_stream_full");
   const auto& dir = tmp.path();
-  struct rlimit old {};
-  ASSERT_EQ(getrlimit(RLIMIT_FSIZE, &old), 0);
-  struct rlimit small = old;
-  small.rlim_cur = 64 * 1024;
-  auto* previous = std::signal(SIGXFSZ, SIG_IGN);
-  ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &small), 0);
-  std::string what;
-  try {
+  const std::string what = io_error_under_file_limit(64 * 1024, [&] {
     adrc::sim::CsvWriter w((dir / "big.csv").string());
     for (std::size_t i = 0; i < 20 * adrc::sim::CsvWriter::kBlock; ++i)
       w.write(row_at(1.0 / 3.0, 1.0 / 7.0, 1.0 / 9.0));
     w.commit();
-  } catch (const adrc::io_error& e) {
-    what = e.what();
-  }
-  setrlimit(RLIMIT_FSIZE, &old);
-  std::signal(SIGXFSZ, previous);
+  });
   EXPECT_NE(what.find("cannot write"), std::string::npos) << what;
   EXPECT_NE(what.find("File too large"), std::string::npos) << what;
   EXPECT_TRUE(std::filesystem::is_empty(dir));
