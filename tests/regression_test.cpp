@@ -1,10 +1,19 @@
 // Regression test of the four paper runs (full 60 s, the reproduction's CVODE settings):
-// every phase's max|e1| and max|u| against the values stored below within 3 %, and the CSV
+// every phase's max|e1| against the values stored below within 1 %, max|u| within 3 % (and, in
+// the uncompensated phase of the regulation runs, against the pulse-edge formula), and the CSV
 // written by the example path has the right columns and no NaN.
 //
 // The stored values were produced by this code with ./scripts/reproduce.sh (BDF order <= 2,
-// eps = 1e-5 m, atol = eps/100 on positions); they are the numbers of docs/reproduction.md. They guard against
-// unintended changes, not against the paper: the paper comparison is in docs/reproduction.md.
+// eps = 1e-5 m, atol = eps/100 on positions); they are the numbers of docs/reproduction.md. They
+// guard against unintended changes, not against the paper. Their independent anchors: the
+// library's Euler path at 1e-5 s agrees with an oracle written separately from the paper within
+// 0.5 % on every band (tests/oracle_test.cpp), and CVODE agrees with that Euler path within
+// 0.5 % on every band (docs/reproduction.md, convergence table; PaperRuns/CvodeVsEuler asserts
+// it on fig08 and fig09). So 1 % on the bands leaves room for the two, and no more. Exception:
+// fig11's uncompensated band (1.5e-5 m, 1.5 % of d) moves by up to 3 % with rounding-level
+// changes of the right-hand side (CVODE takes another step sequence), so it keeps 5 %. max|u|
+// keeps 3 %: in the chattering phases it is the peak of a sample-level oscillation (the
+// convergence table shows −4 % from ε = 1e-6 to 1e-5 m for fig09's Γ̃+Ψ̃ phase).
 #include <gtest/gtest.h>
 
 #include "temp_dir.hpp"
@@ -46,8 +55,22 @@ TEST_P(Regression, PhaseBandsCsvColumnsAndNoNaN) {
   const auto res = adrc::sim::run_paper(adrc::sim::paper_run(s.run), adrc::sim::SolverSettings{});
   ASSERT_EQ(res.phases.size(), 3u);
   for (int k = 0; k < 3; ++k) {
-    EXPECT_NEAR(res.phases[k].max_abs_e1, s.e1[k], 0.03 * s.e1[k]) << s.run << " " << res.phases[k].name;
+    const double band_tol = (std::string(s.run) == "fig11_regulation_d0.001" && k == 0) ? 0.05 : 0.01;
+    EXPECT_NEAR(res.phases[k].max_abs_e1, s.e1[k], band_tol * s.e1[k]) << s.run << " " << res.phases[k].name;
     EXPECT_NEAR(res.phases[k].max_abs_u, s.u[k], 0.03 * s.u[k]) << s.run << " " << res.phases[k].name;
+  }
+  if (std::string(s.run).find("regulation") != std::string::npos) {
+    // The uncompensated phase's max|u| is the jump of u at a pulse edge, fixed by the gains:
+    // r jumps by Δr, so (35) moves x1r by Δx1r = Δr·(1 + kp1·m2/k2) (through −kp1·e1), and (36)
+    // moves u by Δx1r·((k1 + k2) + kp2·m1)/ka (through (k1+k2)/m1·x1r and −kp2·e3). At t = 0
+    // the loop is exactly at rest, so |u(0)| is that jump; before later rising edges (r = 0)
+    // it is near rest (|u| < 0.1 V): hence 0.5 %.
+    const adrc::PlantParameters<double> p;
+    const adrc::ControllerGains<double> g;
+    const double dr = 0.01;
+    const double dx1r = dr * (1.0 + g.kp1 * p.m2 / p.k2);
+    const double du = dx1r * ((p.k1 + p.k2) + g.kp2 * p.m1) / p.ka;
+    EXPECT_NEAR(res.phases[0].max_abs_u, du, 5e-3 * du) << s.run << ": pulse-edge jump of u";
   }
   EXPECT_EQ(res.rows.size(), 60001u);
   const adrc_test::TempDir tmp("adrc_regression");

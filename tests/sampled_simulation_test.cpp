@@ -57,6 +57,39 @@ TEST(SampledSimulation, IdealLoopConvergesToTheContinuousLoop) {
   EXPECT_LT(gap[2], 0.02);
 }
 
+// The exact-ZOH filter discretization (SampledDiscretization::ZohFilters, otherwise never run by
+// a test) against the Euler filters and against the continuous loop, over the same 25 s of fig08:
+// the two discretizations differ by O(ωc·Ts) (ωc·Ts = 5e-3 at 1e-4 s), so their band gap must
+// shrink with Ts and be below 0.5 % at 1e-5 s; and the ZOH path converges to the continuous loop
+// as the Euler path does (within 2 % at the paper's Ts, the CVODE-vs-Euler agreement).
+TEST(SampledSimulation, ZohFiltersConvergeToEulerFiltersAndToTheContinuousLoop) {
+  const PaperRun& run = paper_run("fig08_tracking_d0.001");
+  SimulationOptions opt;
+  opt.t_final = 25.0;
+  const RunResult cont = run_paper(run, SolverSettings{}, opt);
+  std::vector<double> zoh_vs_euler, zoh_vs_cont;
+  for (double ts : {1e-4, 2e-5, 1e-5}) {
+    SampledOptions zoh = SampledOptions::ideal(ts);
+    zoh.discretization = adrc::SampledDiscretization::ZohFilters;
+    SampledOptions eul = SampledOptions::ideal(ts);
+    eul.discretization = adrc::SampledDiscretization::Euler;
+    const RunResult z = run_paper(run, experiment_settings(zoh), opt);
+    const RunResult e = run_paper(run, experiment_settings(eul), opt);
+    ASSERT_EQ(z.phases.size(), 2u);
+    double ze = 0, zc = 0;
+    for (std::size_t i = 0; i < 2; ++i) {
+      ze = std::max(ze, std::abs(z.phases[i].max_abs_e1 / e.phases[i].max_abs_e1 - 1));
+      zc = std::max(zc, std::abs(z.phases[i].max_abs_e1 / cont.phases[i].max_abs_e1 - 1));
+    }
+    zoh_vs_euler.push_back(ze);
+    zoh_vs_cont.push_back(zc);
+  }
+  EXPECT_LT(zoh_vs_euler[2], zoh_vs_euler[0]);
+  EXPECT_LT(zoh_vs_euler[2], 0.005);
+  EXPECT_LT(zoh_vs_cont[2], zoh_vs_cont[0]);
+  EXPECT_LT(zoh_vs_cont[2], 0.02);
+}
+
 // The documented order within a sample, restated by hand: read (quantize) → u → update → hold.
 TEST(SampledSimulation, OneSampleIsReadComputeUpdateThenHold) {
   for (bool delay : {false, true}) {
