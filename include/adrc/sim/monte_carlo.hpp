@@ -160,32 +160,29 @@ inline MonteCarloResult run_monte_carlo_one(const MonteCarloSpec& spec, long i) 
   SimulationOptions opt;
   opt.t_final = spec.t_final;
   if (opt.output_dt > opt.t_final) opt.output_dt = opt.t_final;
-  std::vector<Row> rows;
-  rows.reserve(static_cast<std::size_t>(opt.num_outputs() + 1));
   try {
     const ClosedLoop<double> loop(cfg);
     const double t_end = static_cast<double>(opt.num_outputs()) * opt.output_dt;
+    // The bands online: memory does not grow with the horizon.
+    PhaseAccumulator bands(run.kind, cfg.schedule, t_end, loop.events(0.0, t_end));
     if (spec.model == MonteCarloModel::Continuous) {
+      double max_abs_u = 0;  // assigned only when the run completes
       simulate_cvode(loop, State12::Zero(), opt, settings.cvode, [&](double t, const State12& x) {
         const auto s = loop.evaluate(t, x);
-        Row r{};
-        r.t = t;
-        r.e1 = s.ctrl.e1;
-        r.u = s.ctrl.u;
-        rows.push_back(r);
+        bands.add(t, s.ctrl.e1, s.ctrl.u);
+        max_abs_u = std::max(max_abs_u, std::abs(s.ctrl.u));
       });
-      for (const Row& r : rows) res.max_abs_u = std::max(res.max_abs_u, std::abs(r.u));
+      res.max_abs_u = max_abs_u;
       res.hit_limit = res.max_abs_u > spec.u_limit;
     } else {
       SampledOptions so = settings.sampled;
       so.sensors.noise_seed = seed_for(spec.seed, static_cast<std::uint64_t>(i));
       so.actuator.u_max = spec.u_limit;
-      const SampledStats st = simulate_sampled(cfg, so, opt, [&](const SampledRow& r) { rows.push_back(r.row); });
+      const SampledStats st = simulate_sampled(cfg, so, opt, [&](const SampledRow& r) { bands.add(r.row); });
       res.max_abs_u = st.max_abs_u_command;
       res.hit_limit = st.saturated_samples > 0;
     }
-    for (const PhaseMetrics& p : phase_metrics(rows, run.kind, cfg.schedule, t_end, loop.events(0.0, t_end)))
-      res.bands.push_back(p.max_abs_e1);
+    for (const PhaseMetrics& p : bands.result()) res.bands.push_back(p.max_abs_e1);
   } catch (const solver_error& e) {
     res.diverged = true;
     res.bands.clear();

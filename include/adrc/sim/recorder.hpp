@@ -262,13 +262,6 @@ inline void append_csv_row(std::string& out, const Row& r) {
   out.append(buf, static_cast<std::size_t>(p - buf));
 }
 
-/// The CSV text of rows (header with units, shortest round-trip numbers).
-inline std::string csv_text(const std::vector<Row>& rows) {
-  std::string out = csv_header();
-  for (const Row& r : rows) append_csv_row(out, r);
-  return out;
-}
-
 /// A CSV file written row by row as a run produces them, so that memory does not grow with the
 /// horizon; atomic like AtomicFile (commit() at the end, nothing left behind otherwise).
 ///
