@@ -42,7 +42,7 @@ set_tests_properties(packaging.find_package_consumer PROPERTIES LABELS packaging
 # The CVODE harness and the paper runs.
 if(TARGET adrc_sim)
   set(ADRC_SIM_TESTS cvode_integrator simulate recorder regression sampled_simulation monte_carlo
-                     long_run oracle)
+                     long_run oracle estimates)
   list(TRANSFORM ADRC_SIM_TESTS APPEND _test.cpp)
   adrc_test_binary(adrc_sim_tests ${ADRC_SIM_TESTS})
   target_link_libraries(adrc_sim_tests PRIVATE adrc::sim)

@@ -6,6 +6,8 @@
 
 #include <complex>
 
+#include "asymmetric.hpp"
+
 namespace {
 
 // Coefficients of ∏(s − λi), highest power first.
@@ -18,9 +20,11 @@ Eigen::Matrix<double, 5, 1> poly_from_roots(const Eigen::Vector4cd& r) {
 }
 
 TEST(CascadeAnalysis, EigenvaluesAreRootsOfTheHandDerivedPolynomial) {
-  const adrc::PlantParameters<double> p;
-  for (auto [kp2, kd2] : {std::pair{7533.0, 174.7}, {400.0, 5.0}, {0.0, 20.0}}) {
-    adrc::ControllerGains<double> g;
+  // Asymmetric plant and outer gains (m1 ≠ m2, k1 ≠ k2, b1 ≠ b2; kp1, kd1 not the paper's), so
+  // that a swapped coefficient in cascade_analysis.hpp changes the polynomial.
+  const adrc::PlantParameters<double> p = adrc_test::asymmetric_nominal();
+  for (auto [kp2, kd2] : {std::pair{6900.0, 163.0}, {400.0, 5.0}, {0.0, 20.0}}) {
+    adrc::ControllerGains<double> g = adrc_test::asymmetric_gains();
     g.kp2 = kp2;
     g.kd2 = kd2;
     const double kap = p.k2 / p.m2, b2 = p.b2 / p.m2, b1 = p.b1 / p.m1;
@@ -35,6 +39,8 @@ TEST(CascadeAnalysis, EigenvaluesAreRootsOfTheHandDerivedPolynomial) {
   }
 }
 
+// A property of the paper's plant with our default kp2, kd2 (docs/model.md), so the paper's
+// values here.
 TEST(CascadeAnalysis, DefaultsAreStableAndInnerIsFiveTimesFaster) {
   const adrc::PlantParameters<double> p;
   const adrc::ControllerGains<double> g;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "adrc/ideal_controller.hpp"
+#include "asymmetric.hpp"
 
 namespace {
 
@@ -16,7 +17,10 @@ using adrc::ControllerGains;
 using adrc::PlantParameters;
 
 TEST(CascadedController, LawsMatchEq35And36ByHand) {
-  const CascadedController<double> c;  // nominal plant, default gains
+  // Asymmetric nominal plant and gains (tests/asymmetric.hpp); the expected values below are
+  // written with the literal numbers, so that an m1<->m2, k1<->k2 or b1<->b2 swap in (35)/(36)
+  // changes the library's result but not the expectation.
+  const CascadedController<double> c(adrc_test::asymmetric_nominal(), adrc_test::asymmetric_gains());
   adrc::ControllerInput<double> in;
   in.ref = {0.004, 0.009, -0.004, 0, 0};
   in.y1 = 0.006;
@@ -27,15 +31,17 @@ TEST(CascadedController, LawsMatchEq35And36ByHand) {
   in.psi_hat = -0.3;
   const auto o = c.compute(in, {true, true});
   const double e1 = 0.0035 - 0.004, e2 = 0.011 - 0.009;
-  const double k2m2 = 77.81 / 0.49, b2m2 = 1.84 / 0.49;
-  const double x1r = (k2m2 * 0.004 + b2m2 * 0.009 - 0.004 - 0.07 - 158.8 * e1 - 3.76 * e2) / k2m2;
+  // (35): m2 = 0.42, k2 = 69.5, b2 = 2.13, kp1 = 140, kd1 = 4.3.
+  const double k2m2 = 69.5 / 0.42, b2m2 = 2.13 / 0.42;
+  const double x1r = (k2m2 * 0.004 + b2m2 * 0.009 - 0.004 - 0.07 - 140.0 * e1 - 4.3 * e2) / k2m2;
   EXPECT_NEAR(o.e1, e1, 1e-15);
   EXPECT_NEAR(o.e2_hat, e2, 1e-15);
   EXPECT_NEAR(o.x1r, x1r, 1e-14);
   const double e3 = 0.006 - x1r;
   EXPECT_NEAR(o.e3, e3, 1e-14);
-  const double u = 0.49 / 1.19 *
-                   (-77.81 / 0.49 * 0.0035 + 199.42 / 0.49 * x1r + 0.3 - 7533.0 * e3 - 174.7 * -0.02);
+  // (36): m1 = 0.55, ka = 1.31, k1 + k2 = 200.5, kp2 = 6900, kd2 = 163.
+  const double u = 0.55 / 1.31 *
+                   (-69.5 / 0.55 * 0.0035 + 200.5 / 0.55 * x1r + 0.3 - 6900.0 * e3 - 163.0 * -0.02);
   EXPECT_NEAR(o.u, u, 1e-12);
   // Switches: without compensation Γ̃ and Ψ̃ have no effect.
   const auto off = c.compute(in, {false, false});
@@ -57,9 +63,9 @@ TEST(CascadedController, MatchesEq39NumbersForX1r) {
 // (t, e1, e3) and checks the error dynamics by central second differences.
 void check_ideal_error_dynamics(const PlantParameters<double>& nominal,
                                 const PlantParameters<double>& truth,
-                                const adrc::TwoMassPlant<double>::State& x0) {
+                                const adrc::TwoMassPlant<double>::State& x0,
+                                const ControllerGains<double>& g = adrc_test::asymmetric_gains()) {
   const adrc::TwoMassPlant<double> plant(nominal, truth);
-  const ControllerGains<double> g;
   const adrc::IdealController<double> ideal(plant, g);
   const adrc::SineReference<double> ref;
   auto f = [&](double t, const adrc::TwoMassPlant<double>::State& x) {
@@ -116,25 +122,21 @@ void check_ideal_error_dynamics(const PlantParameters<double>& nominal,
 }
 
 TEST(IdealController, ErrorDynamicsAreEq25And23) {
-  PlantParameters<double> p;
-  // x3 − x1 = −0.02 = −20 d: the spring is engaged throughout the 30 ms window.
+  const PlantParameters<double> p = adrc_test::asymmetric_nominal();
+  // x3 − x1 = −0.02 = −10 d: the spring is engaged throughout the 30 ms window.
   check_ideal_error_dynamics(p, p, {0.02, 0.0, 0.0, 0.0});
 }
 
 TEST(IdealController, ErrorDynamicsHoldUnderParameterMismatch) {
-  PlantParameters<double> nominal, truth;
-  truth.m2 = 0.55;
-  truth.k2 = 70.0;
-  truth.b1 = 2.0;
-  truth.ka = 1.1;
-  check_ideal_error_dynamics(nominal, truth, {0.02, 0.0, 0.0, 0.0});
+  check_ideal_error_dynamics(adrc_test::asymmetric_nominal(), adrc_test::asymmetric_truth(),
+                             {0.02, 0.0, 0.0, 0.0});
 }
 
 TEST(IdealController, NeedsLargeControlInsideTheGap) {
   // Inside the gap the coupling x1 → x3 is DZ'(0) = 1 − tanh 5 ≈ 9.1e-5 (see header).
-  const PlantParameters<double> p;
+  const PlantParameters<double> p = adrc_test::asymmetric_nominal();  // d = 2 mm, ρ = 10/d
   const adrc::TwoMassPlant<double> plant(p);
-  const adrc::IdealController<double> ideal(plant);
+  const adrc::IdealController<double> ideal(plant, adrc_test::asymmetric_gains());
   const auto in_gap = ideal.compute({0.0, 0.0, 0.0, 0.001}, {});
   const auto engaged = ideal.compute({0.0, 0.0, 0.01, 0.001}, {});
   EXPECT_NEAR(in_gap.solvability, 1 - std::tanh(5.0), 1e-12);  // 9.08e-5

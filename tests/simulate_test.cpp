@@ -3,9 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "adrc/sim/paper_runs.hpp"
+#include "asymmetric.hpp"
 
 namespace {
 
@@ -24,10 +27,10 @@ TEST(Simulate, EventsAreTheSwitchesAndPulseEdges) {
 }
 
 // Two different integrators of the same regularized ODE agree: CVODE (rtol 1e-10) and
-// explicit Euler at 1e-7 s over 1 s of the pulse run, which crosses an edge at 0.5 s here.
+// explicit Euler at 1e-7 s over 1 s of the pulse run, which crosses an edge at 0.5 s here;
+// asymmetric parameters with a mismatched true plant (tests/asymmetric.hpp).
 TEST(Simulate, CvodeAgreesWithFineEulerOnTheSameRegularizedOde) {
-  adrc::ClosedLoopConfig<double> c;
-  c.phi = {adrc::Switching::Tanh, 1e-4};
+  adrc::ClosedLoopConfig<double> c = adrc_test::asymmetric_config({adrc::Switching::Tanh, 1e-4});
   c.reference = adrc::PulseReference<double>(0.01, 1.0);
   c.schedule = {0.3, 0.6};
   const adrc::ClosedLoop<double> loop(c);
@@ -50,7 +53,9 @@ TEST(Simulate, CvodeAgreesWithFineEulerOnTheSameRegularizedOde) {
     EXPECT_NEAR(cv[k](0), eu[k](0), 1e-6) << "k=" << k;
     EXPECT_NEAR(cv[k](2), eu[k](2), 1e-6) << "k=" << k;
   }
-  EXPECT_GT(std::abs(cv.back()(2)), 1e-3);  // non-trivial motion
+  double travel = 0;
+  for (const State12& x : cv) travel = std::max(travel, std::abs(x(2)));
+  EXPECT_GT(travel, 3e-3);  // non-trivial motion
 }
 
 TEST(Simulate, UnstableGainsAreDetectedAndNamed) {
