@@ -6,7 +6,7 @@ usage: check_summary.py SUMMARY.json [...]
 Required: run, figure, d, reference, solver{kind, switching, epsilon, wall_s, and rtol for
 CVODE or ts otherwise}, gains{kp1 kd1 kp2 kd2}, observer{c1..c6}, omega_c, schedule{gamma_on
 psi_on}, t_final, output_dt, paper{error_after_compensation, claim}, phases[{name t0 t1
-max_abs_e1 max_abs_u max_abs_u_band}], and experiment{...} for the sampled solver. Extra keys
+max_abs_e1 max_abs_u max_abs_u_band tv_u_band}], and experiment{...} for the sampled solver. Extra keys
 are allowed; a missing or mistyped one fails with its name.
 """
 import json
@@ -45,7 +45,7 @@ def check(path):
     assert len(s["phases"]) >= 1, f"{path}: no phases"
     for p in s["phases"]:
         assert isinstance(p.get("name"), str), f"{path}: phase lacks name"
-        for k in ("t0", "t1", "max_abs_e1", "max_abs_u", "max_abs_u_band"):
+        for k in ("t0", "t1", "max_abs_e1", "max_abs_u", "max_abs_u_band", "tv_u_band"):
             assert k in p and number(p[k]), f"{path}: phase {p.get('name')} lacks {k}"
         assert p["t0"] <= p["t1"] <= s["t_final"] + 1e-9, f"{path}: phase {p['name']} bounds"
         assert 0 <= p["max_abs_u_band"] <= p["max_abs_u"], f"{path}: phase {p['name']} max_abs_u_band"

@@ -118,6 +118,24 @@ TEST(Metrics, RegulationUsesTheLastSecondOfEveryPlateau) {
   EXPECT_NEAR(m[2].max_abs_e1, 12e-4, 1e-15);  // t = 60 starts a new plateau: excluded
 }
 
+// TV(u) per second of a sine of amplitude A and frequency f is 4·A·f; a square wave of
+// amplitude A switching every sample of 1 ms adds 2A per sample, 2000·A per second.
+TEST(Metrics, TotalVariationOfUPerSecondOverTheBandWindows) {
+  std::vector<Row> rows;
+  for (int k = 0; k <= 60000; ++k) {
+    const double t = 1e-3 * k;
+    const double u = t < 20 ? 0.7 * std::sin(2 * M_PI * 1.5 * t)  // 4·0.7·1.5 = 4.2 V/s
+                            : (t < 40 ? (k % 2 ? 0.01 : -0.01)      // 2000·0.01 = 20 V/s
+                                      : 2.0);                       // constant: 0
+    rows.push_back(row_at(t, 0.0, u));
+  }
+  const auto m = adrc::sim::phase_metrics(rows, adrc::sim::ReferenceKind::Tracking, {}, 60.0, {});
+  ASSERT_EQ(m.size(), 3u);
+  EXPECT_NEAR(m[0].tv_u_band, 4.2, 4.2e-3);  // window [10, 20): 15 whole periods
+  EXPECT_NEAR(m[1].tv_u_band, 20.0, 1e-9);
+  EXPECT_DOUBLE_EQ(m[2].tv_u_band, 0.0);
+}
+
 TEST(Metrics, ShortHorizonKeepsOnlyReachedPhases) {
   std::vector<Row> rows = {row_at(0, 0, 0), row_at(25, 0.1, 2)};
   const auto m = adrc::sim::phase_metrics(rows, adrc::sim::ReferenceKind::Tracking, {}, 25.0, {});

@@ -56,6 +56,12 @@ class JsonWriter {
     return *this;
   }
   JsonWriter& value(const char* v) { return value(std::string(v)); }
+  /// JSON null (a value that was not computed, e.g. the band of a diverged run).
+  JsonWriter& null() {
+    separator();
+    out_ += "null";
+    return *this;
+  }
   template <typename T>
   JsonWriter& field(const std::string& k, const T& v) {
     key(k);

@@ -318,7 +318,7 @@ inline std::string summary_json(const RunResult& r) {
     w.begin_object();
     w.field("name", p.name).field("t0", p.t0).field("t1", p.t1);
     w.field("max_abs_e1", p.max_abs_e1).field("max_abs_u", p.max_abs_u);
-    w.field("max_abs_u_band", p.max_abs_u_band);
+    w.field("max_abs_u_band", p.max_abs_u_band).field("tv_u_band", p.tv_u_band);
     w.end_object();
   }
   w.end_array();
