@@ -114,7 +114,9 @@ int paper_run_main(const char* name, int argc, char** argv) {
 
 adrc::sim::RunResult run_paper(const adrc::sim::PaperRun& run, const adrc::sim::SolverSettings& s,
                                const adrc::sim::SimulationOptions& opt) {
-  return adrc::sim::run_paper(run, s, opt);
+  adrc::sim::RunOutput out;
+  out.keep_rows = false;  // the studies read the metrics only; memory independent of the rows
+  return adrc::sim::run_config(run, adrc::sim::paper_config(run, s), s, opt, out);
 }
 
 }  // namespace examples

@@ -6,6 +6,7 @@
 
 namespace examples {
 
+/// adrc::sim::run_paper without keeping the rows (RunResult::rows stays empty).
 adrc::sim::RunResult run_paper(const adrc::sim::PaperRun& run, const adrc::sim::SolverSettings& s,
                                const adrc::sim::SimulationOptions& opt = {});
 

@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <complex>
+#include <vector>
 
 #include "asymmetric.hpp"
 
@@ -55,6 +57,47 @@ TEST(CascadeAnalysis, DefaultsAreStableAndInnerIsFiveTimesFaster) {
   adrc::ControllerGains<double> g0;
   g0.kd2 = 0.0;
   EXPECT_GT(adrc::cascade_poles(p, g0).max_real(), 0.0);
+}
+
+// As Ts → 0 the sampled inner loop's two slow eigenvalues are exp(λ·Ts) with λ the roots of
+// (23), s² + (b1/m1 + kd2)s + (k1+k2)/m1 + kp2 (asymmetric plant and gains).
+TEST(CascadeAnalysis, SampledInnerLoopTendsToTheContinuousOneAsTsShrinks) {
+  const adrc::PlantParameters<double> p = adrc_test::asymmetric_nominal();
+  const adrc::ControllerGains<double> g = adrc_test::asymmetric_gains();
+  const Eigen::Vector2cd cont =
+      adrc::quadratic_roots(1.52 / 0.55 + 163.0, (131.0 + 69.5) / 0.55 + 6900.0);  // literal numbers
+  std::vector<double> err;  // largest |log(λ)/Ts − root| / |root|
+  for (double ts : {1e-4, 1e-5, 1e-6}) {
+    const auto r = adrc::sampled_inner_loop(p, g, ts);
+    std::vector<std::complex<double>> slow;
+    for (int i = 0; i < 4; ++i)
+      if (std::abs(r.eigenvalues(i)) > 0.5) slow.push_back(std::log(r.eigenvalues(i)) / ts);
+    ASSERT_EQ(slow.size(), 2u) << "Ts = " << ts;
+    double worst = 0;
+    for (int k = 0; k < 2; ++k) {
+      double best = 1e300;
+      for (const auto& z : slow) best = std::min(best, std::abs(z - cont(k)) / std::abs(cont(k)));
+      worst = std::max(worst, best);
+    }
+    err.push_back(worst);
+    EXPECT_LT(r.spectral_radius, 1.0);
+  }
+  // First-order convergence (the delayed difference): a tenth of Ts, a tenth of the error.
+  EXPECT_LT(err[1], 0.13 * err[0]);
+  EXPECT_LT(err[2], 0.11 * err[1]);
+  EXPECT_LT(err[2], 1e-3);
+}
+
+// The paper's plant and gains: stable at the ECP's 0.884 ms, unstable at its 4.42 ms (the
+// oscillation the sample-rate sweep shows, docs/sample_rate.md), kd2·Ts = 0.15 and 0.77.
+TEST(CascadeAnalysis, SampledInnerLoopOfThePaperGainsAtTheEcpRates) {
+  const adrc::PlantParameters<double> p;
+  const adrc::ControllerGains<double> g;
+  EXPECT_LT(adrc::sampled_inner_loop(p, g, 8.84e-4).spectral_radius, 0.96);
+  const auto slow = adrc::sampled_inner_loop(p, g, 4.42e-3);
+  EXPECT_GT(slow.spectral_radius, 1.0);
+  EXPECT_GT(slow.dominant_frequency_hz, 10.0);
+  EXPECT_THROW(adrc::sampled_inner_loop(p, g, 0.0), adrc::invalid_argument);
 }
 
 }  // namespace

@@ -5,13 +5,18 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
+#include <string>
+
 #include "adrc/closed_loop.hpp"
+#include "asymmetric.hpp"
 
 namespace {
 
+// Asymmetric parameters throughout (tests/asymmetric.hpp): a swapped coefficient cannot hide.
 TEST(SampledController, ControlUsesEstimatesFromBeforeTheSample) {
-  adrc::ClosedLoopConfig<double> c;
-  c.phi = {adrc::Switching::Sign, 0.0};
+  adrc::ClosedLoopConfig<double> c = adrc_test::asymmetric_config({adrc::Switching::Sign, 0.0});
   c.schedule = {0.0, 0.0};  // both compensations on
   adrc::SampledController<double> sc(c, 1e-5);
   adrc::SampledController<double>::State z;
@@ -21,7 +26,7 @@ TEST(SampledController, ControlUsesEstimatesFromBeforeTheSample) {
   // Expected u from (35)/(36) with the estimates z (not the updated ones).
   const adrc::CascadedController<double> ctl(c.nominal, c.gains);
   adrc::ControllerInput<double> in;
-  in.ref = adrc::SineReference<double>()(0.5);
+  in.ref = adrc::SineReference<double>(0.008, 1.3)(0.5);
   in.y1 = y1;
   in.y2 = y2;
   in.x4_hat = z(3);
@@ -35,12 +40,11 @@ TEST(SampledController, ControlUsesEstimatesFromBeforeTheSample) {
 }
 
 TEST(SampledController, EulerSampledLoopEqualsEulerContinuousLoop) {
-  adrc::ClosedLoopConfig<double> c;
-  c.phi = {adrc::Switching::Sign, 0.0};
+  adrc::ClosedLoopConfig<double> c = adrc_test::asymmetric_config({adrc::Switching::Sign, 0.0});
   c.schedule = {0.2, 0.4};
   const adrc::ClosedLoop<double> loop(c);
   adrc::SampledController<double> sc(c, 1e-5);
-  const adrc::TwoMassPlant<double> plant(c.nominal);
+  const adrc::TwoMassPlant<double> plant(c.nominal, c.truth);
   Eigen::Matrix<double, 12, 1> X = Eigen::Matrix<double, 12, 1>::Zero();
   Eigen::Vector4d x = Eigen::Vector4d::Zero();
   const double h = 1e-5;
@@ -62,6 +66,63 @@ TEST(SampledController, RejectsBadSampleTime) {
   } catch (const adrc::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "SampledController.ts = 0: sample time [s] must be > 0 and finite");
   }
+}
+
+// The implicit and explicit schemes are two discretizations of the same continuous loop: as
+// Ts → 0 their trajectories converge to each other (both are first order), on the asymmetric
+// set with a mismatched plant (integrated by RK4 with the control held over the sample).
+double implicit_vs_explicit(double h) {
+  const adrc::ClosedLoopConfig<double> c = adrc_test::asymmetric_config({adrc::Switching::Sign, 0.0});
+  adrc::SampledController<double> imp(c, h, adrc::SampledDiscretization::Implicit);
+  adrc::SampledController<double> exp(c, h, adrc::SampledDiscretization::Euler);
+  const adrc::TwoMassPlant<double> plant(c.nominal, c.truth);
+  Eigen::Vector4d xi = Eigen::Vector4d::Zero(), xe = xi;
+  auto rk4 = [&](Eigen::Vector4d& x, double u) {
+    const auto k1 = plant.derivative(x, u);
+    const auto k2 = plant.derivative(x + h / 2 * k1, u);
+    const auto k3 = plant.derivative(x + h / 2 * k2, u);
+    const auto k4 = plant.derivative(x + h * k3, u);
+    x += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+  };
+  double worst = 0;
+  const long n = std::lround(0.5 / h);
+  for (long k = 0; k < n; ++k) {
+    const double t = static_cast<double>(k) * h;
+    rk4(xi, imp.step(t, xi(0), xi(2)).ctrl.u);
+    rk4(xe, exp.step(t, xe(0), xe(2)).ctrl.u);
+    worst = std::max(worst, std::abs(xi(2) - xe(2)));
+  }
+  EXPECT_GT(std::abs(xi(2)), 1e-3);  // non-trivial motion
+  return worst;
+}
+
+TEST(SampledController, ImplicitAndExplicitConvergeAsTsShrinks) {
+  const double coarse = implicit_vs_explicit(1e-4), mid = implicit_vs_explicit(1e-5),
+               fine = implicit_vs_explicit(1e-6);
+  std::printf("implicit - explicit, max |x3| difference: %.3g %.3g %.3g m\n", coarse, mid, fine);
+  EXPECT_LT(mid, 0.3 * coarse);
+  EXPECT_LT(fine, 0.3 * mid);
+  EXPECT_LT(fine, 1e-6);  // against x3 of several mm
+}
+
+TEST(SampledController, ImplicitNeedsTheExactSignAndNoSuperTwisting) {
+  adrc::ClosedLoopConfig<double> c = adrc_test::asymmetric_config({adrc::Switching::Tanh, 1e-5});
+  try {
+    adrc::SampledController<double>(c, 1e-3, adrc::SampledDiscretization::Implicit);
+    FAIL();
+  } catch (const adrc::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("exact sign"), std::string::npos) << e.what();
+  }
+  c.phi = {adrc::Switching::Sign, 0.0};
+  c.observer.lambda_x = 3.0;
+  try {
+    adrc::SampledController<double>(c, 1e-3, adrc::SampledDiscretization::Implicit);
+    FAIL();
+  } catch (const adrc::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("super-twisting"), std::string::npos) << e.what();
+  }
+  c.observer.lambda_x = 0.0;
+  EXPECT_NO_THROW(adrc::SampledController<double>(c, 1e-3, adrc::SampledDiscretization::Implicit));
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "adrc/butterworth.hpp"
 
@@ -128,6 +129,171 @@ TEST(SlidingModeObserver, InjectionIsGainTimesSwitching) {
   EXPECT_DOUBLE_EQ(obs.injection({0.5, 0.0}, 2.0), 7.5);
   p.phi = {Switching::Sign, 0.0};
   EXPECT_DOUBLE_EQ(SlidingModeObserver<double>(p).injection({0.5, 0.0}, 0.5), 0.0);
+}
+
+// The implicit step against a brute-force solution of the same inclusion, written from the
+// unreduced equations  ŷ' = ŷ + h(v̂' + l1σ),  v̂' = v̂ + h(f − a·v̂' + l2σ + c·s),  s ∈ Sgn(σ),
+// σ = y − ŷ':  for s = sign(σ) the residual R(σ) = y − ŷ'(σ) − σ is strictly decreasing in σ on
+// each side of 0; if it changes sign across 0 the solution is σ = 0 and s ∈ [−1, 1] solves
+// y − ŷ'(0, s) = 0 (bisection on s); otherwise bisection on σ on the side where R changes sign.
+struct Brute {
+  double yhat, vhat, injection;
+};
+Brute brute_force(const SlidingModeObserverParameters<double>& p, double yh, double vh, double y,
+                  double f, double h) {
+  auto next = [&](double sigma, double sw, double& y1, double& v1) {
+    v1 = (vh + h * (f + p.l2 * sigma + p.c * sw)) / (1 + h * p.damping);
+    y1 = yh + h * (v1 + p.l1 * sigma);
+  };
+  auto R = [&](double sigma, double sw) {
+    double y1, v1;
+    next(sigma, sw, y1, v1);
+    return y - y1 - sigma;
+  };
+  double y1, v1;
+  if (R(0.0, 1.0) <= 0.0 && R(0.0, -1.0) >= 0.0) {  // σ = 0; R(0, s) is decreasing in s
+    double lo = -1, hi = 1;
+    for (int i = 0; i < 200; ++i) {
+      const double m = 0.5 * (lo + hi);
+      (R(0.0, m) > 0 ? lo : hi) = m;
+    }
+    const double sw = 0.5 * (lo + hi);
+    next(0.0, sw, y1, v1);
+    return {y1, v1, p.c * sw};
+  }
+  const double sw = R(0.0, 1.0) > 0.0 ? 1.0 : -1.0;
+  double lo = sw > 0 ? 0.0 : -1.0, hi = sw > 0 ? 1.0 : 0.0;  // |σ| <= 1 m for these inputs
+  for (int i = 0; i < 200; ++i) {
+    const double m = 0.5 * (lo + hi);
+    (R(m, sw) > 0 ? lo : hi) = m;
+  }
+  next(0.5 * (lo + hi), sw, y1, v1);
+  return {y1, v1, p.c * sw};
+}
+
+TEST(SlidingModeObserver, ImplicitStepSolvesTheInclusionLikeBruteForce) {
+  std::mt19937_64 gen(20261215);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  int sliding = 0, reaching = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    SlidingModeObserverParameters<double> p;
+    p.damping = 5.0 * (1 + U(gen));  // [0, 10] 1/s
+    p.l1 = 60.0 * (1 + U(gen));
+    p.l2 = 2.0 * (1 + U(gen));
+    p.c = 10.0 * (1 + U(gen)) + 0.1;
+    p.phi = {Switching::Sign, 0.0};
+    const SlidingModeObserver<double> obs(p);
+    const double h = std::pow(10.0, -5.0 + 3.0 * (0.5 + 0.5 * U(gen)));  // 1e-5 .. 1e-2 s
+    const double y = 1e-3 * U(gen), vh = 0.05 * U(gen), f = 2.0 * U(gen);
+    // Half the trials start at a one-step prediction y − h·(v̂ + h·f)/(1 + h·a) within 1.5·h²·c
+    // of the measurement (mostly the set-valued case), half up to 1 mm away (reaching).
+    const double q = 1 + h * p.damping;
+    const double yh = trial % 2 ? y + 1e-3 * U(gen) : y - h * (vh + h * f) / q + 1.5 * h * h * p.c / q * U(gen);
+    const auto r = obs.implicit_step({yh, vh}, y, f, h);
+    const Brute b = brute_force(p, yh, vh, y, f, h);
+    (r.sliding ? sliding : reaching)++;
+    ASSERT_NEAR(r.next(0), b.yhat, 1e-13) << trial;
+    ASSERT_NEAR(r.next(1), b.vhat, 1e-11 * (1 + std::abs(b.vhat))) << trial;
+    // s = B/G: B is a difference of positions of size |y| + |ŷ| + h·|v̂| + h²·|f|, computed to
+    // about 1e-16 of that, and G = h²·c/q may be 1e-10 m, so s is known to ~1e-16·that/G.
+    const double G = h * h * p.c / q;
+    const double s_tol = 1e-12 + 1e-15 * (std::abs(y) + std::abs(yh) + h * std::abs(vh) + h * h * std::abs(f)) / G;
+    ASSERT_NEAR(r.injection, b.injection, p.c * s_tol) << trial;
+    ASSERT_LE(std::abs(r.injection), p.c * (1 + 1e-15));
+    if (r.sliding) {
+      ASSERT_EQ(r.next(0), y) << "on the manifold the estimate equals the measurement";
+    }
+  }
+  EXPECT_GT(sliding, 500);  // both branches are exercised
+  EXPECT_GT(reaching, 500);
+}
+
+TEST(SlidingModeObserver, ImplicitStepRefusesWhatItDoesNotDiscretize) {
+  SlidingModeObserverParameters<double> p;
+  p.phi = {Switching::Tanh, 1e-6};
+  EXPECT_THROW(SlidingModeObserver<double>(p).implicit_step({0, 0}, 0.0, 0.0, 1e-3), adrc::invalid_argument);
+  p.phi = {Switching::Sign, 0.0};
+  p.lambda = 2.0;
+  try {
+    SlidingModeObserver<double>(p).implicit_step({0, 0}, 0.0, 0.0, 1e-3);
+    FAIL();
+  } catch (const adrc::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("lambda"), std::string::npos) << e.what();
+  }
+}
+
+// Sample-rate chattering: the observer of run() at sample time Ts, explicit Euler with the sign
+// against the implicit step. Returns the total variation per second of the injection c·φ over
+// t in [2, 6] s, and the largest velocity error there. The unknown input's own total variation is
+// ∫|ẇ| dt / 4 s = (1.6 · 4·2/π·... ) ≈ 1.0 /s for w = 0.8 sin 2t + 0.3 over 4 s; a chattering
+// injection switches between ±c every sample or two, TV ≈ 2c/Ts.
+struct Chatter {
+  double tv_per_s, max_vel_err;
+};
+Chatter chatter(bool implicit, double ts) {
+  SlidingModeObserverParameters<double> p;
+  p.damping = 3.53;
+  p.l1 = 50;
+  p.l2 = 1;
+  p.c = 5;
+  p.phi = {Switching::Sign, 0.0};
+  const SlidingModeObserver<double> obs(p);
+  const double a = p.damping, k = 100.0;
+  double y = 0.01, v = 0.0, t = 0.0, prev = 0.0, tv = 0.0, max_vel = 0.0;
+  bool have_prev = false;
+  SlidingModeObserver<double>::State s(0, 0);
+  const long n = std::lround(6.0 / ts);
+  for (long i = 0; i < n; ++i) {
+    t = static_cast<double>(i) * ts;
+    const double drift = k * (0.005 * std::sin(3 * t) - y);
+    double inj;
+    if (implicit) {
+      const auto r = obs.implicit_step(s, y, drift, ts);
+      inj = r.injection;
+      s = r.next;
+    } else {
+      inj = obs.injection(s, y);
+      s += ts * obs.derivative(s, y, drift);
+    }
+    if (t >= 2.0) {
+      if (have_prev) tv += std::abs(inj - prev);
+      max_vel = std::max(max_vel, std::abs(v - s(1)));
+      prev = inj;
+      have_prev = true;
+    }
+    // The true system, exactly enough: 50 RK4 substeps of the linear plant with w held.
+    const double w = 0.8 * std::sin(2 * t) + 0.3;
+    const int sub = std::max(1, static_cast<int>(std::ceil(ts / 2e-5)));
+    const double hh = ts / sub;
+    for (int j = 0; j < sub; ++j) {
+      auto fy = [&](double v_) { return v_; };
+      auto fv = [&](double y_, double v_) { return k * (0.005 * std::sin(3 * t) - y_) - a * v_ + w; };
+      const double k1y = fy(v), k1v = fv(y, v);
+      const double k2y = fy(v + hh / 2 * k1v), k2v = fv(y + hh / 2 * k1y, v + hh / 2 * k1v);
+      const double k3y = fy(v + hh / 2 * k2v), k3v = fv(y + hh / 2 * k2y, v + hh / 2 * k2v);
+      const double k4y = fy(v + hh * k3v), k4v = fv(y + hh * k3y, v + hh * k3v);
+      y += hh / 6 * (k1y + 2 * k2y + 2 * k3y + k4y);
+      v += hh / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
+    }
+  }
+  return {tv / 4.0, max_vel};
+}
+
+TEST(SlidingModeObserver, ImplicitStepHasNoSampleRateChattering) {
+  // w = 0.8 sin 2t + 0.3: TV of w over [2, 6] s is ∫|1.6 cos 2t| dt ≈ 4.07 in 4 s, ≈ 1.0 /s;
+  // the drift k·(y_ref − y) that the observer also sees adds its own (smooth) variation.
+  const Chatter fine = chatter(true, 1e-4);
+  for (double ts : {1e-3, 4.42e-3}) {
+    const Chatter imp = chatter(true, ts), exp = chatter(false, ts);
+    // Implicit: the total variation does not grow with Ts (within 30 %, the drift's sampling).
+    EXPECT_LT(imp.tv_per_s, 1.3 * fine.tv_per_s) << "Ts = " << ts;
+    // Explicit Euler chatters: its TV grows like c/Ts and is far above the implicit one.
+    EXPECT_GT(exp.tv_per_s, 20 * imp.tv_per_s) << "Ts = " << ts;
+    // And the implicit estimate stays accurate.
+    EXPECT_LT(imp.max_vel_err, 0.5 * exp.max_vel_err + 1e-3) << "Ts = " << ts;
+  }
+  EXPECT_LT(fine.tv_per_s, 20.0);  // of the order of the input's own variation (≈ 1 /s)
+  EXPECT_GT(fine.tv_per_s, 0.5);
 }
 
 }  // namespace

@@ -12,10 +12,24 @@
 // ẋ1r depends on ẋ4, so the loop is written in the state (x1, x2, x3, x4) with
 // ẋ1r = −(kp1·x4 + kd1·ẍ3)/κ substituted. The uncoupled designs are (18) and (23):
 //   outer  s² + (β2 + kd1)s + (κ + kp1),   inner  s² + (β1 + kd2)s + K.
+//
+// The sampled inner loop (sampled_inner_loop): the same inner stage run at a sample time Ts
+// with the implicit observer (27) on its sliding manifold (adrc/sliding_mode_observer.hpp:
+// σ = 0, so ŷ_{k+1} = e3_k and ẽ4_{k+1} = (e3_k − e3_{k−1})/Ts, a backward difference one
+// sample old when u_k uses it), the plant m1 under ZOH with the spring engaged and x3, x1r
+// held at 0 (the outer loop is ~5× slower):
+//   x_{k+1} = Φ·x_k + Γ·u_k,  x = (x1, x2),  (Φ, Γ) the ZOH of ẍ1 = (−(k1+k2)x1 − b1x2 + ka u)/m1
+//   u_k = m1/ka·(−kp2·e3_k − kd2·(e3_{k−1} − e3_{k−2})/Ts),  e3 = x1.
+// Its state is (x1, x2, e3_{k−1}, e3_{k−2}); the loop is stable iff the spectral radius of the
+// 4×4 transition matrix is < 1. As Ts → 0, log(λ)/Ts of its two slow eigenvalues tend to the
+// roots of (23). kd2·Ts is the number that matters: the derivative acts on a difference of
+// two samples, delayed by 1.5·Ts on average.
 #pragma once
 
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
+#include <unsupported/Eigen/MatrixFunctions>
+#include <cmath>
 #include <complex>
 
 #include "adrc/controller.hpp"
@@ -59,6 +73,42 @@ inline CascadePoles cascade_poles(const PlantParameters<double>& p, const Contro
   r.closed_loop = Eigen::EigenSolver<Eigen::Matrix4d>(cascade_matrix(p, g)).eigenvalues();
   r.outer = quadratic_roots(p.b2 / p.m2 + g.kd1, p.k2 / p.m2 + g.kp1);
   r.inner = quadratic_roots(p.b1 / p.m1 + g.kd2, (p.k1 + p.k2) / p.m1 + g.kp2);
+  return r;
+}
+
+struct SampledInnerLoop {
+  Eigen::Matrix4d transition;    ///< (x1, x2, e3_{k−1}, e3_{k−2}) → next
+  Eigen::Vector4cd eigenvalues;  ///< of transition [–]
+  double spectral_radius;        ///< max |λ|; < 1 is stable
+  double dominant_frequency_hz;  ///< |arg λ|/(2π·Ts) of the eigenvalue of largest modulus [Hz]
+};
+
+/// The sampled inner loop of the header comment at sample time ts [s] > 0.
+inline SampledInnerLoop sampled_inner_loop(const PlantParameters<double>& p, const ControllerGains<double>& g,
+                                           double ts) {
+  p.validate();
+  g.validate();
+  detail::require_positive("sampled_inner_loop", "ts", ts, "sample time [s]");
+  Eigen::Matrix3d M = Eigen::Matrix3d::Zero();  // [A B; 0 0]·Ts: exp gives the ZOH (Φ, Γ)
+  M(0, 1) = 1.0;
+  M(1, 0) = -(p.k1 + p.k2) / p.m1;
+  M(1, 1) = -p.b1 / p.m1;
+  M(1, 2) = p.ka / p.m1;
+  const Eigen::Matrix3d E = (M * ts).exp();
+  const Eigen::Matrix2d Phi = E.topLeftCorner<2, 2>();
+  const Eigen::Vector2d Gam = E.topRightCorner<2, 1>();
+  const double c = p.m1 / p.ka;
+  const Eigen::RowVector4d K(-c * g.kp2, 0.0, -c * g.kd2 / ts, c * g.kd2 / ts);
+  SampledInnerLoop r;
+  r.transition.setZero();
+  r.transition.topLeftCorner<2, 2>() = Phi;
+  r.transition.topRows<2>() += Gam * K;
+  r.transition(2, 0) = 1.0;
+  r.transition(3, 2) = 1.0;
+  r.eigenvalues = Eigen::EigenSolver<Eigen::Matrix4d>(r.transition).eigenvalues();
+  int i = 0;
+  r.spectral_radius = r.eigenvalues.cwiseAbs().maxCoeff(&i);
+  r.dominant_frequency_hz = std::abs(std::arg(r.eigenvalues(i))) / (2.0 * M_PI * ts);
   return r;
 }
 

@@ -12,8 +12,18 @@
 //   Euler      z_{k+1} = z_k + Ts·ż(z_k) for observers and filters: the paper's solver.
 //   ZohFilters observers by explicit Euler; the filters (34) by their exact ZOH discretization
 //              (adrc/butterworth.hpp), exact for the injection c·φ(e_k) held over the sample.
-// The observers stay explicit Euler in both: their injection is discontinuous in the state, so
-// no exact discretization of their linear part survives the switching term. (A Tustin filter,
+//   Implicit   the observers by the implicit (backward-Euler) scheme with the set-valued sign,
+//              in closed form (SlidingModeObserver::implicit_step: a projection onto [−1, 1],
+//              no iteration); the filters (34) by ZOH, fed with the multiplier c·s_k — the
+//              equivalent value itself, so Γ̃ and Ψ̃ do not chatter at the sample rate. The
+//              linear terms are implicit too (backward Euler), which keeps the inclusion scalar
+//              and is A-stable for any Ts: exact ZOH of the linear part would need the matrix
+//              exponential inside the inclusion, and the linear observer poles (≈ l1 = 50 1/s)
+//              are slow next to 1/Ts even at 4.42 ms (l1·Ts ≤ 0.23). Needs the exact sign and
+//              λ = 0 (no implicit super-twisting scheme is provided): the constructor throws
+//              otherwise. Acary & Brogliato 2010, Acary, Brogliato & Orlov 2012 (docs/sample_rate.md).
+// Euler and ZohFilters keep the observers explicit: their injection is discontinuous in the
+// state, so no exact discretization of their linear part survives the switching term. (A Tustin filter,
 // adrc/butterworth.hpp, has a direct feedthrough and no (Γ̃, dΓ̃/dt) state; it is not offered
 // here because ẋ1r needs dΓ̃/dt.)
 // The switching function is typically the exact sign here (Switching::Sign).
@@ -29,12 +39,13 @@
 
 namespace adrc {
 
-enum class SampledDiscretization { Euler, ZohFilters };
+enum class SampledDiscretization { Euler, ZohFilters, Implicit };
 
 inline const char* to_string(SampledDiscretization m) {
   switch (m) {
     case SampledDiscretization::Euler: return "euler";
     case SampledDiscretization::ZohFilters: return "zoh_filters";
+    case SampledDiscretization::Implicit: return "implicit";
   }
   return "?";
 }
@@ -45,7 +56,9 @@ struct SampledStep {
   Scalar psi_injection;           ///< c3·φ(e3 − ẽ3) at t_k [m/s²]
   Scalar gamma_injection;         ///< c6·φ(x3 − x̃3) at t_k [m/s²]
   /// dz/dt of the continuous-time observers and filters at (t_k, z_k, y_k, u_k): what explicit
-  /// Euler multiplies by Ts (used to reconstruct ẋ1r and the true Ψ in recordings).
+  /// Euler multiplies by Ts (used to reconstruct ẋ1r and the true Ψ in recordings). Implicit:
+  /// the observers' rate the step applied, (z_{k+1} − z_k)/Ts, and the filters' dz/dt with the
+  /// multiplier c·s_k as input.
   Eigen::Matrix<Scalar, 8, 1> zdot;
 };
 
@@ -69,6 +82,17 @@ class SampledController {
         filter_(cfg.filter),
         zoh_(cfg.filter,
              (detail::require_positive("SampledController", "ts", ts, "sample time [s]"), ts)) {
+    if (method == SampledDiscretization::Implicit) {
+      if (cfg.phi.kind != Switching::Sign)
+        detail::fail("SampledController", "phi.kind", 0.0, "switching function (discretization implicit)",
+                     "the exact sign: the implicit scheme discretizes the set-valued Sgn itself");
+      if (cfg.observer.lambda_e != Scalar(0) || cfg.observer.lambda_x != Scalar(0))
+        detail::fail("SampledController", "observer.lambda",
+                     detail::value_of(cfg.observer.lambda_e != Scalar(0) ? cfg.observer.lambda_e
+                                                                         : cfg.observer.lambda_x),
+                     "super-twisting gain [m^0.5/s] (discretization implicit)",
+                     "0: no implicit super-twisting discretization is provided");
+    }
     const auto& p = cfg_.nominal;
     k12_m1_ = (p.k1 + p.k2) / p.m1;
     k2_m1_ = p.k2 / p.m1;
@@ -107,6 +131,22 @@ class SampledController {
     const typename SlidingModeObserver<Scalar>::State sx(z_(kX3Hat), z_(kX4Hat));
     const Scalar drift_e = -k12_m1_ * s.ctrl.e3 + k2_m1_ * y2 - k12_m1_ * s.ctrl.x1r + ka_m1_ * u;
     const Scalar drift_x = k2_m2_ * (y1 - y2);
+    if (method_ == SampledDiscretization::Implicit) {
+      const auto ie = obs_e_.implicit_step(se, s.ctrl.e3, drift_e, ts_);
+      const auto ix = obs_x_.implicit_step(sx, y2, drift_x, ts_);
+      s.psi_injection = ie.injection;
+      s.gamma_injection = ix.injection;
+      s.zdot.template segment<2>(kE3Hat) = (ie.next - se) / ts_;
+      s.zdot.template segment<2>(kX3Hat) = (ix.next - sx) / ts_;
+      s.zdot.template segment<2>(kPsi) = filter_.derivative(z_.template segment<2>(kPsi), s.psi_injection);
+      s.zdot.template segment<2>(kGamma) =
+          filter_.derivative(z_.template segment<2>(kGamma), s.gamma_injection);
+      z_.template segment<2>(kE3Hat) = ie.next;
+      z_.template segment<2>(kX3Hat) = ix.next;
+      z_.template segment<2>(kPsi) = zoh_.next(z_.template segment<2>(kPsi), s.psi_injection);
+      z_.template segment<2>(kGamma) = zoh_.next(z_.template segment<2>(kGamma), s.gamma_injection);
+      return s;
+    }
     s.psi_injection = obs_e_.injection(se, s.ctrl.e3);
     s.gamma_injection = obs_x_.injection(sx, y2);
     s.zdot.template segment<2>(kE3Hat) = obs_e_.derivative(se, s.ctrl.e3, drift_e);

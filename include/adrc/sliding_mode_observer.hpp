@@ -17,6 +17,21 @@
 //   (28) y = x3, v = x4, a = b2/m2, l1 = c4, l2 = c5, c = c6,
 //        f_known = k2/m2·x1 − k2/m2·x3; w = Γ.
 // (The units of c1..c6 follow from e in m: l1 [1/s], l2 [1/s²], c [m/s²], λ [m^{1/2}/s].)
+//
+// Implicit (backward-Euler) step with the set-valued sign, implicit_step() — Acary & Brogliato,
+// Syst. Control Lett. 59 (2010); Acary, Brogliato & Orlov, IEEE TAC 57 (2012); for
+// differentiators and observers Mojallizadeh, Brogliato & Acary (2021). Over one sample h [s],
+// with the measurement y = y_k held and the known drift f = f_k, solve for (ŷ', v̂') and s:
+//     ŷ' = ŷ + h·(v̂' + l1·σ),   v̂' = v̂ + h·(f − a·v̂' + l2·σ + c·s),   s ∈ Sgn(σ),  σ = y − ŷ'.
+// Everything is implicit (the linear terms by backward Euler: A-stable for any h, and the
+// inclusion stays scalar). Eliminating v̂' and ŷ' leaves one scalar inclusion
+//     A·σ = B − G·s,  s ∈ Sgn(σ),   A = 1 + h·l1 + h²·l2/q,  B = y − ŷ − h·(v̂ + h·f)/q,
+//     G = h²·c/q,  q = 1 + h·a,
+// whose unique solution is closed-form: s = proj_[−1,1](B/G), σ = (B − G·s)/A. When |B| ≤ G
+// the observer is on the sliding manifold: σ = 0 exactly and s = B/G is the equivalent value
+// (no chattering); otherwise s = sign(B). The injection c·s [m/s²] is what the filter (34)
+// consumes. Only for the exact sign (the set-valued Sgn is what is discretized) and λ = 0 (the
+// implicit super-twisting scheme is not provided: implicit_step throws).
 #pragma once
 
 #include <Eigen/Core>
@@ -80,6 +95,42 @@ class SlidingModeObserver {
     if (p_.lambda != Scalar(0)) ds(0) += p_.lambda * sqrt(abs(e)) * ph;
     ds(1) = f_known - p_.damping * s(1) + p_.l2 * e + p_.c * ph;
     return ds;
+  }
+
+  struct ImplicitStep {
+    State next;        ///< (ŷ_{k+1} [m], v̂_{k+1} [m/s])
+    Scalar injection;  ///< c·s, s ∈ [−1, 1] the multiplier of Sgn [m/s²]
+    bool sliding;      ///< |B| ≤ G: on the manifold, σ = y − ŷ_{k+1} = 0
+  };
+
+  /// One implicit step of length h [s] > 0 with measurement y [m] and drift f_known [m/s²]
+  /// (see the header comment). Throws adrc::invalid_argument unless phi is the exact sign and
+  /// λ = 0.
+  ImplicitStep implicit_step(const State& s, const Scalar& y, const Scalar& f_known, const Scalar& h) const {
+    if (p_.phi.kind != Switching::Sign)
+      detail::fail("SlidingModeObserver::implicit_step", "phi.kind", 0.0, "switching function",
+                   "the exact sign (the implicit scheme discretizes the set-valued Sgn)");
+    if (p_.lambda != Scalar(0))
+      detail::fail("SlidingModeObserver::implicit_step", "lambda", detail::value_of(p_.lambda),
+                   "super-twisting gain lambda [m^0.5/s]",
+                   "0 (the implicit super-twisting discretization is not provided)");
+    const Scalar q = Scalar(1) + h * p_.damping;
+    const Scalar A = Scalar(1) + h * p_.l1 + h * h * p_.l2 / q;
+    const Scalar B = y - s(0) - h * (s(1) + h * f_known) / q;
+    const Scalar G = h * h * p_.c / q;
+    ImplicitStep r;
+    Scalar m;
+    using std::abs;
+    r.sliding = G > Scalar(0) && abs(B) <= G;
+    if (r.sliding)
+      m = B / G;
+    else
+      m = B > Scalar(0) ? Scalar(1) : (B < Scalar(0) ? Scalar(-1) : Scalar(0));
+    const Scalar sigma = r.sliding ? Scalar(0) : (B - G * m) / A;
+    r.next(1) = (s(1) + h * f_known + h * p_.l2 * sigma + h * p_.c * m) / q;
+    r.next(0) = y - sigma;
+    r.injection = p_.c * m;
+    return r;
   }
 
   template <typename T>

@@ -106,6 +106,14 @@ done
 check 2 "solver.epsilon is set but has no effect" -- fig12exp.json "${short[@]}" --set solver.epsilon=1e-4 --out out
 check 0 "wrote out/" -- fig12exp.json --set simulation.t_final=0.2 --set sampled.u_max=3 --out out
 rm -f out/*
+# The implicit observer discretization runs at the ECP's 0.884 ms and refuses what it does not
+# discretize (super-twisting), naming the key.
+check 0 "wrote out/" -- fig12exp.json --set simulation.t_final=0.5 --set sampled.discretization=implicit \
+  --set solver.ts=8.84e-4 --set simulation.output_dt=8.84e-4 --out out
+grep -q '"discretization": "implicit"' out/*.json || { echo "FAIL: summary lacks discretization implicit"; fails=$((fails + 1)); }
+rm -f out/*
+check 2 "no implicit super-twisting discretization" -- fig12exp.json "${short[@]}" --set sampled.discretization=implicit \
+  --set observer.lambda_x=2 --out out
 # The same keys are honoured where they apply: switching the printed CVODE run to the sampled
 # solver means removing its CVODE keys first, as the message says.
 check 2 "remove the key or change the solver" -- fig08.json "${short[@]}" --set solver.kind=sampled --set solver.switching=sign --out out

@@ -435,8 +435,10 @@ inline const std::vector<ScenarioKey>& scenario_keys() {
       v.push_back(only_for(k, {SolverKind::Euler, SolverKind::Sampled}, "solver.kind = euler or sampled"));
     }
     v.push_back(only_for(choice<SampledDiscretization>(
-        "sampled.discretization", "observers by Euler; filters by Euler or exact ZOH",
-        {{"euler", SampledDiscretization::Euler}, {"zoh_filters", SampledDiscretization::ZohFilters}},
+        "sampled.discretization",
+        "euler: all explicit; zoh_filters: filters by ZOH; implicit: observers by backward Euler with the set-valued sign (closed form), filters by ZOH",
+        {{"euler", SampledDiscretization::Euler}, {"zoh_filters", SampledDiscretization::ZohFilters},
+         {"implicit", SampledDiscretization::Implicit}},
         [](Scenario& s) -> SampledDiscretization& { return s.solver.sampled.discretization; }), {SolverKind::Sampled}, "solver.kind = sampled"));
     v.push_back(only_for(number("sampled.plant_max_step", "s", "largest RK4 substep of the plant", C::Positive,
                        [](Scenario& s) -> double& { return s.solver.sampled.plant_max_step; }), {SolverKind::Sampled}, "solver.kind = sampled"));

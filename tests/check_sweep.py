@@ -1,0 +1,44 @@
+#!/usr/bin/python3
+"""Checks a sample-rate sweep file (examples/sample_rate.cpp, docs/sample_rate.md).
+
+usage: check_sweep.py SWEEP.json
+
+A list of rows, each with run, controller, scheme (explicit|implicit), ts_s, band_m,
+max_abs_u_band_V, tv_u_per_s (numbers, or null when diverged) and diverged; every run has
+both schemes at all six sample times of the issue.
+"""
+import json
+import math
+import sys
+
+RATES = [1e-5, 1e-4, 4.42e-4, 8.84e-4, 1.768e-3, 4.42e-3]
+
+
+def check(path):
+    with open(path) as f:
+        rows = json.load(f)
+    assert isinstance(rows, list) and rows, f"{path}: not a non-empty list"
+    seen = {}
+    for r in rows:
+        for k in ("run", "controller", "scheme", "ts_s", "band_m", "max_abs_u_band_V", "tv_u_per_s", "diverged"):
+            assert k in r, f"{path}: row lacks {k}: {r}"
+        assert r["scheme"] in ("explicit", "implicit"), f"{path}: scheme {r['scheme']}"
+        assert isinstance(r["diverged"], bool), f"{path}: diverged is not a boolean"
+        for k in ("band_m", "max_abs_u_band_V", "tv_u_per_s"):
+            if r["diverged"]:
+                assert r[k] is None, f"{path}: diverged row has {k}"
+            else:
+                assert isinstance(r[k], (int, float)) and math.isfinite(r[k]) and r[k] >= 0, f"{path}: {k} = {r[k]}"
+        seen.setdefault((r["run"], r["scheme"]), []).append(r["ts_s"])
+    runs = {run for run, _ in seen}
+    for run in runs:
+        for scheme in ("explicit", "implicit"):
+            got = sorted(seen.get((run, scheme), []))
+            assert len(got) == len(RATES) and all(abs(a - b) <= 1e-12 for a, b in zip(got, RATES)), \
+                f"{path}: {run} {scheme} has Ts {got}"
+    print("ok:", path, len(rows), "rows")
+
+
+if len(sys.argv) != 2:
+    sys.exit(__doc__)
+check(sys.argv[1])
