@@ -17,6 +17,7 @@
 #include "adrc/sim/json.hpp"
 #include "adrc/sim/metrics.hpp"
 #include "adrc/sim/simulate.hpp"
+#include "asymmetric.hpp"
 #include "temp_dir.hpp"
 
 namespace {
@@ -25,16 +26,12 @@ using adrc::sim::Row;
 
 // A smooth (wide boundary layer) run recorded every 1e-5 s, so that central differences of the
 // recorded columns resolve ẋ4, ė4 and ẋ1r.
+// Asymmetric parameters (tests/asymmetric.hpp): an m1<->m2 or b1<->b2 swap in the true Γ, Ψ
+// or e4 cannot hide behind equal numbers.
 std::vector<Row> smooth_run(bool mismatch) {
-  adrc::ClosedLoopConfig<double> c;
-  c.phi = {adrc::Switching::Tanh, 1e-3};
+  adrc::ClosedLoopConfig<double> c = adrc_test::asymmetric_config({adrc::Switching::Tanh, 1e-3});
   c.schedule = {0.1, 0.2};
-  if (mismatch) {
-    adrc::PlantParameters<double> t;
-    t.m2 = 0.55;
-    t.b1 = 2.0;
-    c.truth = t;
-  }
+  if (!mismatch) c.truth.reset();
   const adrc::ClosedLoop<double> loop(c);
   adrc::sim::Recorder rec(loop);
   adrc::sim::SimulationOptions opt;
@@ -51,7 +48,7 @@ std::vector<Row> smooth_run(bool mismatch) {
 
 void check_true_disturbances(bool mismatch) {
   const auto rows = smooth_run(mismatch);
-  const adrc::PlantParameters<double> p;  // nominal
+  const adrc::PlantParameters<double> p = adrc_test::asymmetric_nominal();  // what the loop believes
   const double h = 1e-5;
   int checked = 0;
   for (std::size_t k = 2; k + 2 < rows.size(); ++k) {

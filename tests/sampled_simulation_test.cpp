@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "asymmetric.hpp"
+
 #include <cmath>
 #include <vector>
 
@@ -229,8 +231,9 @@ TEST(SampledSimulation, Rk4PlantIntegrationIsConvergedAndAgreesWithCvode) {
 }
 
 TEST(SampledSimulation, RecordedGammaIsTheTruePlantsDisturbance) {
-  // Smooth backlash: the recorded Γ equals TwoMassPlant::Gamma with the same true parameters.
-  const auto cfg = sign_config("fig10_tracking_d0.001_exp");
+  // Smooth backlash: the recorded Γ equals TwoMassPlant::Gamma with the same true parameters;
+  // asymmetric nominal and true plants (tests/asymmetric.hpp), so no m1<->m2 swap can hide.
+  const auto cfg = adrc_test::asymmetric_config({adrc::Switching::Sign, 0.0});
   SampledOptions so = SampledOptions::ideal(1e-4);
   SimulationOptions opt;
   opt.t_final = 2.0;
