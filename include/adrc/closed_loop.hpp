@@ -56,10 +56,6 @@ struct CompensationSchedule {
 };
 
 template <typename Scalar = double>
-using Reference =
-    std::variant<SineReference<Scalar>, PulseReference<Scalar>, SmoothPulseReference<Scalar>>;
-
-template <typename Scalar = double>
 struct ClosedLoopConfig {
   PlantParameters<Scalar> nominal{};
   std::optional<PlantParameters<Scalar>> truth{};  ///< true plant; nominal if empty
@@ -196,26 +192,11 @@ class ClosedLoop {
     c.filter = {T(detail::value_of(cfg_.filter.omega_c))};
     c.phi = cfg_.phi.template cast<T>();
     c.schedule = cfg_.schedule;
-    c.reference = std::visit(
-        [](const auto& r) -> Reference<T> { return cast_reference<T>(r); }, cfg_.reference);
+    c.reference = cast_reference<T>(cfg_.reference);
     return ClosedLoop<T>(c);
   }
 
  private:
-  template <typename T>
-  static Reference<T> cast_reference(const SineReference<Scalar>& r) {
-    return SineReference<T>(T(detail::value_of(r.amplitude())), T(detail::value_of(r.omega())));
-  }
-  template <typename T>
-  static Reference<T> cast_reference(const PulseReference<Scalar>& r) {
-    return PulseReference<T>(T(detail::value_of(r.level())), T(detail::value_of(r.period())));
-  }
-  template <typename T>
-  static Reference<T> cast_reference(const SmoothPulseReference<Scalar>& r) {
-    return SmoothPulseReference<T>(T(detail::value_of(r.level())), T(detail::value_of(r.period())),
-                                   T(detail::value_of(r.rise())));
-  }
-
   ClosedLoopConfig<Scalar> cfg_;
   TwoMassPlant<Scalar> plant_;
   CascadedController<Scalar> controller_;

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cmath>
+#include <variant>
 #include <vector>
 
 #include "adrc/detail/scalar.hpp"
@@ -163,5 +164,28 @@ class SmoothPulseReference {
   Scalar period() const { return period_; }
   Scalar rise() const { return rise_; }
 };
+
+/// Any of the references above.
+template <typename Scalar = double>
+using Reference =
+    std::variant<SineReference<Scalar>, PulseReference<Scalar>, SmoothPulseReference<Scalar>>;
+
+/// The same reference with scalar T (for AutoDiff copies of a loop).
+template <typename T, typename Scalar>
+Reference<T> cast_reference(const Reference<Scalar>& ref) {
+  struct Cast {
+    Reference<T> operator()(const SineReference<Scalar>& r) const {
+      return SineReference<T>(T(detail::value_of(r.amplitude())), T(detail::value_of(r.omega())));
+    }
+    Reference<T> operator()(const PulseReference<Scalar>& r) const {
+      return PulseReference<T>(T(detail::value_of(r.level())), T(detail::value_of(r.period())));
+    }
+    Reference<T> operator()(const SmoothPulseReference<Scalar>& r) const {
+      return SmoothPulseReference<T>(T(detail::value_of(r.level())), T(detail::value_of(r.period())),
+                                     T(detail::value_of(r.rise())));
+    }
+  };
+  return std::visit(Cast{}, ref);
+}
 
 }  // namespace adrc
