@@ -1,4 +1,7 @@
-// adrc/closed_loop.hpp — plant, both observers, both filters and the controller as one ODE.
+// adrc/closed_loop.hpp — the paper's closed loop: the plant with the paper's controller part
+// (adrc/paper_adrc.hpp: both observers, both filters, the cascade) as one ODE, i.e.
+// ControlLoop<PaperAdrc> (adrc/control_loop.hpp) configured by one struct, plus the signals
+// the recorder needs (ẋ1r along the flow, the injections).
 //
 // State X (12), units in brackets:
 //   X0..X3   plant x1 [m], x2 [m/s], x3 [m], x4 [m/s]                         eqs. (5)–(8)
@@ -19,41 +22,16 @@
 #include <vector>
 
 #include "adrc/butterworth.hpp"
+#include "adrc/control_loop.hpp"
 #include "adrc/controller.hpp"
 #include "adrc/detail/validation.hpp"
+#include "adrc/paper_adrc.hpp"
 #include "adrc/plant.hpp"
 #include "adrc/reference.hpp"
 #include "adrc/sliding_mode_observer.hpp"
 #include "adrc/switching.hpp"
 
 namespace adrc {
-
-/// Observer gains of (27)/(28) as in §5: c1 = 50, c2 = 1, c3 = 10, c4 = 50, c5 = 1, c6 = 5.
-template <typename Scalar = double>
-struct ObserverGains {
-  Scalar c1 = Scalar(50), c2 = Scalar(1), c3 = Scalar(10);  ///< (27): [1/s], [1/s²], [m/s²]
-  Scalar c4 = Scalar(50), c5 = Scalar(1), c6 = Scalar(5);   ///< (28): [1/s], [1/s²], [m/s²]
-  Scalar lambda_e = Scalar(0), lambda_x = Scalar(0);        ///< super-twisting terms; paper 0
-
-  template <typename T>
-  ObserverGains<T> cast() const {
-    auto v = [](const Scalar& x) { return T(detail::value_of(x)); };
-    return {v(c1), v(c2), v(c3), v(c4), v(c5), v(c6), v(lambda_e), v(lambda_x)};
-  }
-};
-
-/// Times [s] at which Γ̃ and Ψ̃ compensation switch on (paper: 20 s and 40 s).
-struct CompensationSchedule {
-  double gamma_on = 20.0;
-  double psi_on = 40.0;
-  Compensation at(double t) const { return {t >= gamma_on, t >= psi_on}; }
-  void validate() const {
-    if (std::isnan(gamma_on))
-      detail::fail("CompensationSchedule", "gamma_on", gamma_on, "switch time [s]", "not NaN");
-    if (std::isnan(psi_on))
-      detail::fail("CompensationSchedule", "psi_on", psi_on, "switch time [s]", "not NaN");
-  }
-};
 
 template <typename Scalar = double>
 struct ClosedLoopConfig {
@@ -67,22 +45,6 @@ struct ClosedLoopConfig {
   CompensationSchedule schedule{};
   Reference<Scalar> reference{SineReference<Scalar>{}};
 };
-
-/// Observer (27) for the nominal plant.
-template <typename Scalar>
-SlidingModeObserver<Scalar> make_error_observer(const PlantParameters<Scalar>& p,
-                                                const ObserverGains<Scalar>& g,
-                                                const SwitchingFunction<Scalar>& phi) {
-  return SlidingModeObserver<Scalar>({p.b1 / p.m1, g.c1, g.c2, g.c3, g.lambda_e, phi});
-}
-
-/// Observer (28) for the nominal plant.
-template <typename Scalar>
-SlidingModeObserver<Scalar> make_position_observer(const PlantParameters<Scalar>& p,
-                                                   const ObserverGains<Scalar>& g,
-                                                   const SwitchingFunction<Scalar>& phi) {
-  return SlidingModeObserver<Scalar>({p.b2 / p.m2, g.c4, g.c5, g.c6, g.lambda_x, phi});
-}
 
 /// Every intermediate signal of one right-hand-side evaluation.
 template <typename Scalar>
@@ -106,74 +68,48 @@ class ClosedLoop {
 
   explicit ClosedLoop(const ClosedLoopConfig<Scalar>& cfg = {})
       : cfg_((cfg.schedule.validate(), cfg)),
-        plant_(cfg.nominal, cfg.truth, cfg.forces),
-        controller_(cfg.nominal, cfg.gains),
-        obs_e_(make_error_observer(cfg.nominal, cfg.observer, cfg.phi)),
-        obs_x_(make_position_observer(cfg.nominal, cfg.observer, cfg.phi)),
-        filter_(cfg.filter) {
+        loop_(TwoMassPlant<Scalar>(cfg.nominal, cfg.truth, cfg.forces),
+              PaperAdrc<Scalar>(cfg.nominal, cfg.gains, cfg.observer, cfg.filter, cfg.phi, cfg.schedule),
+              cfg.reference) {
     const auto& p = cfg_.nominal;
-    k12_m1_ = (p.k1 + p.k2) / p.m1;
-    k2_m1_ = p.k2 / p.m1;
-    ka_m1_ = p.ka / p.m1;
     k2_m2_ = p.k2 / p.m2;
     b2_m2_ = p.b2 / p.m2;
     m2_k2_ = p.m2 / p.k2;
   }
 
   const ClosedLoopConfig<Scalar>& config() const { return cfg_; }
-  const TwoMassPlant<Scalar>& plant() const { return plant_; }
-  const CascadedController<Scalar>& controller() const { return controller_; }
+  const TwoMassPlant<Scalar>& plant() const { return loop_.plant(); }
+  const CascadedController<Scalar>& controller() const { return loop_.controller().cascade(); }
+  /// The same loop as plant + controller part (adrc/control_loop.hpp).
+  const ControlLoop<PaperAdrc<Scalar>>& control_loop() const { return loop_; }
 
-  ReferenceSample<Scalar> reference(const Scalar& t) const {
-    return std::visit([&](const auto& r) { return r(t); }, cfg_.reference);
-  }
+  ReferenceSample<Scalar> reference(const Scalar& t) const { return loop_.reference(t); }
+
+  /// CVODE's absolute tolerances (ControlLoop::absolute_tolerance: positions ε/100, ...).
+  Eigen::Matrix<double, 12, 1> absolute_tolerance() const { return loop_.absolute_tolerance(); }
+  /// Throws unless the switching function is regularized (CVODE needs a continuous rhs).
+  void require_continuous(const char* who) const { loop_.require_continuous(who); }
 
   /// Times in (t0, t1) where the right-hand side is discontinuous in t: the compensation
   /// switches and the reference's edges; sorted, unique.
-  std::vector<double> events(double t0, double t1) const {
-    std::vector<double> e = std::visit([&](const auto& r) { return r.edges(t0, t1); }, cfg_.reference);
-    for (double ts : {cfg_.schedule.gamma_on, cfg_.schedule.psi_on})
-      if (ts > t0 && ts < t1) e.push_back(ts);
-    std::sort(e.begin(), e.end());
-    e.erase(std::unique(e.begin(), e.end()), e.end());
-    return e;
-  }
+  std::vector<double> events(double t0, double t1) const { return loop_.events(t0, t1); }
 
   ClosedLoopSignals<Scalar> evaluate(const Scalar& t, const State& X) const {
     ClosedLoopSignals<Scalar> s;
     s.ref = reference(t);
-    s.comp = cfg_.schedule.at(detail::value_of(t));
-    ControllerInput<Scalar> in;
-    in.ref = s.ref;
-    in.y1 = X(kX1);
-    in.y2 = X(kX3);
-    in.x4_hat = X(kX4Hat);
-    in.e4_hat = X(kE4Hat);
-    in.gamma_hat = X(kGamma);
-    in.psi_hat = X(kPsi);
-    s.ctrl = controller_.compute(in, s.comp);
-    const Scalar u = s.ctrl.u;
-
+    const PaperAdrcEval<Scalar> e = loop_.controller().evaluate_all(
+        t, X.template tail<8>(), Measurement<Scalar>{X(kX1), X(kX3)}, s.ref);
+    s.ctrl = e.ctrl;
+    s.comp = e.comp;
+    s.psi_injection = e.psi_injection;
+    s.gamma_injection = e.gamma_injection;
     const PlantState xp = X.template head<4>();
-    s.xdot.template head<4>() = plant_.derivative(xp, u);
-
-    const typename SlidingModeObserver<Scalar>::State se(X(kE3Hat), X(kE4Hat));
-    const typename SlidingModeObserver<Scalar>::State sx(X(kX3Hat), X(kX4Hat));
-    const Scalar drift_e = -k12_m1_ * s.ctrl.e3 + k2_m1_ * X(kX3) - k12_m1_ * s.ctrl.x1r + ka_m1_ * u;
-    const Scalar drift_x = k2_m2_ * (X(kX1) - X(kX3));
-    s.xdot.template segment<2>(kE3Hat) = obs_e_.derivative(se, s.ctrl.e3, drift_e);
-    s.xdot.template segment<2>(kX3Hat) = obs_x_.derivative(sx, X(kX3), drift_x);
-
-    s.psi_injection = obs_e_.injection(se, s.ctrl.e3);
-    s.gamma_injection = obs_x_.injection(sx, X(kX3));
-    s.xdot.template segment<2>(kPsi) =
-        filter_.derivative(X.template segment<2>(kPsi), s.psi_injection);
-    s.xdot.template segment<2>(kGamma) =
-        filter_.derivative(X.template segment<2>(kGamma), s.gamma_injection);
+    s.xdot.template head<4>() = loop_.plant().derivative(xp, s.ctrl.u);
+    s.xdot.template tail<8>() = e.zdot;
 
     // d/dt of (35): ė1 = x4 − ṙ, dẽ2/dt = dx̃4/dt − r̈, dΓ̃/dt = X11.
     const Scalar gamma_rate = s.comp.gamma ? X(kGammaDot) : Scalar(0);
-    const auto& g = controller_.gains();
+    const auto& g = controller().gains();
     s.x1r_dot = m2_k2_ * (k2_m2_ * s.ref.rd + b2_m2_ * s.ref.rdd + s.ref.rddd - gamma_rate -
                           g.kp1 * (X(kX4) - s.ref.rd) - g.kd1 * (s.xdot(kX4Hat) - s.ref.rdd));
     return s;
@@ -198,12 +134,8 @@ class ClosedLoop {
 
  private:
   ClosedLoopConfig<Scalar> cfg_;
-  TwoMassPlant<Scalar> plant_;
-  CascadedController<Scalar> controller_;
-  SlidingModeObserver<Scalar> obs_e_;
-  SlidingModeObserver<Scalar> obs_x_;
-  ButterworthLowPass2<Scalar> filter_;
-  Scalar k12_m1_, k2_m1_, ka_m1_, k2_m2_, b2_m2_, m2_k2_;  // nominal coefficients, computed once
+  ControlLoop<PaperAdrc<Scalar>> loop_;
+  Scalar k2_m2_, b2_m2_, m2_k2_;  // nominal coefficients of ẋ1r, computed once
 };
 
 using ClosedLoopd = ClosedLoop<double>;

@@ -66,13 +66,13 @@ class ControlLoop {
     return e;
   }
 
-  /// CVODE's absolute tolerances for switching-layer width epsilon [m]: plant positions
-  /// epsilon/100, velocities 100× that; the controller's own (absolute_tolerance()).
-  Eigen::Matrix<double, kStates, 1> absolute_tolerance(double epsilon) const {
-    const double p = epsilon / 100.0, v = 100.0 * p;
+  /// CVODE's absolute tolerances: plant positions the controller's position_tolerance() [m],
+  /// velocities 100× that [m/s]; the controller's own absolute_tolerance().
+  Eigen::Matrix<double, kStates, 1> absolute_tolerance() const {
+    const double p = controller_.position_tolerance(), v = 100.0 * p;
     Eigen::Matrix<double, kStates, 1> a;
     a.template head<4>() << p, v, p, v;
-    a.template tail<kControllerStates>() = controller_.absolute_tolerance(epsilon);
+    a.template tail<kControllerStates>() = controller_.absolute_tolerance();
     return a;
   }
 

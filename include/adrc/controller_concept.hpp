@@ -16,8 +16,11 @@
 //       depend on dz/dt.
 //   std::vector<double> events(double t0, double t1) const;
 //       times in (t0, t1) where evaluate() is discontinuous in t (switch-on times, ...).
-//   State absolute_tolerance(double epsilon) const;
-//       CVODE's absolute tolerances of z for a switching-layer width epsilon [m].
+//   double position_tolerance() const;
+//       CVODE's absolute tolerance of the plant positions [m] this controller needs resolved
+//       (velocities get 100× that [m/s]);
+//   Eigen::Matrix<double, kStates, 1> absolute_tolerance() const;
+//       CVODE's absolute tolerances of z, in z's units.
 //   void require_continuous(const char* who) const;
 //       throws adrc::invalid_argument when evaluate() is discontinuous in z (the exact sign):
 //       CVODE needs a continuous right-hand side.
@@ -72,7 +75,8 @@ struct is_controller_impl<
                        std::declval<const Measurement<typename C::Scalar>&>(),
                        std::declval<const ReferenceSample<typename C::Scalar>&>())),
                    decltype(std::declval<const C&>().events(0.0, 1.0)),
-                   decltype(std::declval<const C&>().absolute_tolerance(1.0)),
+                   decltype(std::declval<const C&>().absolute_tolerance()),
+                   decltype(std::declval<const C&>().position_tolerance()),
                    decltype(std::declval<const C&>().require_continuous("")),
                    decltype(std::declval<const C&>().template cast<double>())>>
     : std::bool_constant<std::is_same_v<typename C::State,

@@ -128,8 +128,11 @@ class CascadedLadrc {
   }
 
   std::vector<double> events(double, double) const { return {}; }
-  Eigen::Matrix<double, 6, 1> absolute_tolerance(double epsilon) const {
-    const double p = epsilon / 100.0, v = 100.0 * p;
+  /// 1e-7 m: the plant resolution the paper controller's reproduction setting (ε = 1e-5 m) uses.
+  double position_tolerance() const { return 1e-7; }
+  /// ESO positions as the plant's, velocities 100× [m/s], total disturbances 1e-5 m/s².
+  Eigen::Matrix<double, 6, 1> absolute_tolerance() const {
+    const double p = position_tolerance(), v = 100.0 * p;
     Eigen::Matrix<double, 6, 1> a;
     a << p, v, 1e-5, p, v, 1e-5;
     return a;

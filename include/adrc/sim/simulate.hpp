@@ -1,11 +1,14 @@
-// adrc/sim/simulate.hpp — closed-loop simulation of adrc::ClosedLoop on CVODE or explicit Euler.
+// adrc/sim/simulate.hpp — closed-loop simulation of a loop on CVODE or explicit Euler: the
+// paper's adrc::ClosedLoop, or adrc::ControlLoop<C> with any controller C
+// (adrc/controller_concept.hpp). A Loop provides kStates, State, derivative(t, X), events(t0, t1),
+// absolute_tolerance(), require_continuous(who) and cast<T>() (for the AutoDiff Jacobian).
 //
 // Both drivers start from X(0) = X0, integrate to t_final [s] and call
 // on_sample(t, X) at t = 0, output_dt, 2·output_dt, … (1 ms for the paper runs).
 //
-// simulate_cvode: BDF with the AutoDiff Jacobian of the closed loop (ClosedLoop<AD12>).
+// simulate_cvode: BDF with the AutoDiff Jacobian of the closed loop (loop.cast<AD>()).
 //   The right-hand side is smooth between the known discontinuity times returned by
-//   ClosedLoop::events() — the compensation switches (20 s, 40 s) and the pulse edges — so the
+//   events() — the compensation switches (20 s, 40 s) and the pulse edges — so the
 //   driver stops exactly at each event (CVodeSetStopTime) and restarts there (CVodeReInit).
 //   The observers' switching function must be regularized (Tanh or BoundaryLayer, width ε).
 // simulate_euler: X_{k+1} = X_k + Ts·f(t_k, X_k), t_k = k·Ts, the paper's real-time solver
@@ -42,17 +45,6 @@ struct SimulationOptions {
 
 using State12 = Eigen::Matrix<double, 12, 1>;
 
-/// Per-state absolute tolerances of the closed loop for boundary layer ε [m]: positions ε/100
-/// (1 % of the layer, so that the injection c·φ(e/ε) is resolved), velocities 100× that [m/s],
-/// filter outputs Γ̃, Ψ̃ 1e-5 m/s² (1e-4 of their typical 0.1 m/s²), their rates 1e-3 m/s³.
-/// CvodeOptions::atol_scale multiplies all.
-inline State12 closed_loop_atol(double epsilon) {
-  const double p = epsilon / 100.0, v = 100.0 * p;
-  State12 a;
-  a << p, v, p, v, p, v, p, v, 1e-5, 1e-3, 1e-5, 1e-3;
-  return a;
-}
-
 namespace detail_sim {
 /// Throws solver_error(function, NON_FINITE_STATE | DIVERGED, t) naming the plant state that is
 /// not finite or exceeds `limit` (|x1|, |x3| in m, |x2|, |x4| in m/s).
@@ -71,38 +63,38 @@ void check_plant(const Plant& x, double t, double limit, const char* function) {
   }
 }
 
-inline void check_state(const State12& X, double t, double limit) {
-  for (int i = 4; i < 12; ++i)
+template <int N>
+void check_state(const Eigen::Matrix<double, N, 1>& X, double t, double limit) {
+  for (int i = 4; i < N; ++i)
     if (!std::isfinite(X(i)))
       throw solver_error("simulate", "NON_FINITE_STATE", t,
                          "state X[" + std::to_string(i) + "] is not finite");
-  check_plant(X.head<4>(), t, limit, "simulate");
+  check_plant(X.template head<4>(), t, limit, "simulate");
 }
 }  // namespace detail_sim
 
-template <typename OnSample>
-SolverStats simulate_cvode(const ClosedLoop<double>& loop, const State12& x0,
-                           const SimulationOptions& opt, const CvodeOptions& cvode,
-                           OnSample&& on_sample) {
+template <typename Loop, typename OnSample>
+SolverStats simulate_cvode(const Loop& loop, const typename Loop::State& x0, const SimulationOptions& opt,
+                           const CvodeOptions& cvode, OnSample&& on_sample) {
+  constexpr int N = Loop::kStates;
+  using StateN = Eigen::Matrix<double, N, 1>;
   opt.validate();
   cvode.validate();
-  if (loop.config().phi.kind == Switching::Sign)
-    adrc::detail::fail("simulate_cvode", "phi.kind", 0.0, "switching function (0 = sign)",
-                       "Tanh or BoundaryLayer: CVODE needs a continuous right-hand side");
-  using AD = Eigen::AutoDiffScalar<State12>;
-  const ClosedLoop<AD> ad_loop = loop.template cast<AD>();
+  loop.require_continuous("simulate_cvode");
+  using AD = Eigen::AutoDiffScalar<StateN>;
+  const auto ad_loop = loop.template cast<AD>();
   auto rhs = [&loop](double t, const double* y, double* yd) {
-    Eigen::Map<State12> out(yd);
-    out = loop.derivative(t, Eigen::Map<const State12>(y));
+    Eigen::Map<StateN> out(yd);
+    out = loop.derivative(t, Eigen::Map<const StateN>(y));
   };
   auto jac = [&ad_loop](double t, const double* y, double* J) {
-    Eigen::Matrix<AD, 12, 1> Xa;
-    for (int i = 0; i < 12; ++i) Xa(i) = AD(y[i], 12, i);
+    Eigen::Matrix<AD, N, 1> Xa;
+    for (int i = 0; i < N; ++i) Xa(i) = AD(y[i], N, i);
     const auto f = ad_loop.derivative(AD(t), Xa);
-    Eigen::Map<Eigen::Matrix<double, 12, 12>> Jm(J);
-    for (int i = 0; i < 12; ++i) Jm.row(i) = f(i).derivatives().transpose();
+    Eigen::Map<Eigen::Matrix<double, N, N>> Jm(J);
+    for (int i = 0; i < N; ++i) Jm.row(i) = f(i).derivatives().transpose();
   };
-  CvodeIntegrator integ(rhs, jac, 0.0, x0, closed_loop_atol(loop.config().phi.epsilon), cvode);
+  CvodeIntegrator integ(rhs, jac, 0.0, x0, loop.absolute_tolerance(), cvode);
   const long n_out = opt.num_outputs();
   const double t_final = static_cast<double>(n_out) * opt.output_dt;
   std::vector<double> stops = loop.events(0.0, t_final);
@@ -112,7 +104,7 @@ SolverStats simulate_cvode(const ClosedLoop<double>& loop, const State12& x0,
   // read from CVODE's interpolant. This costs one CVodeGetDky per output instead of one CVode
   // call per output.
   long k = 1;
-  State12 x = x0;
+  StateN x = x0;
   auto output_time = [&](long i, double t_stop) {
     const double tk = static_cast<double>(i) * opt.output_dt;
     return std::abs(tk - t_stop) <= 1e-9 * opt.output_dt ? t_stop : tk;
@@ -142,8 +134,8 @@ SolverStats simulate_cvode(const ClosedLoop<double>& loop, const State12& x0,
   return integ.stats();
 }
 
-template <typename OnSample>
-void simulate_euler(const ClosedLoop<double>& loop, const State12& x0, const SimulationOptions& opt,
+template <typename Loop, typename OnSample>
+void simulate_euler(const Loop& loop, const typename Loop::State& x0, const SimulationOptions& opt,
                     double ts, OnSample&& on_sample) {
   opt.validate();
   adrc::detail::require_positive("simulate_euler", "ts", ts, "sample time [s]");
@@ -152,7 +144,7 @@ void simulate_euler(const ClosedLoop<double>& loop, const State12& x0, const Sim
     adrc::detail::fail("simulate_euler", "ts", ts, "sample time [s]",
                        "an integer divisor of output_dt");
   const long n = opt.num_outputs() * stride;
-  State12 x = x0;
+  typename Loop::State x = x0;
   for (long k = 0;; ++k) {
     const double t = static_cast<double>(k) * ts;
     if (k % stride == 0) {  // report on the same time grid as simulate_cvode
