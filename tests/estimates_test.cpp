@@ -51,6 +51,8 @@ std::vector<Row> run_asymmetric(bool pulse) {
   return rec.rows();
 }
 
+using Get = double (*)(const Row&);
+
 bool g_pulse = false;  // the pulse run also skips 0.5 s after each edge (every 2 s)
 
 bool in_window(double t) {
@@ -60,7 +62,7 @@ bool in_window(double t) {
 
 // The true signal w(t) through (34), H(s) = ωc²/(s² + √2·ωc·s + ωc²), from rest at t = 0,
 // by RK4 with w interpolated linearly between the recorded samples.
-std::vector<double> butterworth_of(const std::vector<Row>& rows, double Row::*w) {
+std::vector<double> butterworth_of(const std::vector<Row>& rows, Get w) {
   std::vector<double> out(rows.size(), 0.0);
   double q = 0, qd = 0;
   auto f = [](double q_, double qd_, double in, double& dq, double& dqd) {
@@ -69,7 +71,7 @@ std::vector<double> butterworth_of(const std::vector<Row>& rows, double Row::*w)
   };
   for (std::size_t k = 0; k + 1 < rows.size(); ++k) {
     out[k] = q;
-    const double h = rows[k + 1].t - rows[k].t, w0 = rows[k].*w, w1 = rows[k + 1].*w;
+    const double h = rows[k + 1].t - rows[k].t, w0 = w(rows[k]), w1 = w(rows[k + 1]);
     double a1, b1, a2, b2, a3, b3, a4, b4;
     f(q, qd, w0, a1, b1);
     f(q + h / 2 * a1, qd + h / 2 * b1, (w0 + w1) / 2, a2, b2);
@@ -87,16 +89,15 @@ struct ObserverCheck {
 };
 
 // Largest |y − ŷ|, |v − v̂| and the bounds' inputs max|w|, max|ẇ| (central differences).
-ObserverCheck measure(const std::vector<Row>& rows, double Row::*y, double Row::*yhat, double Row::*v,
-                      double Row::*vhat, double Row::*w) {
+ObserverCheck measure(const std::vector<Row>& rows, Get y, Get yhat, Get v, Get vhat, Get w) {
   ObserverCheck m{0, 0, 0, 0};
   for (std::size_t k = 1; k + 1 < rows.size(); ++k) {
     const Row& r = rows[k];
     if (!in_window(r.t)) continue;
-    m.max_pos = std::max(m.max_pos, std::abs(r.*y - r.*yhat));
-    m.max_vel = std::max(m.max_vel, std::abs(r.*v - r.*vhat));
-    m.max_w = std::max(m.max_w, std::abs(r.*w));
-    m.max_wdot = std::max(m.max_wdot, std::abs(rows[k + 1].*w - rows[k - 1].*w) / (2 * kDt));
+    m.max_pos = std::max(m.max_pos, std::abs(y(r) - yhat(r)));
+    m.max_vel = std::max(m.max_vel, std::abs(v(r) - vhat(r)));
+    m.max_w = std::max(m.max_w, std::abs(w(r)));
+    m.max_wdot = std::max(m.max_wdot, std::abs(w(rows[k + 1]) - w(rows[k - 1])) / (2 * kDt));
   }
   return m;
 }
@@ -107,14 +108,18 @@ void check_estimates(bool pulse) {
   ASSERT_EQ(rows.size(), 120001u);
   const adrc::ObserverGains<double> g = adrc_test::asymmetric_observer();
   // Observer (28): y = x3, v = x4, w = Γ; gains c4 [1/s], c6 [m/s²].
-  const ObserverCheck x = measure(rows, &Row::x3, &Row::x3_hat, &Row::x4, &Row::x4_hat, &Row::gamma);
+  const ObserverCheck x = measure(rows, [](const Row& r) { return r.x3; }, [](const Row& r) { return r.x3_hat(); },
+                                  [](const Row& r) { return r.x4; }, [](const Row& r) { return r.x4_hat(); },
+                                  [](const Row& r) { return r.gamma(); });
   ASSERT_LT(x.max_w, 0.9 * g.c6) << "the test's premise |Γ| < c6 does not hold";
   const double pos_x = kEps * std::atanh(x.max_w / g.c6);
   const double vel_x = g.c4 * pos_x + kEps * x.max_wdot / (g.c6 - x.max_w);
   EXPECT_LT(x.max_pos, 1.2 * pos_x) << "|x3 - x3_hat|";
   EXPECT_LT(x.max_vel, 2 * vel_x) << "|x4 - x4_hat|";
   // Observer (27): y = e3, v = e4, w = Ψ; gains c1, c3.
-  const ObserverCheck e = measure(rows, &Row::e3, &Row::e3_hat, &Row::e4, &Row::e4_hat, &Row::psi);
+  const ObserverCheck e = measure(rows, [](const Row& r) { return r.e3; }, [](const Row& r) { return r.e3_hat(); },
+                                  [](const Row& r) { return r.e4(); }, [](const Row& r) { return r.e4_hat(); },
+                                  [](const Row& r) { return r.psi(); });
   ASSERT_LT(e.max_w, 0.9 * g.c3) << "the test's premise |Psi| < c3 does not hold";
   const double pos_e = kEps * std::atanh(e.max_w / g.c3);
   const double vel_e = g.c1 * pos_e + kEps * e.max_wdot / (g.c3 - e.max_w);
@@ -124,14 +129,14 @@ void check_estimates(bool pulse) {
   // the injection differs from w_eq by d/dt(v − v̂) + a·(v − v̂) + l2·e, whose filtered size is
   // ~0.2 % of max|w| here (measured); the bound is 1 % of max|w| (and it is not vacuous: the filter's
   // lag alone, Γ̃ against the unfiltered Γ, is checked to be larger below).
-  const std::vector<double> fg = butterworth_of(rows, &Row::gamma);
-  const std::vector<double> fp = butterworth_of(rows, &Row::psi);
+  const std::vector<double> fg = butterworth_of(rows, [](const Row& r) { return r.gamma(); });
+  const std::vector<double> fp = butterworth_of(rows, [](const Row& r) { return r.psi(); });
   double err_g = 0, err_p = 0, lag_g = 0;
   for (std::size_t k = 0; k < rows.size(); ++k) {
     if (!in_window(rows[k].t)) continue;
-    err_g = std::max(err_g, std::abs(rows[k].gamma_hat - fg[k]));
-    err_p = std::max(err_p, std::abs(rows[k].psi_hat - fp[k]));
-    lag_g = std::max(lag_g, std::abs(rows[k].gamma_hat - rows[k].gamma));
+    err_g = std::max(err_g, std::abs(rows[k].gamma_hat() - fg[k]));
+    err_p = std::max(err_p, std::abs(rows[k].psi_hat() - fp[k]));
+    lag_g = std::max(lag_g, std::abs(rows[k].gamma_hat() - rows[k].gamma()));
   }
   EXPECT_LT(err_g, 0.01 * x.max_w) << "Gamma_hat vs filtered Gamma (max|Gamma| = " << x.max_w << ")";
   EXPECT_LT(err_p, 0.01 * e.max_w) << "Psi_hat vs filtered Psi (max|Psi| = " << e.max_w << ")";

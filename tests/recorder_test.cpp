@@ -56,16 +56,16 @@ void check_true_disturbances(bool mismatch) {
     // Skip the samples next to the switch times, where ẋ1r and ė4 jump.
     if (std::abs(r.t - 0.1) < 3e-5 || std::abs(r.t - 0.2) < 3e-5) continue;
     const double x4dot = (b.x4 - a.x4) / (2 * h);
-    const double e4dot = (b.e4 - a.e4) / (2 * h);
+    const double e4dot = (b.e4() - a.e4()) / (2 * h);
     const double x1r_dot = (b.x1r - a.x1r) / (2 * h);
     // Γ = ẋ4 − (k2/m2·(x1 − x3) − b2/m2·x4)
     const double gamma = x4dot - (p.k2 / p.m2 * (r.x1 - r.x3) - p.b2 / p.m2 * r.x4);
     // Ψ = ė4 − (−(k1+k2)/m1·e3 − b1/m1·e4 + k2/m1·x3 − (k1+k2)/m1·x1r + ka/m1·u)
-    const double psi = e4dot - (-(p.k1 + p.k2) / p.m1 * r.e3 - p.b1 / p.m1 * r.e4 +
+    const double psi = e4dot - (-(p.k1 + p.k2) / p.m1 * r.e3 - p.b1 / p.m1 * r.e4() +
                                 p.k2 / p.m1 * r.x3 - (p.k1 + p.k2) / p.m1 * r.x1r + p.ka / p.m1 * r.u);
-    EXPECT_NEAR(r.gamma, gamma, 1e-4 + 1e-4 * std::abs(gamma)) << "t=" << r.t;
-    EXPECT_NEAR(r.psi, psi, 1e-3 + 1e-3 * std::abs(psi)) << "t=" << r.t;
-    EXPECT_NEAR(r.e4, r.x2 - x1r_dot, 1e-6 + 1e-5 * std::abs(r.e4)) << "t=" << r.t;
+    EXPECT_NEAR(r.gamma(), gamma, 1e-4 + 1e-4 * std::abs(gamma)) << "t=" << r.t;
+    EXPECT_NEAR(r.psi(), psi, 1e-3 + 1e-3 * std::abs(psi)) << "t=" << r.t;
+    EXPECT_NEAR(r.e4(), r.x2 - x1r_dot, 1e-6 + 1e-5 * std::abs(r.e4())) << "t=" << r.t;
     ++checked;
   }
   EXPECT_GT(checked, 29000);
@@ -245,7 +245,7 @@ TEST(Csv, EveryCellParsesBackToTheExactDouble) {
   std::vector<Row> rows;
   for (double a : awkward) {
     Row r = row_at(a, -a, a / 3.0);
-    r.psi = std::nextafter(a, 1.0);
+    r.psi() = std::nextafter(a, 1.0);
     rows.push_back(r);
   }
   for (const Row& r : smooth_run(false)) {

@@ -227,7 +227,7 @@ TEST(SampledSimulation, Rk4PlantIntegrationIsConvergedAndAgreesWithCvode) {
   EXPECT_LT(d_fine, 1e-9);
   EXPECT_LT(d_cv, 1e-6);  // the sign loop amplifies CVODE's per-sample 1e-10 errors
   EXPECT_GT(cst.cvode.reinits, 29000);
-  for (const auto& r : a) EXPECT_TRUE(std::isfinite(r.row.psi));
+  for (const auto& r : a) EXPECT_TRUE(std::isfinite(r.row.psi()));
 }
 
 TEST(SampledSimulation, RecordedGammaIsTheTruePlantsDisturbance) {
@@ -241,7 +241,7 @@ TEST(SampledSimulation, RecordedGammaIsTheTruePlantsDisturbance) {
   const adrc::TwoMassPlant<double> plant(cfg.nominal, cfg.truth);
   for (const auto& r : rows) {
     const Eigen::Vector4d x(r.row.x1, r.row.x2, r.row.x3, r.row.x4);
-    ASSERT_NEAR(r.row.gamma, plant.Gamma(x, r.row.u), 1e-9) << "t=" << r.row.t;
+    ASSERT_NEAR(r.row.gamma(), plant.Gamma(x, r.row.u), 1e-9) << "t=" << r.row.t;
   }
 }
 

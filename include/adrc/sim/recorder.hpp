@@ -44,23 +44,65 @@
 
 namespace adrc::sim {
 
+/// One recorded sample: the columns every controller has (t, the reference, the plant state,
+/// the virtual reference x1r of the cascade, e1, e3 and u), then up to kSignals of the
+/// controller's own named signals (a RowLayout names them; the paper's are PaperSignal).
 struct Row {
-  static constexpr int kColumns = 20;
-  double t, r, rd, x1, x2, x3, x4, x1r, e1, e3, u, x3_hat, x4_hat, e3_hat, e4_hat, gamma_hat,
-      psi_hat, gamma, psi, e4;
+  static constexpr int kCommon = 11;
+  static constexpr int kSignals = 9;
+  static constexpr int kColumns = kCommon + kSignals;  ///< at most
+  double t, r, rd, x1, x2, x3, x4, x1r, e1, e3, u;
+  std::array<double, kSignals> s;  ///< the controller's signals, RowLayout order
+
+  // The paper controller's signals by name (PaperSignal order).
+  double& x3_hat() { return s[0]; }
+  double& x4_hat() { return s[1]; }
+  double& e3_hat() { return s[2]; }
+  double& e4_hat() { return s[3]; }
+  double& gamma_hat() { return s[4]; }
+  double& psi_hat() { return s[5]; }
+  double& gamma() { return s[6]; }
+  double& psi() { return s[7]; }
+  double& e4() { return s[8]; }
+  double x3_hat() const { return s[0]; }
+  double x4_hat() const { return s[1]; }
+  double e3_hat() const { return s[2]; }
+  double e4_hat() const { return s[3]; }
+  double gamma_hat() const { return s[4]; }
+  double psi_hat() const { return s[5]; }
+  double gamma() const { return s[6]; }
+  double psi() const { return s[7]; }
+  double e4() const { return s[8]; }
+
   std::array<double, kColumns> values() const {
-    return {t, r, rd, x1, x2, x3, x4, x1r, e1, e3, u, x3_hat, x4_hat, e3_hat, e4_hat, gamma_hat,
-            psi_hat, gamma, psi, e4};
+    return {t, r, rd, x1, x2, x3, x4, x1r, e1, e3, u, s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7], s[8]};
   }
 };
 
-/// CSV header names with units, in Row order.
-inline const std::array<const char*, Row::kColumns>& csv_columns() {
-  static const std::array<const char*, Row::kColumns> c = {
-      "t [s]",        "r [m]",        "rd [m/s]",       "x1 [m]",        "x2 [m/s]",
-      "x3 [m]",       "x4 [m/s]",     "x1r [m]",        "e1 [m]",        "e3 [m]",
-      "u [V]",        "x3_hat [m]",   "x4_hat [m/s]",   "e3_hat [m]",    "e4_hat [m/s]",
-      "Gamma_hat [m/s^2]", "Psi_hat [m/s^2]", "Gamma [m/s^2]", "Psi [m/s^2]", "e4 [m/s]"};
+/// Names with units of a controller's signal columns (at most Row::kSignals).
+struct RowLayout {
+  std::vector<std::string> signals;
+  int columns() const { return Row::kCommon + static_cast<int>(signals.size()); }
+};
+
+/// The common column names with units, in Row order.
+inline const std::array<const char*, Row::kCommon>& common_columns() {
+  static const std::array<const char*, Row::kCommon> c = {
+      "t [s]", "r [m]", "rd [m/s]", "x1 [m]", "x2 [m/s]", "x3 [m]", "x4 [m/s]", "x1r [m]", "e1 [m]", "e3 [m]", "u [V]"};
+  return c;
+}
+
+/// The paper controller's signals: the estimates x̃3 [m], x̃4 [m/s], ẽ3 [m], ẽ4 [m/s], Γ̃, Ψ̃
+/// [m/s²] and the true Γ, Ψ [m/s²] and e4 = x2 − ẋ1r [m/s].
+inline RowLayout paper_layout() {
+  return {{"x3_hat [m]", "x4_hat [m/s]", "e3_hat [m]", "e4_hat [m/s]", "Gamma_hat [m/s^2]", "Psi_hat [m/s^2]",
+           "Gamma [m/s^2]", "Psi [m/s^2]", "e4 [m/s]"}};
+}
+
+/// CSV header names with units of `layout`, in Row order.
+inline std::vector<std::string> csv_columns(const RowLayout& layout = paper_layout()) {
+  std::vector<std::string> c(common_columns().begin(), common_columns().end());
+  c.insert(c.end(), layout.signals.begin(), layout.signals.end());
   return c;
 }
 
@@ -98,15 +140,15 @@ class Recorder {
     r.e1 = s.ctrl.e1;
     r.e3 = s.ctrl.e3;
     r.u = s.ctrl.u;
-    r.x3_hat = X(CL::kX3Hat);
-    r.x4_hat = X(CL::kX4Hat);
-    r.e3_hat = X(CL::kE3Hat);
-    r.e4_hat = X(CL::kE4Hat);
-    r.gamma_hat = X(CL::kGamma);
-    r.psi_hat = X(CL::kPsi);
-    r.gamma = loop_.plant().Gamma(xp, s.ctrl.u);
-    r.psi = loop_.plant().PsiPlant(xp, s.ctrl.u) - p.b1 / p.m1 * s.x1r_dot - x1r_ddot;
-    r.e4 = X(CL::kX2) - s.x1r_dot;
+    r.x3_hat() = X(CL::kX3Hat);
+    r.x4_hat() = X(CL::kX4Hat);
+    r.e3_hat() = X(CL::kE3Hat);
+    r.e4_hat() = X(CL::kE4Hat);
+    r.gamma_hat() = X(CL::kGamma);
+    r.psi_hat() = X(CL::kPsi);
+    r.gamma() = loop_.plant().Gamma(xp, s.ctrl.u);
+    r.psi() = loop_.plant().PsiPlant(xp, s.ctrl.u) - p.b1 / p.m1 * s.x1r_dot - x1r_ddot;
+    r.e4() = X(CL::kX2) - s.x1r_dot;
     return r;
   }
 
@@ -234,30 +276,32 @@ inline void write_file_atomically(const std::string& path, const std::string& co
   f.commit();
 }
 
-/// The CSV header line (names with units, Row order, '\n'-terminated).
-inline std::string csv_header() {
+/// The CSV header line of `layout` (names with units, Row order, '\n'-terminated).
+inline std::string csv_header(const RowLayout& layout = paper_layout()) {
   std::string out;
-  const auto& cols = csv_columns();
-  for (int i = 0; i < Row::kColumns; ++i) {
+  const auto cols = csv_columns(layout);
+  for (std::size_t i = 0; i < cols.size(); ++i) {
     out += cols[i];
-    out += i + 1 < Row::kColumns ? ',' : '\n';
+    out += i + 1 < cols.size() ? ',' : '\n';
   }
   return out;
 }
 
-/// Appends one CSV line of `r` to `out`. Numbers are std::to_chars' shortest round-trip form:
-/// parsing a cell back (strtod, Python's float) gives exactly the recorded double. Throws
-/// adrc::io_error on a non-finite value, naming the column and t.
-inline void append_csv_row(std::string& out, const Row& r) {
+/// Appends one CSV line of `r` (the common columns and the first `signals` controller signals)
+/// to `out`. Numbers are std::to_chars' shortest round-trip form: parsing a cell back (strtod,
+/// Python's float) gives exactly the recorded double. Throws adrc::io_error on a non-finite
+/// value, naming the column (of `layout`) and t.
+inline void append_csv_row(std::string& out, const Row& r, const RowLayout& layout = paper_layout()) {
   const auto v = r.values();
+  const int n = layout.columns();
   char buf[Row::kColumns * 32];
   char* p = buf;
-  for (int i = 0; i < Row::kColumns; ++i) {
+  for (int i = 0; i < n; ++i) {
     if (!std::isfinite(v[i]))
-      throw io_error(std::string("refusing to write a non-finite value in column '") +
-                     csv_columns()[i] + "' at t = " + adrc::detail::format_value(r.t) + " s");
+      throw io_error("refusing to write a non-finite value in column '" + csv_columns(layout)[i] +
+                     "' at t = " + adrc::detail::format_value(r.t) + " s");
     p = std::to_chars(p, buf + sizeof buf, v[i]).ptr;  // at most 24 characters per double
-    *p++ = i + 1 < Row::kColumns ? ',' : '\n';
+    *p++ = i + 1 < n ? ',' : '\n';
   }
   out.append(buf, static_cast<std::size_t>(p - buf));
 }
@@ -276,8 +320,12 @@ class CsvWriter {
   static constexpr std::size_t kBlock = 4096;        ///< rows per block handed to the writer
   static constexpr std::size_t kBlocksInFlight = 4;  ///< blocks queued at most
 
-  explicit CsvWriter(const std::string& path) : file_(path) {
-    file_.write(csv_header());
+  explicit CsvWriter(const std::string& path, RowLayout layout = paper_layout())
+      : file_(path), layout_(std::move(layout)) {
+    if (layout_.signals.size() > static_cast<std::size_t>(Row::kSignals))
+      throw invalid_argument("CsvWriter: " + std::to_string(layout_.signals.size()) + " signal columns, at most " +
+                             std::to_string(Row::kSignals));
+    file_.write(csv_header(layout_));
     block_.reserve(kBlock);
     thread_ = std::thread([this] { drain(); });
   }
@@ -345,7 +393,7 @@ class CsvWriter {
       room_.notify_one();
       try {
         text.clear();
-        for (const Row& r : rows) append_csv_row(text, r);
+        for (const Row& r : rows) append_csv_row(text, r, layout_);
         file_.write(text);
         rows.clear();  // keeps its capacity for the next block
         std::lock_guard<std::mutex> lock(mutex_);
@@ -361,6 +409,7 @@ class CsvWriter {
   }
 
   AtomicFile file_;
+  RowLayout layout_;
   std::vector<Row> block_;
   std::size_t rows_ = 0;
   std::mutex mutex_;
@@ -372,8 +421,8 @@ class CsvWriter {
   std::thread thread_;
 };
 
-inline void write_csv(const std::string& path, const std::vector<Row>& rows) {
-  CsvWriter w(path);
+inline void write_csv(const std::string& path, const std::vector<Row>& rows, const RowLayout& layout = paper_layout()) {
+  CsvWriter w(path, layout);
   for (const Row& r : rows) w.write(r);
   w.commit();
 }

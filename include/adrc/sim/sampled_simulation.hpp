@@ -255,16 +255,16 @@ SampledStats simulate_sampled(const ClosedLoopConfig<double>& cfg, const Sampled
       r.e1 = x(2) - ref.r;  // the true tracking error, not the quantized one
       r.e3 = x(0) - s.ctrl.x1r;
       r.u = u_applied;
-      r.x3_hat = zk(SC::kX3Hat);
-      r.x4_hat = zk(SC::kX4Hat);
-      r.e3_hat = zk(SC::kE3Hat);
-      r.e4_hat = zk(SC::kE4Hat);
-      r.gamma_hat = zk(SC::kGamma);
-      r.psi_hat = zk(SC::kPsi);
-      r.gamma = xd(3) - (k2_m2 * (x(0) - x(2)) - b2_m2 * x(3));
-      r.psi = xd(1) - (-k12_m1 * x(0) - b1_m1 * x(1) + k2_m1 * x(2) + ka_m1 * u_applied) -
+      r.x3_hat() = zk(SC::kX3Hat);
+      r.x4_hat() = zk(SC::kX4Hat);
+      r.e3_hat() = zk(SC::kE3Hat);
+      r.e4_hat() = zk(SC::kE4Hat);
+      r.gamma_hat() = zk(SC::kGamma);
+      r.psi_hat() = zk(SC::kPsi);
+      r.gamma() = xd(3) - (k2_m2 * (x(0) - x(2)) - b2_m2 * x(3));
+      r.psi() = xd(1) - (-k12_m1 * x(0) - b1_m1 * x(1) + k2_m1 * x(2) + ka_m1 * u_applied) -
               b1_m1 * x1r_dot - x1r_ddot;
-      r.e4 = x(1) - x1r_dot;
+      r.e4() = x(1) - x1r_dot;
       on_row(SampledRow{r, y1, y2, u});
     }
     if (k == n_samples) break;
