@@ -12,6 +12,7 @@
 // Memory does not grow with the horizon: rows stream to the CSV file as they are produced.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -60,7 +61,7 @@ int run(const std::string& file, const std::vector<std::string>& sets, const std
   };
   const std::filesystem::path dir(out);
   // Rows stream into the CSV file (constant memory); it appears only when the run completes.
-  adrc::sim::CsvWriter csv((dir / (sc.name + ".csv")).string());
+  adrc::sim::CsvWriter csv((dir / (sc.name + ".csv")).string(), adrc::sim::row_layout(sc.controller));
   adrc::sim::RunOutput output;
   output.keep_rows = false;
   output.on_row = [&csv](const adrc::sim::Row& r) { csv.write(r); };
@@ -92,7 +93,7 @@ int main(int argc, char** argv) {
   std::signal(SIGXFSZ, SIG_IGN);  // a file-size limit shows up as a write error, not a kill
   CLI::App app{"adrc-sim: run a closed-loop scenario of the 2DOF mass-spring-damper with backlash "
                "under ADRC.\nKeys, units and defaults: adrc-sim --list-keys (docs/cli.md)."};
-  std::string file, out, print_name;
+  std::string file, out, print_name, print_controller;
   std::vector<std::string> sets;
   double max_wall = 0;
   bool list_keys = false, markdown = false;
@@ -104,6 +105,10 @@ int main(int argc, char** argv) {
   app.add_option("--print-scenario", print_name,
                  "print a built-in paper scenario as an editable file; one of:" + run_names())
       ->type_name("NAME");
+  app.add_option("--controller", print_controller,
+                 "with --print-scenario: the controller of the printed scenario (paper_adrc or ladrc; its "
+                 "parameters at their tuning-rule defaults)")
+      ->type_name("KIND");
   app.add_option("--max-wall", max_wall,
                  "stop the run after this many seconds of wall time (exit 4, no output files)")
       ->type_name("SECONDS")
@@ -131,8 +136,19 @@ int main(int argc, char** argv) {
       }
       return 0;
     }
+    if (!print_controller.empty() && print_name.empty())
+      throw adrc::invalid_argument("--controller applies only with --print-scenario (in a scenario file, set controller.kind)");
     if (!print_name.empty()) {
-      std::fputs(adrc_cli::scenario_json(adrc::sim::paper_scenario(print_name)).c_str(), stdout);
+      adrc::sim::Scenario sc = adrc::sim::paper_scenario(print_name);
+      if (!print_controller.empty()) {
+        const adrc::sim::ScenarioKey* k = adrc::sim::find_scenario_key("controller.kind");
+        if (std::find(k->choices.begin(), k->choices.end(), print_controller) == k->choices.end())
+          throw adrc::invalid_argument("--controller " + print_controller + ": must be one of " + k->type_name());
+        k->set(sc, adrc::sim::ScenarioValue(print_controller));
+        if (sc.controller.kind == adrc::sim::ControllerKind::Ladrc)  // the rule, for this scenario's plant
+          sc.controller.ladrc = adrc::LadrcParameters<double>::from_rule(sc.plant);
+      }
+      std::fputs(adrc_cli::scenario_json(sc).c_str(), stdout);
       return 0;
     }
     if (file.empty()) throw adrc::invalid_argument("no scenario file given (see --help)");

@@ -25,6 +25,8 @@
 //       throws adrc::invalid_argument when evaluate() is discontinuous in z (the exact sign):
 //       CVODE needs a continuous right-hand side.
 //   template <typename T> <C of scalar T> cast() const;
+//   static std::vector<std::string> signal_names();   names with units of its recorded signals
+//   RecordedSignals<M> signals(t, z, y, ref) const;    x1r [m] and those signals' values
 //   The sampled form, one step at Ts in the order read → u → update:
 //     SampledEval<Scalar, kStates> step(const Scalar& t, const State& z, const Measurement<Scalar>& y,
 //                                       const ReferenceSample<Scalar>& ref) const
@@ -35,6 +37,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -55,6 +58,14 @@ template <typename Scalar, int N>
 struct ControllerEval {
   Scalar u = Scalar(0);  ///< [V]
   Eigen::Matrix<Scalar, N, 1> zdot = Eigen::Matrix<Scalar, N, 1>::Zero();
+};
+
+/// What a controller records besides the common columns: the virtual reference x1r [m] of
+/// its cascade and N named signals (C::signal_names(), with units).
+template <int N>
+struct RecordedSignals {
+  double x1r = 0;
+  std::array<double, N> values{};
 };
 
 /// The sampled form's result: u_k, computed from z_k (before the update), and z_{k+1}.

@@ -28,6 +28,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "adrc/controller_concept.hpp"
@@ -85,9 +86,10 @@ class CascadedLadrc {
   using State = Eigen::Matrix<Scalar, 6, 1>;
   enum Index : int { kZ1 = 0, kZ2, kZ3, kW1, kW2, kW3 };
 
-  /// Named internal signals for recordings, in signals() order, with units.
-  static constexpr std::array<const char*, 8> kSignalNames = {
-      "x1r [m]", "e3 [m]", "z1 [m]", "z2 [m/s]", "z3 [m/s^2]", "w1 [m]", "w2 [m/s]", "w3 [m/s^2]"};
+  /// Named internal signals for recordings (signals() order), with units.
+  static std::vector<std::string> signal_names() {
+    return {"z1 [m]", "z2 [m/s]", "z3 [m/s^2]", "w1 [m]", "w2 [m/s]", "w3 [m/s^2]"};
+  }
 
   explicit CascadedLadrc(const PlantParameters<Scalar>& nominal = {}, const LadrcParameters<Scalar>& p = {})
       : nominal_((nominal.validate(), nominal)),
@@ -120,11 +122,14 @@ class CascadedLadrc {
     return e;
   }
 
-  /// The recorded signals at (z, y, ref), kSignalNames order.
-  std::array<double, 8> signals(const State& z, const Measurement<Scalar>& y, const ReferenceSample<Scalar>& ref) const {
-    const double x1r = detail::value_of(virtual_reference(z.template head<3>(), ref));
-    return {x1r, detail::value_of(y.y1) - x1r, detail::value_of(z(0)), detail::value_of(z(1)), detail::value_of(z(2)),
-            detail::value_of(z(3)), detail::value_of(z(4)), detail::value_of(z(5))};
+  /// x1r [m] and the recorded signals (signal_names() order) at (z, y, ref). For the sampled
+  /// form, z is the stored prediction z̄_k.
+  RecordedSignals<6> signals(const Scalar& /*t*/, const State& z, const Measurement<Scalar>& /*y*/,
+                             const ReferenceSample<Scalar>& ref) const {
+    RecordedSignals<6> r;
+    r.x1r = detail::value_of(virtual_reference(z.template head<3>(), ref));
+    for (int i = 0; i < 6; ++i) r.values[static_cast<std::size_t>(i)] = detail::value_of(z(i));
+    return r;
   }
 
   std::vector<double> events(double, double) const { return {}; }

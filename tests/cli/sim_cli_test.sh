@@ -106,6 +106,21 @@ done
 check 2 "solver.epsilon is set but has no effect" -- fig12exp.json "${short[@]}" --set solver.epsilon=1e-4 --out out
 check 0 "wrote out/" -- fig12exp.json --set simulation.t_final=0.2 --set sampled.u_max=3 --out out
 rm -f out/*
+# Another controller: the printed LADRC scenario runs, its CSV carries the ESO columns and its
+# summary the controller; the paper controller's keys are refused for it, and bad bandwidths
+# are named.
+"$tool" --print-scenario fig09_tracking_d0.01 --controller ladrc >ladrc.json || { echo "FAIL: --controller ladrc"; exit 1; }
+grep -q '"gains"' ladrc.json && { echo "FAIL: LADRC scenario prints gains.*"; fails=$((fails + 1)); }
+check 0 "wrote out/fig09_tracking_d0.01.csv" -- ladrc.json "${short[@]}" --out out
+head -1 out/fig09_tracking_d0.01.csv | grep -q 'z3 \[m/s^2\],w1 \[m\]' || { echo "FAIL: LADRC CSV header"; fails=$((fails + 1)); }
+grep -q '"kind": "ladrc"' out/fig09_tracking_d0.01.json || { echo "FAIL: LADRC summary lacks its kind"; fails=$((fails + 1)); }
+rm -f out/*
+check 2 "gains.kp1 is set but has no effect with solver.kind = cvode, controller.kind = ladrc: it applies only with controller.kind = paper_adrc" \
+  -- ladrc.json "${short[@]}" --set gains.kp1=100 --out out
+check 2 "LadrcParameters.omega_o" -- ladrc.json "${short[@]}" --set ladrc.omega_o=1 --out out
+check 2 "ladrc.omega_ci is set but has no effect" -- fig08.json "${short[@]}" --set ladrc.omega_ci=50 --out out
+check 2 "--controller pid: must be one of paper_adrc|ladrc" -- --print-scenario fig08_tracking_d0.001 --controller pid
+check 2 "--controller applies only with --print-scenario" -- fig08.json --controller ladrc --out out
 # The implicit observer discretization runs at the ECP's 0.884 ms and refuses what it does not
 # discretize (super-twisting), naming the key.
 check 0 "wrote out/" -- fig12exp.json --set simulation.t_final=0.5 --set sampled.discretization=implicit \

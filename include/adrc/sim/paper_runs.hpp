@@ -27,6 +27,8 @@
 #include <vector>
 
 #include "adrc/closed_loop.hpp"
+#include "adrc/control_loop.hpp"
+#include "adrc/ladrc_controller.hpp"
 #include "adrc/sim/json.hpp"
 #include "adrc/sim/metrics.hpp"
 #include "adrc/sim/recorder.hpp"
@@ -98,6 +100,27 @@ inline const PaperRun& paper_run(const std::string& name) {
   throw adrc::invalid_argument("unknown paper run '" + name + "'; known runs: " + known);
 }
 
+/// Which controller closes the loop (adrc/controller_concept.hpp).
+enum class ControllerKind { PaperAdrc, Ladrc };
+
+inline const char* to_string(ControllerKind k) { return k == ControllerKind::Ladrc ? "ladrc" : "paper_adrc"; }
+
+/// The controller of a run and its parameters. PaperAdrc takes its gains, observer, filter,
+/// switching function and schedule from the ClosedLoopConfig; the others from here (the
+/// schedule then only defines the metric phases).
+struct ControllerSpec {
+  ControllerKind kind = ControllerKind::PaperAdrc;
+  LadrcParameters<double> ladrc{};  ///< ControllerKind::Ladrc
+  void validate() const {
+    if (kind == ControllerKind::Ladrc) ladrc.validate();
+  }
+};
+
+/// The CSV columns of a run with controller `c`.
+inline RowLayout row_layout(const ControllerSpec& c) {
+  return c.kind == ControllerKind::Ladrc ? control_loop_layout<CascadedLadrc<double>>() : paper_layout();
+}
+
 enum class SolverKind { Cvode, Euler, Sampled };
 
 /// How a run is integrated. The defaults are the reproduction's settings (docs/reproduction.md,
@@ -150,6 +173,8 @@ struct RunResult {
   PaperRun run;
   SolverSettings solver;
   ClosedLoopConfig<double> config;
+  ControllerSpec controller{};
+  RowLayout layout = paper_layout();  ///< the CSV columns of the rows
   SimulationOptions options;
   std::vector<Row> rows;  ///< empty unless RunOutput::keep_rows
   std::vector<PhaseMetrics> phases;
@@ -176,10 +201,16 @@ struct RunOutput {
 /// failure is rethrown as adrc::solver_error with the last recorded (good) state appended; a
 /// wall-time stop throws adrc::run_stopped with the simulated time reached.
 inline RunResult run_config(const PaperRun& meta, const ClosedLoopConfig<double>& cfg,
-                            const SolverSettings& s, const SimulationOptions& opt,
-                            const RunOutput& out) {
-  RunResult res{meta, s, cfg, opt, {}, {}, {}, {}, 0};
-  const ClosedLoop<double> loop(res.config);
+                            const ControllerSpec& controller, const SolverSettings& s,
+                            const SimulationOptions& opt, const RunOutput& out) {
+  controller.validate();
+  RunResult res;
+  res.run = meta;
+  res.solver = s;
+  res.config = cfg;
+  res.controller = controller;
+  res.options = opt;
+  const ClosedLoop<double> loop(res.config);  // validates; its events() are the paper loop's
   opt.validate();
   const double t_final = static_cast<double>(opt.num_outputs()) * opt.output_dt;
   PhaseAccumulator metrics(meta.kind, res.config.schedule, t_final, loop.events(0.0, t_final));
@@ -202,7 +233,21 @@ inline RunResult run_config(const PaperRun& meta, const ClosedLoopConfig<double>
     }
   };
   try {
-    if (s.kind == SolverKind::Sampled) {
+    if (controller.kind == ControllerKind::Ladrc) {
+      const CascadedLadrc<double> c(res.config.nominal, controller.ladrc);
+      res.layout = control_loop_layout<CascadedLadrc<double>>();
+      if (s.kind == SolverKind::Sampled) {
+        res.sampled = simulate_sampled(res.config, c, s.sampled, opt, [&](const SampledRow& r) { take(r.row); });
+      } else {
+        const ControlLoop<CascadedLadrc<double>> cl(loop.plant(), c, res.config.reference);
+        using X = ControlLoop<CascadedLadrc<double>>::State;
+        auto on_sample = [&](double t, const X& x) { take(control_loop_row(cl, t, x)); };
+        if (s.kind == SolverKind::Cvode)
+          res.stats = simulate_cvode(cl, X::Zero(), opt, s.cvode, on_sample);
+        else
+          simulate_euler(cl, X::Zero(), opt, s.euler_ts, on_sample);
+      }
+    } else if (s.kind == SolverKind::Sampled) {
       res.sampled = simulate_sampled(res.config, s.sampled, opt, [&](const SampledRow& r) { take(r.row); });
     } else {
       const Recorder rec(loop);
@@ -226,6 +271,12 @@ inline RunResult run_config(const PaperRun& meta, const ClosedLoopConfig<double>
   res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   res.phases = metrics.result();
   return res;
+}
+
+inline RunResult run_config(const PaperRun& meta, const ClosedLoopConfig<double>& cfg,
+                            const SolverSettings& s, const SimulationOptions& opt,
+                            const RunOutput& out) {
+  return run_config(meta, cfg, ControllerSpec{}, s, opt, out);
 }
 
 inline RunResult run_config(const PaperRun& meta, const ClosedLoopConfig<double>& cfg,
@@ -298,14 +349,23 @@ inline std::string summary_json(const RunResult& r) {
     w.field("max_abs_u_command", r.sampled.max_abs_u_command);
     w.end_object();
   }
-  w.key("gains").begin_object();
-  w.field("kp1", c.gains.kp1).field("kd1", c.gains.kd1).field("kp2", c.gains.kp2).field("kd2", c.gains.kd2);
+  w.key("controller").begin_object();
+  w.field("kind", to_string(r.controller.kind));
+  if (r.controller.kind == ControllerKind::Ladrc) {
+    const auto& l = r.controller.ladrc;
+    w.field("omega_c", l.omega_c).field("omega_o", l.omega_o).field("omega_ci", l.omega_ci).field("omega_oi", l.omega_oi);
+  }
   w.end_object();
-  w.key("observer").begin_object();
-  w.field("c1", c.observer.c1).field("c2", c.observer.c2).field("c3", c.observer.c3);
-  w.field("c4", c.observer.c4).field("c5", c.observer.c5).field("c6", c.observer.c6);
-  w.end_object();
-  w.field("omega_c", c.filter.omega_c);
+  if (r.controller.kind == ControllerKind::PaperAdrc) {
+    w.key("gains").begin_object();
+    w.field("kp1", c.gains.kp1).field("kd1", c.gains.kd1).field("kp2", c.gains.kp2).field("kd2", c.gains.kd2);
+    w.end_object();
+    w.key("observer").begin_object();
+    w.field("c1", c.observer.c1).field("c2", c.observer.c2).field("c3", c.observer.c3);
+    w.field("c4", c.observer.c4).field("c5", c.observer.c5).field("c6", c.observer.c6);
+    w.end_object();
+    w.field("omega_c", c.filter.omega_c);
+  }
   w.key("schedule").begin_object();
   w.field("gamma_on", c.schedule.gamma_on).field("psi_on", c.schedule.psi_on);
   w.end_object();

@@ -163,6 +163,38 @@ class Recorder {
   std::vector<Row> rows_;
 };
 
+/// The recorded row of any ControlLoop<C> at (t, X): the common columns and C's own signals
+/// (C::signal_names()); the layout of its CSV is control_loop_layout<C>().
+template <typename Controller>
+Row control_loop_row(const ControlLoop<Controller>& loop, double t,
+                     const typename ControlLoop<Controller>::State& X) {
+  const ReferenceSample<double> ref = loop.reference(t);
+  const Measurement<double> y{X(0), X(2)};
+  const typename Controller::State z = X.template tail<Controller::kStates>();
+  const auto sig = loop.controller().signals(t, z, y, ref);
+  static_assert(decltype(sig.values)().size() <= static_cast<std::size_t>(Row::kSignals),
+                "more controller signals than Row holds");
+  Row r{};
+  r.t = t;
+  r.r = ref.r;
+  r.rd = ref.rd;
+  r.x1 = X(0);
+  r.x2 = X(1);
+  r.x3 = X(2);
+  r.x4 = X(3);
+  r.x1r = sig.x1r;
+  r.e1 = X(2) - ref.r;
+  r.e3 = X(0) - sig.x1r;
+  r.u = loop.controller().evaluate(t, z, y, ref).u;
+  for (std::size_t i = 0; i < sig.values.size(); ++i) r.s[i] = sig.values[i];
+  return r;
+}
+
+template <typename Controller>
+RowLayout control_loop_layout() {
+  return {Controller::signal_names()};
+}
+
 /// Throws adrc::io_error unless `dir` is an existing, writable directory: for tools that must
 /// refuse bad output paths before a long computation rather than after it.
 inline void require_writable_directory(const std::string& dir) {

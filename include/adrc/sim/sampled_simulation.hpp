@@ -147,14 +147,17 @@ inline double quantize(double y, double q) { return q > 0.0 ? q * std::nearbyint
 
 }  // namespace detail_sampled
 
-/// Runs the sampled-data loop of cfg (nominal plant, gains, observer gains, filter, switching
-/// function, schedule, reference; the true plant is cfg.truth or the nominal one) from rest
-/// over opt.t_final and calls on_row(const SampledRow&) every opt.output_dt, which must be a multiple
-/// of so.ts. Throws adrc::invalid_argument for bad options and adrc::solver_error (flag
-/// DIVERGED or NON_FINITE_STATE, with t and the state) when the plant leaves the bounds.
-template <typename OnRow>
-SampledStats simulate_sampled(const ClosedLoopConfig<double>& cfg, const SampledOptions& so,
-                              const SimulationOptions& opt, OnRow&& on_row) {
+namespace detail_sampled {
+
+/// The sensor → controller → actuator → ZOH plant loop, for any controller adapter `ctrl` with
+///   double step(double t, double y1, double y2, const ReferenceSample<double>& ref, bool record)
+///       u_k from the measurements (and, when record, keep what row() needs), advancing z;
+///   Row row(double t, const Eigen::Vector4d& x, const Eigen::Vector4d& xdot, double u_applied,
+///           const ReferenceSample<double>& ref) const      the recorded row of that sample.
+/// The true plant is cfg.truth (or cfg.nominal), cfg.forces, cfg.reference.
+template <typename Ctrl, typename OnRow>
+SampledStats sampled_loop(const ClosedLoopConfig<double>& cfg, const SampledOptions& so,
+                          const SimulationOptions& opt, Ctrl& ctrl, OnRow&& on_row) {
   so.validate();
   opt.validate();
   const double ts = so.ts;
@@ -164,23 +167,13 @@ SampledStats simulate_sampled(const ClosedLoopConfig<double>& cfg, const Sampled
                        "an integer multiple of the sample time ts");
   const long n_samples = std::lround(std::floor(opt.t_final / ts + 1e-9));
 
-  const PlantParameters<double>& nom = cfg.nominal;
-  EmulatedPlant<double> plant(cfg.truth.value_or(nom), so.backlash, cfg.forces);
-  SampledController<double> ctrl(cfg, ts, so.discretization);
-  const ClosedLoop<double> model(cfg);  // the reference and the nominal coefficients
+  EmulatedPlant<double> plant(cfg.truth.value_or(cfg.nominal), so.backlash, cfg.forces);
   Xoshiro256ss noise(so.sensors.noise_seed);
   const double sigma = so.sensors.noise_std, q = so.sensors.encoder_resolution;
   const double u_max = so.actuator.u_max > 0 ? so.actuator.u_max : std::numeric_limits<double>::infinity();
   const double lsb = so.actuator.dac_lsb();
   const int nsub = so.substeps();
   const double h = ts / nsub;
-
-  // Nominal coefficients of Γ, Ψ and ẋ1r, ẍ1r.
-  const double k12_m1 = (nom.k1 + nom.k2) / nom.m1, b1_m1 = nom.b1 / nom.m1, k2_m1 = nom.k2 / nom.m1,
-               ka_m1 = nom.ka / nom.m1, k2_m2 = nom.k2 / nom.m2, b2_m2 = nom.b2 / nom.m2,
-               m2_k2 = nom.m2 / nom.k2;
-  const auto& g = cfg.gains;
-  const double c5 = cfg.observer.c5;
 
   Eigen::Vector4d x = Eigen::Vector4d::Zero();
   double u_applied = 0.0, u_pending = 0.0;
@@ -208,17 +201,14 @@ SampledStats simulate_sampled(const ClosedLoopConfig<double>& cfg, const Sampled
       y1 += sigma * noise.normal();
       y2 += sigma * noise.normal();
     }
-    y1 = detail_sampled::quantize(y1, q);
-    y2 = detail_sampled::quantize(y2, q);
-    // 2.–3. controller, observers, filters
-    const ReferenceSample<double> ref = model.reference(t);
+    y1 = quantize(y1, q);
+    y2 = quantize(y2, q);
+    // 2.–3. controller (u_k from z_k, then z_{k+1})
+    const ReferenceSample<double> ref = std::visit([&](const auto& r) { return r(t); }, cfg.reference);
     const bool record = k % stride == 0;
-    typename SampledController<double>::State zk;  // z_k, for the recorded row only
-    if (record) zk = ctrl.state();
-    const SampledStep<double> s = ctrl.step(t, y1, y2, ref);
+    const double u = ctrl.step(t, y1, y2, ref, record);
     ++st.samples;
     // 4. actuator
-    const double u = s.ctrl.u;
     st.max_abs_u_command = std::max(st.max_abs_u_command, std::abs(u));
     if (std::abs(u) > u_max) ++st.saturated_samples;
     double v = std::clamp(u, -u_max, u_max);
@@ -229,44 +219,7 @@ SampledStats simulate_sampled(const ClosedLoopConfig<double>& cfg, const Sampled
     } else {
       u_applied = v;
     }
-    if (record) {
-      using SC = SampledController<double>;
-      const Compensation comp = cfg.schedule.at(t);
-      const Eigen::Vector4d xd = plant.derivative(x, u_applied);
-      const auto& zd = s.zdot;
-      const double x1r_dot =
-          m2_k2 * (k2_m2 * ref.rd + b2_m2 * ref.rdd + ref.rddd - (comp.gamma ? zd(SC::kGamma) : 0.0) -
-                   g.kp1 * (x(3) - ref.rd) - g.kd1 * (zd(SC::kX4Hat) - ref.rdd));
-      const double x4hat_ddot = k2_m2 * (x(1) - x(3)) - b2_m2 * zd(SC::kX4Hat) +
-                                c5 * (x(3) - zd(SC::kX3Hat));
-      const double x1r_ddot =
-          m2_k2 * (k2_m2 * ref.rdd + b2_m2 * ref.rddd + ref.rdddd -
-                   (comp.gamma ? zd(SC::kGammaDot) : 0.0) - g.kp1 * (xd(3) - ref.rdd) -
-                   g.kd1 * (x4hat_ddot - ref.rddd));
-      Row r;
-      r.t = t;
-      r.r = ref.r;
-      r.rd = ref.rd;
-      r.x1 = x(0);
-      r.x2 = x(1);
-      r.x3 = x(2);
-      r.x4 = x(3);
-      r.x1r = s.ctrl.x1r;
-      r.e1 = x(2) - ref.r;  // the true tracking error, not the quantized one
-      r.e3 = x(0) - s.ctrl.x1r;
-      r.u = u_applied;
-      r.x3_hat() = zk(SC::kX3Hat);
-      r.x4_hat() = zk(SC::kX4Hat);
-      r.e3_hat() = zk(SC::kE3Hat);
-      r.e4_hat() = zk(SC::kE4Hat);
-      r.gamma_hat() = zk(SC::kGamma);
-      r.psi_hat() = zk(SC::kPsi);
-      r.gamma() = xd(3) - (k2_m2 * (x(0) - x(2)) - b2_m2 * x(3));
-      r.psi() = xd(1) - (-k12_m1 * x(0) - b1_m1 * x(1) + k2_m1 * x(2) + ka_m1 * u_applied) -
-              b1_m1 * x1r_dot - x1r_ddot;
-      r.e4() = x(1) - x1r_dot;
-      on_row(SampledRow{r, y1, y2, u});
-    }
+    if (record) on_row(SampledRow{ctrl.row(t, x, plant.derivative(x, u_applied), u_applied, ref), y1, y2, u});
     if (k == n_samples) break;
     // 5. plant over [t_k, t_{k+1}) under ZOH
     if (cv) {
@@ -279,6 +232,139 @@ SampledStats simulate_sampled(const ClosedLoopConfig<double>& cfg, const Sampled
   }
   if (cv) st.cvode = cv->stats();
   return st;
+}
+
+/// The paper's controller (SampledController) in the loop; its rows carry the true Γ and Ψ of
+/// the emulated plant, Ψ's ẋ1r, ẍ1r terms by the chain rule along the flow with φ' = 0.
+class PaperAdapter {
+ public:
+  PaperAdapter(const ClosedLoopConfig<double>& cfg, const SampledOptions& so)
+      : cfg_(cfg), ctrl_(cfg, so.ts, so.discretization) {
+    const PlantParameters<double>& nom = cfg.nominal;
+    k12_m1 = (nom.k1 + nom.k2) / nom.m1;
+    b1_m1 = nom.b1 / nom.m1;
+    k2_m1 = nom.k2 / nom.m1;
+    ka_m1 = nom.ka / nom.m1;
+    k2_m2 = nom.k2 / nom.m2;
+    b2_m2 = nom.b2 / nom.m2;
+    m2_k2 = nom.m2 / nom.k2;
+  }
+  double step(double t, double y1, double y2, const ReferenceSample<double>& ref, bool record) {
+    if (record) zk_ = ctrl_.state();
+    s_ = ctrl_.step(t, y1, y2, ref);
+    return s_.ctrl.u;
+  }
+  Row row(double t, const Eigen::Vector4d& x, const Eigen::Vector4d& xd, double u_applied,
+          const ReferenceSample<double>& ref) const {
+    using SC = SampledController<double>;
+    const auto& g = cfg_.gains;
+    const double c5 = cfg_.observer.c5;
+    const Compensation comp = cfg_.schedule.at(t);
+    const auto& zd = s_.zdot;
+    const double x1r_dot =
+        m2_k2 * (k2_m2 * ref.rd + b2_m2 * ref.rdd + ref.rddd - (comp.gamma ? zd(SC::kGamma) : 0.0) -
+                 g.kp1 * (x(3) - ref.rd) - g.kd1 * (zd(SC::kX4Hat) - ref.rdd));
+    const double x4hat_ddot = k2_m2 * (x(1) - x(3)) - b2_m2 * zd(SC::kX4Hat) + c5 * (x(3) - zd(SC::kX3Hat));
+    const double x1r_ddot =
+        m2_k2 * (k2_m2 * ref.rdd + b2_m2 * ref.rddd + ref.rdddd - (comp.gamma ? zd(SC::kGammaDot) : 0.0) -
+                 g.kp1 * (xd(3) - ref.rdd) - g.kd1 * (x4hat_ddot - ref.rddd));
+    Row r;
+    r.t = t;
+    r.r = ref.r;
+    r.rd = ref.rd;
+    r.x1 = x(0);
+    r.x2 = x(1);
+    r.x3 = x(2);
+    r.x4 = x(3);
+    r.x1r = s_.ctrl.x1r;
+    r.e1 = x(2) - ref.r;  // the true tracking error, not the quantized one
+    r.e3 = x(0) - s_.ctrl.x1r;
+    r.u = u_applied;
+    r.x3_hat() = zk_(SC::kX3Hat);
+    r.x4_hat() = zk_(SC::kX4Hat);
+    r.e3_hat() = zk_(SC::kE3Hat);
+    r.e4_hat() = zk_(SC::kE4Hat);
+    r.gamma_hat() = zk_(SC::kGamma);
+    r.psi_hat() = zk_(SC::kPsi);
+    r.gamma() = xd(3) - (k2_m2 * (x(0) - x(2)) - b2_m2 * x(3));
+    r.psi() = xd(1) - (-k12_m1 * x(0) - b1_m1 * x(1) + k2_m1 * x(2) + ka_m1 * u_applied) - b1_m1 * x1r_dot -
+              x1r_ddot;
+    r.e4() = x(1) - x1r_dot;
+    return r;
+  }
+
+ private:
+  const ClosedLoopConfig<double>& cfg_;
+  SampledController<double> ctrl_;
+  SampledController<double>::State zk_ = SampledController<double>::State::Zero();  ///< z_k of a recorded sample
+  SampledStep<double> s_{};
+  double k12_m1, b1_m1, k2_m1, ka_m1, k2_m2, b2_m2, m2_k2;
+};
+
+/// Any controller of adrc/controller_concept.hpp in the loop, by its sampled form; its rows
+/// carry the common columns and the controller's signals at z_k.
+template <typename Controller>
+class ControllerAdapter {
+ public:
+  ControllerAdapter(const Controller& c, double ts) : c_(c), disc_(c.discretize(ts)) {}
+  double step(double t, double y1, double y2, const ReferenceSample<double>& ref, bool record) {
+    const Measurement<double> y{y1, y2};
+    if (record) sig_ = c_.signals(t, z_, y, ref);
+    const auto s = disc_.step(t, z_, y, ref);
+    z_ = s.next;
+    return s.u;
+  }
+  Row row(double t, const Eigen::Vector4d& x, const Eigen::Vector4d&, double u_applied,
+          const ReferenceSample<double>& ref) const {
+    Row r{};
+    r.t = t;
+    r.r = ref.r;
+    r.rd = ref.rd;
+    r.x1 = x(0);
+    r.x2 = x(1);
+    r.x3 = x(2);
+    r.x4 = x(3);
+    r.x1r = sig_.x1r;
+    r.e1 = x(2) - ref.r;
+    r.e3 = x(0) - sig_.x1r;
+    r.u = u_applied;
+    static_assert(decltype(sig_.values)().size() <= static_cast<std::size_t>(Row::kSignals));
+    for (std::size_t i = 0; i < sig_.values.size(); ++i) r.s[i] = sig_.values[i];
+    return r;
+  }
+
+ private:
+  Controller c_;
+  decltype(std::declval<const Controller&>().discretize(1.0)) disc_;
+  typename Controller::State z_ = Controller::State::Zero();
+  decltype(std::declval<const Controller&>().signals(0.0, std::declval<const typename Controller::State&>(),
+                                                     Measurement<double>{}, ReferenceSample<double>{})) sig_{};
+};
+
+}  // namespace detail_sampled
+
+/// Runs the sampled-data loop of cfg (nominal plant, gains, observer gains, filter, switching
+/// function, schedule, reference; the true plant is cfg.truth or the nominal one) from rest
+/// over opt.t_final and calls on_row(const SampledRow&) every opt.output_dt, which must be a multiple
+/// of so.ts. Throws adrc::invalid_argument for bad options and adrc::solver_error (flag
+/// DIVERGED or NON_FINITE_STATE, with t and the state) when the plant leaves the bounds.
+template <typename OnRow>
+SampledStats simulate_sampled(const ClosedLoopConfig<double>& cfg, const SampledOptions& so,
+                              const SimulationOptions& opt, OnRow&& on_row) {
+  so.validate();
+  detail_sampled::PaperAdapter a(cfg, so);
+  return detail_sampled::sampled_loop(cfg, so, opt, a, on_row);
+}
+
+/// The same loop with any controller of adrc/controller_concept.hpp (its sampled form at
+/// so.ts); cfg gives the true plant, forces and reference only. so.discretization applies to the
+/// paper's controller and is ignored here (the controller's discretize() defines its form).
+template <typename Controller, typename OnRow>
+SampledStats simulate_sampled(const ClosedLoopConfig<double>& cfg, const Controller& controller,
+                              const SampledOptions& so, const SimulationOptions& opt, OnRow&& on_row) {
+  so.validate();
+  detail_sampled::ControllerAdapter<Controller> a(controller, so.ts);
+  return detail_sampled::sampled_loop(cfg, so, opt, a, on_row);
 }
 
 }  // namespace adrc::sim

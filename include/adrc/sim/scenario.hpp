@@ -73,6 +73,7 @@ struct Scenario {
   CompensationSchedule schedule{};
   SolverSettings solver{};
   SimulationOptions simulation{};
+  ControllerSpec controller{};  ///< which controller closes the loop, and its parameters
   /// Keys set explicitly (by a scenario file or --set; see assign()): each must apply to the
   /// solver the scenario runs with, or validate() rejects it rather than ignore it.
   std::set<std::string> given;
@@ -116,6 +117,7 @@ struct Scenario {
   void validate() const {
     const ClosedLoop<double> loop(config());  // plant, truth, gains, observers, filter, reference
     gains.validate();
+    controller.validate();
     simulation.validate();
     solver.cvode.validate();
     solver.phi.validate();
@@ -172,7 +174,7 @@ inline Scenario paper_scenario(const std::string& name) { return paper_scenario(
 
 inline RunResult run_scenario(const Scenario& s, const RunOutput& out) {
   s.validate();
-  return run_config(s.meta(), s.config(), s.solver, s.simulation, out);
+  return run_config(s.meta(), s.config(), s.controller, s.solver, s.simulation, out);
 }
 
 inline RunResult run_scenario(const Scenario& s, const RunProgress& progress = {}) {
@@ -465,6 +467,37 @@ inline const std::vector<ScenarioKey>& scenario_keys() {
       };
       v.push_back(only_for(k, {SolverKind::Sampled}, "solver.kind = sampled"));
     }
+    v.push_back(choice<ControllerKind>(
+        "controller.kind", "paper_adrc (observers (27)/(28), filters (34), cascade (35)/(36)) or ladrc (cascaded linear ADRC)",
+        {{"paper_adrc", ControllerKind::PaperAdrc}, {"ladrc", ControllerKind::Ladrc}},
+        [](Scenario& s) -> ControllerKind& { return s.controller.kind; }));
+    {
+      const std::pair<const char*, const char*> ladrc[4] = {
+          {"omega_c", "LADRC outer controller bandwidth"}, {"omega_o", "LADRC outer ESO bandwidth (>= omega_c)"},
+          {"omega_ci", "LADRC inner controller bandwidth"}, {"omega_oi", "LADRC inner ESO bandwidth (>= omega_ci)"}};
+      for (const auto& [n, help] : ladrc) {
+        const std::string name = n;
+        ScenarioKey k = number("ladrc." + name, "rad/s", help, C::Positive, [name](Scenario& s) -> double& {
+          auto& l = s.controller.ladrc;
+          return name == "omega_c" ? l.omega_c : name == "omega_o" ? l.omega_o : name == "omega_ci" ? l.omega_ci : l.omega_oi;
+        });
+        k.applies = [](const Scenario& s) { return s.controller.kind == ControllerKind::Ladrc; };
+        k.applies_to = "controller.kind = ladrc";
+        v.push_back(k);
+      }
+    }
+    // The paper controller's own parameters have no effect on another controller.
+    for (ScenarioKey& k : v) {
+      const bool paper_only = k.key.rfind("gains.", 0) == 0 || k.key.rfind("observer.", 0) == 0 ||
+                              k.key.rfind("filter.", 0) == 0 || k.key == "solver.switching" ||
+                              k.key == "solver.epsilon" || k.key == "sampled.discretization";
+      if (!paper_only) continue;
+      auto before = k.applies;
+      k.applies = [before](const Scenario& s) {
+        return s.controller.kind == ControllerKind::PaperAdrc && (!before || before(s));
+      };
+      k.applies_to = "controller.kind = paper_adrc" + (k.applies_to.empty() ? std::string() : ", " + k.applies_to);
+    }
     v.push_back(number("simulation.t_final", "s", "horizon", C::Positive,
                        [](Scenario& s) -> double& { return s.simulation.t_final; }));
     v.push_back(number("simulation.output_dt", "s", "output step (<= t_final)", C::Positive,
@@ -497,9 +530,11 @@ inline void Scenario::require_given_keys_apply() const {
     if (!k || key_applies(*k, *this)) continue;
     const std::string solver_text = std::string("solver.kind = ") +
         (solver.kind == SolverKind::Cvode ? "cvode" : solver.kind == SolverKind::Euler ? "euler" : "sampled") +
-        (solver.phi.kind == Switching::Sign ? ", solver.switching = sign" : "");
+        (solver.phi.kind == Switching::Sign ? ", solver.switching = sign" : "") +
+        (controller.kind != ControllerKind::PaperAdrc ? std::string(", controller.kind = ") + to_string(controller.kind) : "");
     throw adrc::invalid_argument(name + " is set but has no effect with " + solver_text + ": it applies only with " +
-                                 k->applies_to + "; remove the key or change the solver");
+                                 k->applies_to + "; remove the key or change the " +
+                                 (k->applies_to.find("controller.kind") != std::string::npos ? "controller" : "solver"));
   }
 }
 
