@@ -50,6 +50,35 @@ TEST(CascadedController, LawsMatchEq35And36ByHand) {
   EXPECT_DOUBLE_EQ(c.compute(in, {false, false}).u, off.u);
 }
 
+// The backlash inverse (adrc/controller.hpp) by hand: x1r ← x1r0 + d/2·tanh((x1r0 − x3)/w), on
+// the asymmetric set (d = 2 mm); off (width 0) it is the paper's law bit for bit.
+TEST(CascadedController, BacklashInverseShiftsX1rByHalfTheGap) {
+  const auto p = adrc_test::asymmetric_nominal();
+  const auto g = adrc_test::asymmetric_gains();
+  const CascadedController<double> plain(p, g), off(p, g, adrc::BacklashInverse{0.0}),
+      inv(p, g, adrc::BacklashInverse{2e-4});
+  adrc::ControllerInput<double> in;
+  in.ref = {0.004, 0.009, -0.004, 0, 0};
+  in.y1 = 0.006;
+  in.x4_hat = 0.011;
+  in.e4_hat = -0.02;
+  for (double y2 : {0.0035, 0.0052, 0.0070}) {
+    in.y2 = y2;
+    const auto a = plain.compute(in, {false, true}), b = off.compute(in, {false, true}),
+               c = inv.compute(in, {false, true});
+    EXPECT_EQ(a.u, b.u);
+    EXPECT_EQ(a.x1r, b.x1r);
+    const double shift = 0.002 / 2 * std::tanh((a.x1r - y2) / 2e-4);
+    EXPECT_NEAR(c.x1r, a.x1r + shift, 1e-15);
+    EXPECT_NEAR(c.e3, in.y1 - c.x1r, 1e-15);
+    // k = ∂shift/∂(x1r0 − x3), against a central difference.
+    const double h = 1e-9;
+    const double fd = (0.001 * std::tanh((a.x1r + h - y2) / 2e-4) - 0.001 * std::tanh((a.x1r - h - y2) / 2e-4)) / (2 * h);
+    EXPECT_NEAR(inv.inverse_slope(a.x1r, y2), fd, 1e-6 * std::abs(fd) + 1e-9);
+  }
+  EXPECT_THROW(CascadedController<double>(p, g, adrc::BacklashInverse{-1e-4}), adrc::invalid_argument);
+}
+
 TEST(CascadedController, MatchesEq39NumbersForX1r) {
   // (39) with the sign of (35): x1r = (158.8 r + 3.76 ṙ + r̈ − Γ̃ − 158.8 e1 − 3.76 ẽ2)/158.8.
   const CascadedController<double> c;

@@ -28,9 +28,10 @@ using adrc::sim::Row;
 // recorded columns resolve ẋ4, ė4 and ẋ1r.
 // Asymmetric parameters (tests/asymmetric.hpp): an m1<->m2 or b1<->b2 swap in the true Γ, Ψ
 // or e4 cannot hide behind equal numbers.
-std::vector<Row> smooth_run(bool mismatch) {
+std::vector<Row> smooth_run(bool mismatch, double inverse_width = 0.0) {
   adrc::ClosedLoopConfig<double> c = adrc_test::asymmetric_config({adrc::Switching::Tanh, 1e-3});
   c.schedule = {0.1, 0.2};
+  c.inverse.width = inverse_width;
   if (!mismatch) c.truth.reset();
   const adrc::ClosedLoop<double> loop(c);
   adrc::sim::Recorder rec(loop);
@@ -46,8 +47,8 @@ std::vector<Row> smooth_run(bool mismatch) {
   return rec.rows();
 }
 
-void check_true_disturbances(bool mismatch) {
-  const auto rows = smooth_run(mismatch);
+void check_true_disturbances(bool mismatch, double inverse_width = 0.0) {
+  const auto rows = smooth_run(mismatch, inverse_width);
   const adrc::PlantParameters<double> p = adrc_test::asymmetric_nominal();  // what the loop believes
   const double h = 1e-5;
   int checked = 0;
@@ -73,6 +74,10 @@ void check_true_disturbances(bool mismatch) {
 
 TEST(Recorder, TrueGammaPsiAndE4MatchFiniteDifferences) { check_true_disturbances(false); }
 TEST(Recorder, TrueGammaPsiAndE4MatchFiniteDifferencesUnderMismatch) { check_true_disturbances(true); }
+// With the backlash inverse, ẋ1r includes the shift's rate (closed_loop.hpp) and ẍ1r its curvature.
+TEST(Recorder, TrueGammaPsiAndE4MatchFiniteDifferencesWithTheBacklashInverse) {
+  check_true_disturbances(true, 2e-4);
+}
 
 Row row_at(double t, double e1, double u) {
   Row r{};

@@ -44,6 +44,7 @@ struct ClosedLoopConfig {
   SwitchingFunction<Scalar> phi{};
   CompensationSchedule schedule{};
   Reference<Scalar> reference{SineReference<Scalar>{}};
+  BacklashInverse inverse{};  ///< off by default (the paper's controller)
 };
 
 /// Every intermediate signal of one right-hand-side evaluation.
@@ -69,7 +70,7 @@ class ClosedLoop {
   explicit ClosedLoop(const ClosedLoopConfig<Scalar>& cfg = {})
       : cfg_((cfg.schedule.validate(), cfg)),
         loop_(TwoMassPlant<Scalar>(cfg.nominal, cfg.truth, cfg.forces),
-              PaperAdrc<Scalar>(cfg.nominal, cfg.gains, cfg.observer, cfg.filter, cfg.phi, cfg.schedule),
+              PaperAdrc<Scalar>(cfg.nominal, cfg.gains, cfg.observer, cfg.filter, cfg.phi, cfg.schedule, cfg.inverse),
               cfg.reference) {
     const auto& p = cfg_.nominal;
     k2_m2_ = p.k2 / p.m2;
@@ -112,6 +113,12 @@ class ClosedLoop {
     const auto& g = controller().gains();
     s.x1r_dot = m2_k2_ * (k2_m2_ * s.ref.rd + b2_m2_ * s.ref.rdd + s.ref.rddd - gamma_rate -
                           g.kp1 * (X(kX4) - s.ref.rd) - g.kd1 * (s.xdot(kX4Hat) - s.ref.rdd));
+    if (cfg_.inverse.enabled()) {  // the shift's rate: ẋ1r = ẋ1r0·(1 + k) − k·ẋ3
+      const Scalar x1r0 = controller().virtual_reference(s.ref, s.ctrl.e1, s.ctrl.e2_hat,
+                                                         s.comp.gamma ? X(kGamma) : Scalar(0));
+      const Scalar k = controller().inverse_slope(x1r0, X(kX3));
+      s.x1r_dot = s.x1r_dot * (Scalar(1) + k) - k * X(kX4);
+    }
     return s;
   }
 
@@ -128,6 +135,7 @@ class ClosedLoop {
     c.filter = {T(detail::value_of(cfg_.filter.omega_c))};
     c.phi = cfg_.phi.template cast<T>();
     c.schedule = cfg_.schedule;
+    c.inverse = cfg_.inverse;
     c.reference = cast_reference<T>(cfg_.reference);
     return ClosedLoop<T>(c);
   }

@@ -18,6 +18,8 @@
 // docs/model.md, "Choice of kp2 and kd2".
 #pragma once
 
+#include <cmath>
+
 #include "adrc/detail/scalar.hpp"
 #include "adrc/detail/validation.hpp"
 #include "adrc/plant.hpp"
@@ -44,6 +46,20 @@ struct ControllerGains {
   ControllerGains<T> cast() const {
     auto v = [](const Scalar& x) { return T(detail::value_of(x)); };
     return {v(kp1), v(kd1), v(kp2), v(kd2)};
+  }
+};
+
+/// The smooth backlash inverse on the virtual reference (Tao & Kokotović): x1r is shifted by
+/// half the gap in the direction of the deflection the outer loop asks for,
+///   x1r ← x1r + d/2·tanh((x1r − x3)/width),
+/// so that m1 is commanded across the gap to where spring 2 transmits the force (35) wants.
+/// width [m] > 0 smooths the sign; 0 = off (the paper's controller). d is the nominal gap.
+struct BacklashInverse {
+  double width = 0.0;  ///< [m], >= 0; 0 = no inverse
+
+  bool enabled() const { return width > 0.0; }
+  void validate() const {
+    detail::require_nonnegative("BacklashInverse", "width", width, "smoothing width of the inverse [m]");
   }
 };
 
@@ -78,10 +94,11 @@ template <typename Scalar = double>
 class CascadedController {
  public:
   explicit CascadedController(const PlantParameters<Scalar>& nominal = {},
-                              const ControllerGains<Scalar>& gains = {})
-      : p_(nominal), g_(gains) {
+                              const ControllerGains<Scalar>& gains = {}, const BacklashInverse& inverse = {})
+      : p_(nominal), g_(gains), inverse_(inverse) {
     p_.validate();
     g_.validate();
+    inverse_.validate();
     // Coefficients of (35)–(36), computed once (no divisions per call).
     m2_k2_ = p_.m2 / p_.k2;
     k2_m2_ = p_.k2 / p_.m2;
@@ -113,19 +130,35 @@ class CascadedController {
     out.e1 = in.y2 - in.ref.r;
     out.e2_hat = in.x4_hat - in.ref.rd;
     out.x1r = virtual_reference(in.ref, out.e1, out.e2_hat, comp.gamma ? in.gamma_hat : Scalar(0));
+    if (inverse_.enabled()) {
+      using std::tanh;
+      out.x1r += p_.d / Scalar(2) * tanh((out.x1r - in.y2) / Scalar(inverse_.width));
+    }
     out.e3 = in.y1 - out.x1r;
     out.u = control(in.y2, out.x1r, out.e3, in.e4_hat, comp.psi ? in.psi_hat : Scalar(0));
     return out;
   }
 
+  const BacklashInverse& inverse() const { return inverse_; }
+
+  /// k = ∂(shift)/∂(x1r0 − x3) of the backlash inverse at the unshifted x1r0 [–] (0 when off):
+  /// d/dt of the shifted x1r is ẋ1r0·(1 + k) − k·ẋ3.
+  Scalar inverse_slope(const Scalar& x1r0, const Scalar& y2) const {
+    if (!inverse_.enabled()) return Scalar(0);
+    using std::tanh;
+    const Scalar th = tanh((x1r0 - y2) / Scalar(inverse_.width));
+    return p_.d / (Scalar(2) * Scalar(inverse_.width)) * (Scalar(1) - th * th);
+  }
+
   template <typename T>
   CascadedController<T> cast() const {
-    return CascadedController<T>(p_.template cast<T>(), g_.template cast<T>());
+    return CascadedController<T>(p_.template cast<T>(), g_.template cast<T>(), inverse_);
   }
 
  private:
   PlantParameters<Scalar> p_;
   ControllerGains<Scalar> g_;
+  BacklashInverse inverse_;
   Scalar m2_k2_, k2_m2_, b2_m2_, m1_ka_, k2_m1_, k12_m1_;
 };
 

@@ -10,7 +10,8 @@
 //   z6, z7  filter (34) on c6·φ(x3 − x̃3): Γ̃ [m/s²], dΓ̃/dt [m/s³]
 // Evaluation at t (no algebraic loop): x1r by (35) from y2 = x3, x̃4, Γ̃; e3 = y1 − x1r; u by
 // (36) from y2, x1r, e3, ẽ4, Ψ̃; then the observers' and filters' derivatives. All model
-// coefficients are the nominal plant's. The sampled form is adrc::SampledController
+// coefficients are the nominal plant's. With a BacklashInverse (adrc/controller.hpp) x1r is
+// shifted across the gap before e3 and u (the backlash-inverse baseline). The sampled form is adrc::SampledController
 // (adrc/sampled_controller.hpp), reached through discretize(ts, method).
 #pragma once
 
@@ -90,13 +91,14 @@ class PaperAdrc {
 
   PaperAdrc(const PlantParameters<Scalar>& nominal, const ControllerGains<Scalar>& gains,
             const ObserverGains<Scalar>& observer, const ButterworthParameters<Scalar>& filter,
-            const SwitchingFunction<Scalar>& phi, const CompensationSchedule& schedule)
+            const SwitchingFunction<Scalar>& phi, const CompensationSchedule& schedule,
+            const BacklashInverse& inverse = {})
       : nominal_(nominal),
         observer_gains_(observer),
         filter_parameters_(filter),
         phi_(phi),
         schedule_((schedule.validate(), schedule)),
-        controller_(nominal, gains),
+        controller_(nominal, gains, inverse),
         obs_e_(make_error_observer(nominal, observer, phi)),
         obs_x_(make_position_observer(nominal, observer, phi)),
         filter_(filter) {
@@ -176,7 +178,7 @@ class PaperAdrc {
   PaperAdrc<T> cast() const {
     return PaperAdrc<T>(nominal_.template cast<T>(), controller_.gains().template cast<T>(),
                         observer_gains_.template cast<T>(), ButterworthParameters<T>{T(detail::value_of(filter_parameters_.omega_c))},
-                        phi_.template cast<T>(), schedule_);
+                        phi_.template cast<T>(), schedule_, controller_.inverse());
   }
 
  private:

@@ -76,7 +76,7 @@ class SampledController {
       : cfg_((cfg.schedule.validate(), cfg)),
         ts_(ts),
         method_(method),
-        controller_(cfg.nominal, cfg.gains),
+        controller_(cfg.nominal, cfg.gains, cfg.inverse),
         obs_e_(make_error_observer(cfg.nominal, cfg.observer, cfg.phi)),
         obs_x_(make_position_observer(cfg.nominal, cfg.observer, cfg.phi)),
         filter_(cfg.filter),
@@ -104,6 +104,7 @@ class SampledController {
   void reset(const State& z = State::Zero()) { z_ = z; }
   Scalar ts() const { return ts_; }
   SampledDiscretization discretization() const { return method_; }
+  const CascadedController<Scalar>& cascade() const { return controller_; }
   const ClosedLoopConfig<Scalar>& config() const { return cfg_; }
 
   /// One sample: returns u_k and the signals at t_k, and advances the internal state.

@@ -115,11 +115,11 @@ check 0 "wrote out/fig09_tracking_d0.01.csv" -- ladrc.json "${short[@]}" --out o
 head -1 out/fig09_tracking_d0.01.csv | grep -q 'z3 \[m/s^2\],w1 \[m\]' || { echo "FAIL: LADRC CSV header"; fails=$((fails + 1)); }
 grep -q '"kind": "ladrc"' out/fig09_tracking_d0.01.json || { echo "FAIL: LADRC summary lacks its kind"; fails=$((fails + 1)); }
 rm -f out/*
-check 2 "gains.kp1 is set but has no effect with solver.kind = cvode, controller.kind = ladrc: it applies only with controller.kind = paper_adrc" \
+check 2 "gains.kp1 is set but has no effect with solver.kind = cvode, controller.kind = ladrc: it applies only with controller.kind = paper_adrc or backlash_inverse" \
   -- ladrc.json "${short[@]}" --set gains.kp1=100 --out out
 check 2 "LadrcParameters.omega_o" -- ladrc.json "${short[@]}" --set ladrc.omega_o=1 --out out
 check 2 "ladrc.omega_ci is set but has no effect" -- fig08.json "${short[@]}" --set ladrc.omega_ci=50 --out out
-check 2 "--controller pid: must be one of paper_adrc|ladrc" -- --print-scenario fig08_tracking_d0.001 --controller pid
+check 2 "--controller pid: must be one of paper_adrc|ladrc|backlash_inverse" -- --print-scenario fig08_tracking_d0.001 --controller pid
 check 2 "--controller applies only with --print-scenario" -- fig08.json --controller ladrc --out out
 # The implicit observer discretization runs at the ECP's 0.884 ms and refuses what it does not
 # discretize (super-twisting), naming the key.

@@ -21,6 +21,7 @@
 #include <chrono>
 #include <cstdio>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -101,9 +102,17 @@ inline const PaperRun& paper_run(const std::string& name) {
 }
 
 /// Which controller closes the loop (adrc/controller_concept.hpp).
-enum class ControllerKind { PaperAdrc, Ladrc };
+///   PaperAdrc        the paper's (27)/(28), (34), (35)/(36) with its Γ̃/Ψ̃ schedule;
+///   Ladrc            cascaded linear ADRC (adrc/ladrc_controller.hpp);
+///   BacklashInverse  the paper's cascade without Γ̃ (Ψ̃ on its schedule) plus the smooth
+///                    backlash inverse on x1r (adrc/controller.hpp, BacklashInverse), width by
+///                    the rule width = d/10 of the nominal gap — the smoothness 1/ρ = d/10 of
+///                    the model's own Sat (4) — unless given.
+enum class ControllerKind { PaperAdrc, Ladrc, BacklashInverse };
 
-inline const char* to_string(ControllerKind k) { return k == ControllerKind::Ladrc ? "ladrc" : "paper_adrc"; }
+inline const char* to_string(ControllerKind k) {
+  return k == ControllerKind::Ladrc ? "ladrc" : k == ControllerKind::BacklashInverse ? "backlash_inverse" : "paper_adrc";
+}
 
 /// The controller of a run and its parameters. PaperAdrc takes its gains, observer, filter,
 /// switching function and schedule from the ClosedLoopConfig; the others from here (the
@@ -111,8 +120,11 @@ inline const char* to_string(ControllerKind k) { return k == ControllerKind::Lad
 struct ControllerSpec {
   ControllerKind kind = ControllerKind::PaperAdrc;
   LadrcParameters<double> ladrc{};  ///< ControllerKind::Ladrc
+  double inverse_width = 0.0;       ///< ControllerKind::BacklashInverse [m]; 0 = the rule d/10
   void validate() const {
     if (kind == ControllerKind::Ladrc) ladrc.validate();
+    detail::require_nonnegative("ControllerSpec", "inverse_width", inverse_width,
+                                "backlash-inverse smoothing width [m] (0 = d/10)");
   }
 };
 
@@ -247,6 +259,22 @@ inline RunResult run_config(const PaperRun& meta, const ClosedLoopConfig<double>
         else
           simulate_euler(cl, X::Zero(), opt, s.euler_ts, on_sample);
       }
+    } else if (controller.kind == ControllerKind::BacklashInverse) {
+      // The paper's loop with the inverse and without Γ̃; the metrics keep the run's phases.
+      ClosedLoopConfig<double> c = res.config;
+      c.inverse.width = controller.inverse_width > 0 ? controller.inverse_width : c.nominal.d / 10.0;
+      c.schedule.gamma_on = std::numeric_limits<double>::infinity();
+      if (s.kind == SolverKind::Sampled) {
+        res.sampled = simulate_sampled(c, s.sampled, opt, [&](const SampledRow& r) { take(r.row); });
+      } else {
+        const ClosedLoop<double> bl(c);
+        const Recorder rec(bl);
+        auto on_sample = [&](double t, const State12& X) { take(rec.row(t, X)); };
+        if (s.kind == SolverKind::Cvode)
+          res.stats = simulate_cvode(bl, State12::Zero(), opt, s.cvode, on_sample);
+        else
+          simulate_euler(bl, State12::Zero(), opt, s.euler_ts, on_sample);
+      }
     } else if (s.kind == SolverKind::Sampled) {
       res.sampled = simulate_sampled(res.config, s.sampled, opt, [&](const SampledRow& r) { take(r.row); });
     } else {
@@ -355,8 +383,11 @@ inline std::string summary_json(const RunResult& r) {
     const auto& l = r.controller.ladrc;
     w.field("omega_c", l.omega_c).field("omega_o", l.omega_o).field("omega_ci", l.omega_ci).field("omega_oi", l.omega_oi);
   }
+  if (r.controller.kind == ControllerKind::BacklashInverse)
+    w.field("inverse_width", r.controller.inverse_width > 0 ? r.controller.inverse_width : c.nominal.d / 10.0)
+        .field("gamma_compensation", false);
   w.end_object();
-  if (r.controller.kind == ControllerKind::PaperAdrc) {
+  if (r.controller.kind != ControllerKind::Ladrc) {
     w.key("gains").begin_object();
     w.field("kp1", c.gains.kp1).field("kd1", c.gains.kd1).field("kp2", c.gains.kp2).field("kd2", c.gains.kd2);
     w.end_object();

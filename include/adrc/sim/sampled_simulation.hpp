@@ -261,9 +261,15 @@ class PaperAdapter {
     const double c5 = cfg_.observer.c5;
     const Compensation comp = cfg_.schedule.at(t);
     const auto& zd = s_.zdot;
-    const double x1r_dot =
+    double x1r_dot =
         m2_k2 * (k2_m2 * ref.rd + b2_m2 * ref.rdd + ref.rddd - (comp.gamma ? zd(SC::kGamma) : 0.0) -
                  g.kp1 * (x(3) - ref.rd) - g.kd1 * (zd(SC::kX4Hat) - ref.rdd));
+    if (cfg_.inverse.enabled()) {  // the backlash inverse's shift rate (adrc/controller.hpp)
+      const double x1r0 = ctrl_.cascade().virtual_reference(ref, s_.ctrl.e1, s_.ctrl.e2_hat,
+                                                            comp.gamma ? zk_(SC::kGamma) : 0.0);
+      const double kk = ctrl_.cascade().inverse_slope(x1r0, x(2));
+      x1r_dot = x1r_dot * (1.0 + kk) - kk * x(3);
+    }
     const double x4hat_ddot = k2_m2 * (x(1) - x(3)) - b2_m2 * zd(SC::kX4Hat) + c5 * (x(3) - zd(SC::kX3Hat));
     const double x1r_ddot =
         m2_k2 * (k2_m2 * ref.rdd + b2_m2 * ref.rddd + ref.rdddd - (comp.gamma ? zd(SC::kGammaDot) : 0.0) -

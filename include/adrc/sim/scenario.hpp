@@ -468,8 +468,9 @@ inline const std::vector<ScenarioKey>& scenario_keys() {
       v.push_back(only_for(k, {SolverKind::Sampled}, "solver.kind = sampled"));
     }
     v.push_back(choice<ControllerKind>(
-        "controller.kind", "paper_adrc (observers (27)/(28), filters (34), cascade (35)/(36)) or ladrc (cascaded linear ADRC)",
-        {{"paper_adrc", ControllerKind::PaperAdrc}, {"ladrc", ControllerKind::Ladrc}},
+        "controller.kind", "paper_adrc (observers (27)/(28), filters (34), cascade (35)/(36)), ladrc (cascaded linear ADRC) or backlash_inverse (the cascade without Gamma_hat plus a smooth backlash inverse on x1r)",
+        {{"paper_adrc", ControllerKind::PaperAdrc}, {"ladrc", ControllerKind::Ladrc},
+         {"backlash_inverse", ControllerKind::BacklashInverse}},
         [](Scenario& s) -> ControllerKind& { return s.controller.kind; }));
     {
       const std::pair<const char*, const char*> ladrc[4] = {
@@ -486,7 +487,15 @@ inline const std::vector<ScenarioKey>& scenario_keys() {
         v.push_back(k);
       }
     }
-    // The paper controller's own parameters have no effect on another controller.
+    {
+      ScenarioKey k = number("backlash_inverse.width", "m", "smoothing width of the backlash inverse; 0 = the rule d/10",
+                             C::NonNegative, [](Scenario& s) -> double& { return s.controller.inverse_width; });
+      k.applies = [](const Scenario& s) { return s.controller.kind == ControllerKind::BacklashInverse; };
+      k.applies_to = "controller.kind = backlash_inverse";
+      v.push_back(k);
+    }
+    // The paper controller's own parameters (which the backlash inverse shares) have no effect
+    // on LADRC.
     for (ScenarioKey& k : v) {
       const bool paper_only = k.key.rfind("gains.", 0) == 0 || k.key.rfind("observer.", 0) == 0 ||
                               k.key.rfind("filter.", 0) == 0 || k.key == "solver.switching" ||
@@ -494,9 +503,10 @@ inline const std::vector<ScenarioKey>& scenario_keys() {
       if (!paper_only) continue;
       auto before = k.applies;
       k.applies = [before](const Scenario& s) {
-        return s.controller.kind == ControllerKind::PaperAdrc && (!before || before(s));
+        return s.controller.kind != ControllerKind::Ladrc && (!before || before(s));
       };
-      k.applies_to = "controller.kind = paper_adrc" + (k.applies_to.empty() ? std::string() : ", " + k.applies_to);
+      k.applies_to = "controller.kind = paper_adrc or backlash_inverse" +
+                     (k.applies_to.empty() ? std::string() : ", " + k.applies_to);
     }
     v.push_back(number("simulation.t_final", "s", "horizon", C::Positive,
                        [](Scenario& s) -> double& { return s.simulation.t_final; }));
