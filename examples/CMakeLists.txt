@@ -34,6 +34,8 @@ if(TARGET adrc_sim AND ADRC_BUILD_STUDIES)
   add_test(NAME example.sample_rate.smoke
            COMMAND bash -c "mkdir -p '${CMAKE_CURRENT_BINARY_DIR}/smoke-sample-rate' && '$<TARGET_FILE:sample_rate>' --t-final 1 --out '${CMAKE_CURRENT_BINARY_DIR}/smoke-sample-rate' >/dev/null && /usr/bin/python3 '${PROJECT_SOURCE_DIR}/tests/check_sweep.py' '${CMAKE_CURRENT_BINARY_DIR}/smoke-sample-rate/sweep.json'")
   set_tests_properties(example.sample_rate.smoke PROPERTIES LABELS example TIMEOUT 300)
+  add_executable(compare compare.cpp)
+  target_link_libraries(compare PRIVATE adrc_example_runs Threads::Threads adrc_warnings)
   add_executable(gain_scan gain_scan.cpp)
   target_link_libraries(gain_scan PRIVATE adrc::sim Threads::Threads adrc_warnings)
 endif()

@@ -3,7 +3,8 @@
 # under build/reproduce/: csv/<run>.csv, summary/<run>.json, figures/<run>.png, table.md,
 # the convergence evidence convergence.md, the inner-loop gain scan gain_scan.md and the
 # experiment-emulation ablation experiment_ablation.md; and the sample-rate sweep under
-# build/sample_rate/ (scripts/sample_rate.sh, docs/sample_rate.md).
+# build/sample_rate/ (scripts/sample_rate.sh, docs/sample_rate.md); and the controller
+# comparison under build/compare/ (scripts/compare.sh, docs/comparison.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
@@ -32,7 +33,11 @@ echo
 echo "Sample-rate sweep (explicit vs implicit observers, Ts = 1e-5 .. 4.42e-3 s):"
 ./scripts/sample_rate.sh --no-build
 echo
+echo "Controller comparison (paper's ADRC, LADRC, backlash inverse; rule defaults):"
+./scripts/compare.sh --no-build
+echo
 echo "Figures: $out/figures/   Table: $out/table.md"
 echo "Convergence: $out/convergence.md   Gain scan: $out/gain_scan.md"
 echo "Experiment ablation: $out/experiment_ablation.md"
 echo "Sample-rate sweep: build/sample_rate/table.md, build/sample_rate/sweep.png"
+echo "Controller comparison: build/compare/table.md, build/compare/figures/"

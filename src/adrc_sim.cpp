@@ -145,8 +145,10 @@ int main(int argc, char** argv) {
         if (std::find(k->choices.begin(), k->choices.end(), print_controller) == k->choices.end())
           throw adrc::invalid_argument("--controller " + print_controller + ": must be one of " + k->type_name());
         k->set(sc, adrc::sim::ScenarioValue(print_controller));
-        if (sc.controller.kind == adrc::sim::ControllerKind::Ladrc)  // the rule, for this scenario's plant
+        if (sc.controller.kind == adrc::sim::ControllerKind::Ladrc) {  // the rule, for this scenario's plant
           sc.controller.ladrc = adrc::LadrcParameters<double>::from_rule(sc.plant);
+          if (sc.solver.kind == adrc::sim::SolverKind::Sampled) sc.controller.ladrc.u_limit = sc.solver.sampled.actuator.u_max;
+        }
       }
       std::fputs(adrc_cli::scenario_json(sc).c_str(), stdout);
       return 0;

@@ -206,6 +206,25 @@ TEST(CascadedLadrc, SampledFormConvergesToTheContinuousOne) {
   EXPECT_LT(b, 1e-4);  // against a 5 mm reference
 }
 
+// Anti-windup: with u_limit the control is clamped and the inner ESO integrates the clamped u.
+TEST(CascadedLadrc, ActuatorLimitClampsUAndFeedsTheClampedUToTheEso) {
+  const auto p = adrc_test::asymmetric_nominal();
+  LadrcParameters<double> lp = LadrcParameters<double>::from_rule(p, 140.0);
+  const CascadedLadrc<double> free_(p, lp);
+  lp.u_limit = 1.5;
+  const CascadedLadrc<double> limited(p, lp);
+  CascadedLadrc<double>::State z = CascadedLadrc<double>::State::Zero();
+  const adrc::ReferenceSample<double> ref{0.01, 0, 0, 0, 0};  // 1 cm step: u far beyond 1.5 V
+  const auto a = free_.evaluate(0.0, z, {0.0, 0.0}, ref), b = limited.evaluate(0.0, z, {0.0, 0.0}, ref);
+  ASSERT_GT(a.u, 10.0);
+  EXPECT_EQ(b.u, 1.5);
+  // dŵ2/dt = ŵ3 + b0,i·u + β2·(x1 − ŵ1) with u the clamped value (ŵ = 0, x1 = 0 here).
+  EXPECT_DOUBLE_EQ(b.zdot(CascadedLadrc<double>::kW2), 1.31 / 0.55 * 1.5);
+  EXPECT_DOUBLE_EQ(a.zdot(CascadedLadrc<double>::kW2), 1.31 / 0.55 * a.u);
+  lp.u_limit = -1.0;
+  EXPECT_THROW(lp.validate(), adrc::invalid_argument);
+}
+
 TEST(LadrcParameters, BadBandwidthsAreNamed) {
   auto expect_error = [](LadrcParameters<double> p, const char* field) {
     try {

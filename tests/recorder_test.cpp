@@ -136,6 +136,19 @@ TEST(Metrics, TotalVariationOfUPerSecondOverTheBandWindows) {
   EXPECT_NEAR(m[0].tv_u_band, 4.2, 4.2e-3);  // window [10, 20): 15 whole periods
   EXPECT_NEAR(m[1].tv_u_band, 20.0, 1e-9);
   EXPECT_DOUBLE_EQ(m[2].tv_u_band, 0.0);
+  EXPECT_DOUBLE_EQ(m[0].rms_e1_band, 0.0);  // e1 = 0 throughout
+}
+
+// RMS of e1 over the band windows: a sine of amplitude A has RMS A/√2 over whole periods.
+TEST(Metrics, RmsOfE1OverTheBandWindows) {
+  std::vector<Row> rows;
+  for (int k = 0; k <= 60000; ++k) {
+    const double t = 1e-3 * k;
+    rows.push_back(row_at(t, t < 20 ? 2e-3 * std::sin(2 * M_PI * t) : 1e-3, 0.0));
+  }
+  const auto m = adrc::sim::phase_metrics(rows, adrc::sim::ReferenceKind::Tracking, {}, 60.0, {});
+  EXPECT_NEAR(m[0].rms_e1_band, 2e-3 / std::sqrt(2.0), 1e-9);  // [10, 20): 10 whole periods
+  EXPECT_NEAR(m[1].rms_e1_band, 1e-3, 1e-15);
 }
 
 TEST(Metrics, ShortHorizonKeepsOnlyReachedPhases) {

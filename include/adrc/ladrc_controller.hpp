@@ -19,7 +19,9 @@
 //   ωo = 5·ωc in each stage (Gao 2003 recommends ωo ≈ 3–5·ωc; 5 the usual choice, as in
 //   Herbst's and pyadrc's examples).
 // validate() refuses bandwidths that are not > 0 and finite, and ωo < ωc in a stage (the
-// rule's premise: the observer faster than the loop it serves).
+// rule's premise: the observer faster than the loop it serves). With u_limit > 0 (the
+// actuator's limit, when the controller knows it) u is clamped and the inner ESO sees the
+// clamped u: the standard ADRC anti-windup.
 //
 // Sampled form (discretize(ts)): both ESOs in the current-estimator ZOH form of Miklosovic,
 // Radke & Gao (2006); at sample k: read y → correct both ESOs → x1r_k, u_k → predict.
@@ -47,10 +49,15 @@ struct LadrcParameters {
   Scalar omega_o = Scalar(89.10610506123402);    ///< outer ESO bandwidth ωo [rad/s], >= ωc
   Scalar omega_ci = Scalar(89.10610506123402);   ///< inner controller bandwidth ωc,i [rad/s]
   Scalar omega_oi = Scalar(445.53052530617003);  ///< inner ESO bandwidth ωo,i [rad/s], >= ωc,i
+  /// Actuator limit known to the controller [V], >= 0; 0 = none. When > 0, u is clamped to
+  /// ±u_limit and the inner ESO is fed the clamped u (the usual ADRC anti-windup, as in
+  /// MathWorks' ADRC block): an ESO fed the unclamped command would attribute the missing
+  /// acceleration to the disturbance.
+  double u_limit = 0.0;
 
   /// The rule of the header comment for an outer bandwidth omega_c [rad/s].
   static LadrcParameters from_rule(Scalar omega_c) {
-    return {omega_c, Scalar(5) * omega_c, Scalar(5) * omega_c, Scalar(25) * omega_c};
+    return {omega_c, Scalar(5) * omega_c, Scalar(5) * omega_c, Scalar(25) * omega_c, 0.0};
   }
   /// The rule applied to a nominal plant and the paper's outer gain kp1 [1/s²].
   static LadrcParameters from_rule(const PlantParameters<double>& nominal, double kp1 = 158.8) {
@@ -63,6 +70,7 @@ struct LadrcParameters {
     detail::require_positive(w, "omega_o", detail::value_of(omega_o), "outer observer bandwidth [rad/s]");
     detail::require_positive(w, "omega_ci", detail::value_of(omega_ci), "inner controller bandwidth [rad/s]");
     detail::require_positive(w, "omega_oi", detail::value_of(omega_oi), "inner observer bandwidth [rad/s]");
+    detail::require_nonnegative(w, "u_limit", u_limit, "actuator limit known to the controller [V]");
     if (omega_o < omega_c)
       detail::fail(w, "omega_o", detail::value_of(omega_o), "outer observer bandwidth [rad/s]",
                    ">= omega_c (the observer must be faster than the loop it serves)");
@@ -74,7 +82,7 @@ struct LadrcParameters {
   template <typename T>
   LadrcParameters<T> cast() const {
     auto v = [](const Scalar& x) { return T(detail::value_of(x)); };
-    return {v(omega_c), v(omega_o), v(omega_ci), v(omega_oi)};
+    return {v(omega_c), v(omega_o), v(omega_ci), v(omega_oi), u_limit};
   }
 };
 
@@ -105,10 +113,16 @@ class CascadedLadrc {
     const Scalar& wc = p_.omega_c;
     return (wc * wc * (ref.r - z(0)) + Scalar(2) * wc * (ref.rd - z(1)) + ref.rdd - z(2)) / outer_.b0();
   }
-  /// u [V] from x1r and the inner ESO's estimate.
+  /// u [V] from x1r and the inner ESO's estimate (clamped to ±u_limit when it is set).
   Scalar control(const Scalar& x1r, const Eigen::Matrix<Scalar, 3, 1>& w) const {
     const Scalar& wc = p_.omega_ci;
-    return (wc * wc * (x1r - w(0)) - Scalar(2) * wc * w(1) - w(2)) / inner_.b0();
+    const Scalar u = (wc * wc * (x1r - w(0)) - Scalar(2) * wc * w(1) - w(2)) / inner_.b0();
+    if (p_.u_limit > 0) {
+      const Scalar lim(p_.u_limit);
+      if (u > lim) return lim;
+      if (u < -lim) return -lim;
+    }
+    return u;
   }
 
   ControllerEval<Scalar, 6> evaluate(const Scalar& /*t*/, const State& z, const Measurement<Scalar>& y,

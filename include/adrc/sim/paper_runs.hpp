@@ -382,6 +382,7 @@ inline std::string summary_json(const RunResult& r) {
   if (r.controller.kind == ControllerKind::Ladrc) {
     const auto& l = r.controller.ladrc;
     w.field("omega_c", l.omega_c).field("omega_o", l.omega_o).field("omega_ci", l.omega_ci).field("omega_oi", l.omega_oi);
+    w.field("u_limit", l.u_limit);
   }
   if (r.controller.kind == ControllerKind::BacklashInverse)
     w.field("inverse_width", r.controller.inverse_width > 0 ? r.controller.inverse_width : c.nominal.d / 10.0)

@@ -488,6 +488,13 @@ inline const std::vector<ScenarioKey>& scenario_keys() {
       }
     }
     {
+      ScenarioKey k = number("ladrc.u_limit", "V", "actuator limit known to LADRC: u clamped, ESO fed the clamped u; 0 = none",
+                             C::NonNegative, [](Scenario& s) -> double& { return s.controller.ladrc.u_limit; });
+      k.applies = [](const Scenario& s) { return s.controller.kind == ControllerKind::Ladrc; };
+      k.applies_to = "controller.kind = ladrc";
+      v.push_back(k);
+    }
+    {
       ScenarioKey k = number("backlash_inverse.width", "m", "smoothing width of the backlash inverse; 0 = the rule d/10",
                              C::NonNegative, [](Scenario& s) -> double& { return s.controller.inverse_width; });
       k.applies = [](const Scenario& s) { return s.controller.kind == ControllerKind::BacklashInverse; };
