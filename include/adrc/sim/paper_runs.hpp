@@ -212,7 +212,8 @@ struct RunOutput {
 /// reference kind for the error bands and the paper's numbers for the summary. A solver
 /// failure is rethrown as adrc::solver_error with the last recorded (good) state appended; a
 /// wall-time stop throws adrc::run_stopped with the simulated time reached.
-inline RunResult run_config(const PaperRun& meta, const ClosedLoopConfig<double>& cfg,
+template <int = 0>  // instantiated only where called: a header-only cost otherwise paid by every includer
+RunResult run_config(const PaperRun& meta, const ClosedLoopConfig<double>& cfg,
                             const ControllerSpec& controller, const SolverSettings& s,
                             const SimulationOptions& opt, const RunOutput& out) {
   controller.validate();
@@ -301,13 +302,15 @@ inline RunResult run_config(const PaperRun& meta, const ClosedLoopConfig<double>
   return res;
 }
 
-inline RunResult run_config(const PaperRun& meta, const ClosedLoopConfig<double>& cfg,
+template <int = 0>  // instantiated only where called: a header-only cost otherwise paid by every includer
+RunResult run_config(const PaperRun& meta, const ClosedLoopConfig<double>& cfg,
                             const SolverSettings& s, const SimulationOptions& opt,
                             const RunOutput& out) {
   return run_config(meta, cfg, ControllerSpec{}, s, opt, out);
 }
 
-inline RunResult run_config(const PaperRun& meta, const ClosedLoopConfig<double>& cfg,
+template <int = 0>  // instantiated only where called: a header-only cost otherwise paid by every includer
+RunResult run_config(const PaperRun& meta, const ClosedLoopConfig<double>& cfg,
                             const SolverSettings& s, const SimulationOptions& opt = {},
                             const RunProgress& progress = {}) {
   RunOutput out;
@@ -316,7 +319,8 @@ inline RunResult run_config(const PaperRun& meta, const ClosedLoopConfig<double>
 }
 
 /// Runs `run` with solver `s` over `opt` (default: the paper's 60 s at 1 ms output).
-inline RunResult run_paper(const PaperRun& run, const SolverSettings& s,
+template <int = 0>  // instantiated only where called: a header-only cost otherwise paid by every includer
+RunResult run_paper(const PaperRun& run, const SolverSettings& s,
                            const SimulationOptions& opt = {}) {
   return run_config(run, paper_config(run, s), s, opt);
 }

@@ -163,6 +163,24 @@ class Recorder {
   std::vector<Row> rows_;
 };
 
+/// A Row with the common columns filled: t, the reference, the plant state x, x1r, e1 = x3 − r,
+/// e3 = x1 − x1r and u; the controller's signals zero.
+inline Row common_row(double t, const ReferenceSample<double>& ref, const Eigen::Vector4d& x, double x1r, double u) {
+  Row r{};
+  r.t = t;
+  r.r = ref.r;
+  r.rd = ref.rd;
+  r.x1 = x(0);
+  r.x2 = x(1);
+  r.x3 = x(2);
+  r.x4 = x(3);
+  r.x1r = x1r;
+  r.e1 = x(2) - ref.r;
+  r.e3 = x(0) - x1r;
+  r.u = u;
+  return r;
+}
+
 /// The recorded row of any ControlLoop<C> at (t, X): the common columns and C's own signals
 /// (C::signal_names()); the layout of its CSV is control_loop_layout<C>().
 template <typename Controller>
@@ -174,18 +192,7 @@ Row control_loop_row(const ControlLoop<Controller>& loop, double t,
   const auto sig = loop.controller().signals(t, z, y, ref);
   static_assert(decltype(sig.values)().size() <= static_cast<std::size_t>(Row::kSignals),
                 "more controller signals than Row holds");
-  Row r{};
-  r.t = t;
-  r.r = ref.r;
-  r.rd = ref.rd;
-  r.x1 = X(0);
-  r.x2 = X(1);
-  r.x3 = X(2);
-  r.x4 = X(3);
-  r.x1r = sig.x1r;
-  r.e1 = X(2) - ref.r;
-  r.e3 = X(0) - sig.x1r;
-  r.u = loop.controller().evaluate(t, z, y, ref).u;
+  Row r = common_row(t, ref, X.template head<4>(), sig.x1r, loop.controller().evaluate(t, z, y, ref).u);
   for (std::size_t i = 0; i < sig.values.size(); ++i) r.s[i] = sig.values[i];
   return r;
 }

@@ -274,18 +274,8 @@ class PaperAdapter {
     const double x1r_ddot =
         m2_k2 * (k2_m2 * ref.rdd + b2_m2 * ref.rddd + ref.rdddd - (comp.gamma ? zd(SC::kGammaDot) : 0.0) -
                  g.kp1 * (xd(3) - ref.rdd) - g.kd1 * (x4hat_ddot - ref.rddd));
-    Row r;
-    r.t = t;
-    r.r = ref.r;
-    r.rd = ref.rd;
-    r.x1 = x(0);
-    r.x2 = x(1);
-    r.x3 = x(2);
-    r.x4 = x(3);
-    r.x1r = s_.ctrl.x1r;
-    r.e1 = x(2) - ref.r;  // the true tracking error, not the quantized one
-    r.e3 = x(0) - s_.ctrl.x1r;
-    r.u = u_applied;
+    // e1, e3 from the true states, not the quantized measurements.
+    Row r = common_row(t, ref, x, s_.ctrl.x1r, u_applied);
     r.x3_hat() = zk_(SC::kX3Hat);
     r.x4_hat() = zk_(SC::kX4Hat);
     r.e3_hat() = zk_(SC::kE3Hat);
@@ -322,18 +312,7 @@ class ControllerAdapter {
   }
   Row row(double t, const Eigen::Vector4d& x, const Eigen::Vector4d&, double u_applied,
           const ReferenceSample<double>& ref) const {
-    Row r{};
-    r.t = t;
-    r.r = ref.r;
-    r.rd = ref.rd;
-    r.x1 = x(0);
-    r.x2 = x(1);
-    r.x3 = x(2);
-    r.x4 = x(3);
-    r.x1r = sig_.x1r;
-    r.e1 = x(2) - ref.r;
-    r.e3 = x(0) - sig_.x1r;
-    r.u = u_applied;
+    Row r = common_row(t, ref, x, sig_.x1r, u_applied);
     static_assert(decltype(sig_.values)().size() <= static_cast<std::size_t>(Row::kSignals));
     for (std::size_t i = 0; i < sig_.values.size(); ++i) r.s[i] = sig_.values[i];
     return r;

@@ -172,12 +172,14 @@ inline Scenario paper_scenario(const PaperRun& run) {
 
 inline Scenario paper_scenario(const std::string& name) { return paper_scenario(paper_run(name)); }
 
-inline RunResult run_scenario(const Scenario& s, const RunOutput& out) {
+template <int = 0>  // instantiated only where called: a header-only cost otherwise paid by every includer
+RunResult run_scenario(const Scenario& s, const RunOutput& out) {
   s.validate();
   return run_config(s.meta(), s.config(), s.controller, s.solver, s.simulation, out);
 }
 
-inline RunResult run_scenario(const Scenario& s, const RunProgress& progress = {}) {
+template <int = 0>  // instantiated only where called: a header-only cost otherwise paid by every includer
+RunResult run_scenario(const Scenario& s, const RunProgress& progress = {}) {
   RunOutput out;
   out.progress = progress;
   return run_scenario(s, out);
