@@ -8,7 +8,7 @@ if(TARGET adrc_sim)
   # The shared main() of the paper runs and run_paper(), compiled once (paper_run.cpp): every
   # program below would otherwise instantiate the whole simulation stack again.
   add_library(adrc_example_runs STATIC paper_run.cpp)
-  target_link_libraries(adrc_example_runs PUBLIC adrc::sim PRIVATE adrc_warnings)
+  target_link_libraries(adrc_example_runs PUBLIC adrc_runs PRIVATE adrc_warnings)
   # One program per paper run; each is also a ctest smoke test on a shortened horizon.
   foreach(ex fig08_tracking_d0001 fig09_tracking_d001 fig11_regulation_d0001 fig13_regulation_d001
              fig10_tracking_d0001_exp fig11_regulation_d0001_exp fig12_tracking_d001_exp

@@ -1,5 +1,12 @@
 # Command-line tools, installed with the package.
 find_package(Threads REQUIRED)
+
+# The run driver (adrc::sim::run_config) instantiated once for every test, example and tool of
+# this build (runs.cpp): each of them would otherwise compile the CVODE, Euler and sampled paths
+# of every controller again. Not installed; the library stays header-only for its users.
+add_library(adrc_runs STATIC runs.cpp)
+target_compile_definitions(adrc_runs PUBLIC ADRC_EXTERN_RUNS)
+target_link_libraries(adrc_runs PUBLIC adrc::sim PRIVATE adrc_warnings)
 add_executable(adrc-montecarlo adrc_montecarlo.cpp)
 target_link_libraries(adrc-montecarlo PRIVATE adrc::sim Threads::Threads adrc_warnings)
 install(TARGETS adrc-montecarlo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
@@ -8,7 +15,7 @@ install(TARGETS adrc-montecarlo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # the top-level CMakeLists.txt so that the tests see the same targets.
 if(CLI11_FOUND AND nlohmann_json_FOUND)
   add_executable(adrc-sim adrc_sim.cpp)
-  target_link_libraries(adrc-sim PRIVATE adrc::sim CLI11::CLI11 nlohmann_json::nlohmann_json adrc_warnings)
+  target_link_libraries(adrc-sim PRIVATE adrc_runs CLI11::CLI11 nlohmann_json::nlohmann_json adrc_warnings)
   install(TARGETS adrc-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 else()
   message(STATUS "adrc: CLI11 or nlohmann_json not found; adrc-sim is off")

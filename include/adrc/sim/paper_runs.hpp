@@ -422,4 +422,13 @@ inline std::string summary_json(const RunResult& r) {
   return w.str();
 }
 
+// The project's own tests and tools link adrc_runs (src/runs.cpp), which instantiates the run
+// driver once for the whole build: with ADRC_EXTERN_RUNS defined (by that target) an includer
+// compiles calls to it without instantiating the CVODE, Euler and sampled paths of every
+// controller again. Users of the header-only library never define it.
+#ifdef ADRC_EXTERN_RUNS
+extern template RunResult run_config<0>(const PaperRun&, const ClosedLoopConfig<double>&, const ControllerSpec&,
+                                        const SolverSettings&, const SimulationOptions&, const RunOutput&);
+#endif
+
 }  // namespace adrc::sim

@@ -1,0 +1,9 @@
+// The run driver of adrc/sim/paper_runs.hpp instantiated once for the project's tests, examples
+// and tools (target adrc_runs; see ADRC_EXTERN_RUNS there). Compile time only: the code is the
+// header's.
+#include "adrc/sim/paper_runs.hpp"
+
+namespace adrc::sim {
+template RunResult run_config<0>(const PaperRun&, const ClosedLoopConfig<double>&, const ControllerSpec&,
+                                 const SolverSettings&, const SimulationOptions&, const RunOutput&);
+}  // namespace adrc::sim
