@@ -42,7 +42,8 @@ int main(int argc, char** argv) {
   using adrc::sim::ControllerKind;
   std::vector<Case> cases;
   for (const auto& run : adrc::sim::paper_runs())
-    for (ControllerKind k : {ControllerKind::PaperAdrc, ControllerKind::Ladrc, ControllerKind::BacklashInverse}) {
+    for (ControllerKind k : {ControllerKind::PaperAdrc, ControllerKind::Ladrc, ControllerKind::Pid,
+                             ControllerKind::BacklashInverse}) {
       Case c;
       c.run = run.name;
       c.controller.kind = k;
@@ -51,6 +52,12 @@ int main(int argc, char** argv) {
       if (k == ControllerKind::Ladrc) {
         c.controller.ladrc = adrc::LadrcParameters<double>::from_rule(adrc::PlantParameters<double>{});
         if (run.experiment) c.controller.ladrc.u_limit = adrc::sim::SampledOptions::experiment().actuator.u_max;
+      }
+      // The PID's pole-placement rule, likewise on the nominal plant, with its anti-windup at
+      // the _exp runs' limit.
+      if (k == ControllerKind::Pid) {
+        c.controller.pid = adrc::PidParameters<double>::from_rule(adrc::PlantParameters<double>{});
+        if (run.experiment) c.controller.pid.u_limit = adrc::sim::SampledOptions::experiment().actuator.u_max;
       }
       cases.push_back(c);
     }
@@ -86,6 +93,13 @@ int main(int argc, char** argv) {
       const auto& l = c.controller.ladrc;
       w.field("omega_c", l.omega_c).field("omega_o", l.omega_o).field("omega_ci", l.omega_ci).field("omega_oi", l.omega_oi);
       w.field("u_limit", l.u_limit);
+    } else if (c.controller.kind == ControllerKind::Pid) {
+      const auto& p = c.controller.pid;
+      const auto g = p.gains(adrc::PlantParameters<double>{});
+      w.field("omega_c", p.omega_c).field("omega_ci", p.omega_ci).field("n_filter", p.n_filter);
+      w.field("u_limit", p.u_limit);
+      w.field("kp", g.kp).field("ki", g.ki).field("kd", g.kd).field("tau", g.tau);
+      w.field("kp_i", g.kpi).field("kd_i", g.kdi).field("tau_i", g.taui);
     } else {
       const adrc::ControllerGains<double> g;
       const adrc::ObserverGains<double> o;

@@ -17,6 +17,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 CONTROLLERS = [("paper_adrc", "paper's ADRC", "r"), ("ladrc", "cascaded LADRC", "b"),
+               ("pid", "cascaded PID", "m"),
                ("backlash_inverse", "backlash inverse (no Gamma_hat)", "g")]
 
 

@@ -106,8 +106,8 @@ int main(int argc, char** argv) {
                  "print a built-in paper scenario as an editable file; one of:" + run_names())
       ->type_name("NAME");
   app.add_option("--controller", print_controller,
-                 "with --print-scenario: the controller of the printed scenario (paper_adrc, ladrc or "
-                 "backlash_inverse; its parameters at their tuning-rule defaults)")
+                 "with --print-scenario: the controller of the printed scenario (paper_adrc, ladrc, pid "
+                 "or backlash_inverse; its parameters at their tuning-rule defaults)")
       ->type_name("KIND");
   app.add_option("--max-wall", max_wall,
                  "stop the run after this many seconds of wall time (exit 4, no output files)")
@@ -148,6 +148,10 @@ int main(int argc, char** argv) {
         if (sc.controller.kind == adrc::sim::ControllerKind::Ladrc) {  // the rule, for this scenario's plant
           sc.controller.ladrc = adrc::LadrcParameters<double>::from_rule(sc.plant);
           if (sc.solver.kind == adrc::sim::SolverKind::Sampled) sc.controller.ladrc.u_limit = sc.solver.sampled.actuator.u_max;
+        }
+        if (sc.controller.kind == adrc::sim::ControllerKind::Pid) {  // the rule, for this scenario's plant
+          sc.controller.pid = adrc::PidParameters<double>::from_rule(sc.plant);
+          if (sc.solver.kind == adrc::sim::SolverKind::Sampled) sc.controller.pid.u_limit = sc.solver.sampled.actuator.u_max;
         }
       }
       std::fputs(adrc_cli::scenario_json(sc).c_str(), stdout);

@@ -119,7 +119,18 @@ check 2 "gains.kp1 is set but has no effect with solver.kind = cvode, controller
   -- ladrc.json "${short[@]}" --set gains.kp1=100 --out out
 check 2 "LadrcParameters.omega_o" -- ladrc.json "${short[@]}" --set ladrc.omega_o=1 --out out
 check 2 "ladrc.omega_ci is set but has no effect" -- fig08.json "${short[@]}" --set ladrc.omega_ci=50 --out out
-check 2 "--controller pid: must be one of paper_adrc|ladrc|backlash_inverse" -- --print-scenario fig08_tracking_d0.001 --controller pid
+# The cascaded PID, on a sampled experiment emulation: its rule's parameters with the
+# actuator's limit printed, its columns in the CSV, its parameters named when bad.
+"$tool" --print-scenario fig12_tracking_d0.01_exp --controller pid >pid.json || { echo "FAIL: --controller pid"; exit 1; }
+grep -q '"u_limit": 10' pid.json || { echo "FAIL: PID scenario lacks the actuator limit"; fails=$((fails + 1)); }
+check 0 "wrote out/fig12_tracking_d0.01_exp.csv" -- pid.json --set simulation.t_final=0.5 --out out
+head -1 out/fig12_tracking_d0.01_exp.csv | grep -q 'I \[m\*s\],x4_hat \[m/s\]' || { echo "FAIL: PID CSV header"; fails=$((fails + 1)); }
+grep -q '"kind": "pid"' out/fig12_tracking_d0.01_exp.json || { echo "FAIL: PID summary lacks its kind"; fails=$((fails + 1)); }
+rm -f out/*
+check 2 "PidParameters.n_filter = 0.5" -- pid.json --set simulation.t_final=0.5 --set pid.n_filter=0.5 --out out
+check 2 "PidParameters.omega_c = 0.5: pole [rad/s] must be high enough for the nominal plant" -- pid.json --set simulation.t_final=0.5 --set pid.omega_c=0.5 --out out
+check 2 "gains.kd2 is set but has no effect" -- pid.json --set simulation.t_final=0.5 --set gains.kd2=5 --out out
+check 2 "--controller lqr: must be one of paper_adrc|ladrc|pid|backlash_inverse" -- --print-scenario fig08_tracking_d0.001 --controller lqr
 check 2 "--controller applies only with --print-scenario" -- fig08.json --controller ladrc --out out
 # The implicit observer discretization runs at the ECP's 0.884 ms and refuses what it does not
 # discretize (super-twisting), naming the key.

@@ -25,11 +25,13 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "adrc/closed_loop.hpp"
 #include "adrc/control_loop.hpp"
 #include "adrc/ladrc_controller.hpp"
+#include "adrc/pid_controller.hpp"
 #include "adrc/sim/json.hpp"
 #include "adrc/sim/metrics.hpp"
 #include "adrc/sim/recorder.hpp"
@@ -104,14 +106,21 @@ inline const PaperRun& paper_run(const std::string& name) {
 /// Which controller closes the loop (adrc/controller_concept.hpp).
 ///   PaperAdrc        the paper's (27)/(28), (34), (35)/(36) with its Γ̃/Ψ̃ schedule;
 ///   Ladrc            cascaded linear ADRC (adrc/ladrc_controller.hpp);
+///   Pid              cascaded PID: PID on x3, PD on x1 (adrc/pid_controller.hpp);
 ///   BacklashInverse  the paper's cascade without Γ̃ (Ψ̃ on its schedule) plus the smooth
 ///                    backlash inverse on x1r (adrc/controller.hpp, BacklashInverse), width by
 ///                    the rule width = d/10 of the nominal gap — the smoothness 1/ρ = d/10 of
 ///                    the model's own Sat (4) — unless given.
-enum class ControllerKind { PaperAdrc, Ladrc, BacklashInverse };
+enum class ControllerKind { PaperAdrc, Ladrc, Pid, BacklashInverse };
 
 inline const char* to_string(ControllerKind k) {
-  return k == ControllerKind::Ladrc ? "ladrc" : k == ControllerKind::BacklashInverse ? "backlash_inverse" : "paper_adrc";
+  switch (k) {
+    case ControllerKind::Ladrc: return "ladrc";
+    case ControllerKind::Pid: return "pid";
+    case ControllerKind::BacklashInverse: return "backlash_inverse";
+    case ControllerKind::PaperAdrc: break;
+  }
+  return "paper_adrc";
 }
 
 /// The controller of a run and its parameters. PaperAdrc takes its gains, observer, filter,
@@ -120,9 +129,11 @@ inline const char* to_string(ControllerKind k) {
 struct ControllerSpec {
   ControllerKind kind = ControllerKind::PaperAdrc;
   LadrcParameters<double> ladrc{};  ///< ControllerKind::Ladrc
+  PidParameters<double> pid{};      ///< ControllerKind::Pid
   double inverse_width = 0.0;       ///< ControllerKind::BacklashInverse [m]; 0 = the rule d/10
   void validate() const {
     if (kind == ControllerKind::Ladrc) ladrc.validate();
+    if (kind == ControllerKind::Pid) pid.validate();
     detail::require_nonnegative("ControllerSpec", "inverse_width", inverse_width,
                                 "backlash-inverse smoothing width [m] (0 = d/10)");
   }
@@ -130,7 +141,9 @@ struct ControllerSpec {
 
 /// The CSV columns of a run with controller `c`.
 inline RowLayout row_layout(const ControllerSpec& c) {
-  return c.kind == ControllerKind::Ladrc ? control_loop_layout<CascadedLadrc<double>>() : paper_layout();
+  if (c.kind == ControllerKind::Ladrc) return control_loop_layout<CascadedLadrc<double>>();
+  if (c.kind == ControllerKind::Pid) return control_loop_layout<CascadedPid<double>>();
+  return paper_layout();
 }
 
 enum class SolverKind { Cvode, Euler, Sampled };
@@ -245,21 +258,27 @@ RunResult run_config(const PaperRun& meta, const ClosedLoopConfig<double>& cfg,
       throw run_stopped(buf, r.t);
     }
   };
+  // A controller of adrc/controller_concept.hpp in ControlLoop (continuous) or by its sampled form.
+  auto run_control_loop = [&](const auto& c) {
+    using C = std::decay_t<decltype(c)>;
+    res.layout = control_loop_layout<C>();
+    if (s.kind == SolverKind::Sampled) {
+      res.sampled = simulate_sampled(res.config, c, s.sampled, opt, [&](const SampledRow& r) { take(r.row); });
+    } else {
+      const ControlLoop<C> cl(loop.plant(), c, res.config.reference);
+      using X = typename ControlLoop<C>::State;
+      auto on_sample = [&](double t, const X& x) { take(control_loop_row(cl, t, x)); };
+      if (s.kind == SolverKind::Cvode)
+        res.stats = simulate_cvode(cl, X::Zero(), opt, s.cvode, on_sample);
+      else
+        simulate_euler(cl, X::Zero(), opt, s.euler_ts, on_sample);
+    }
+  };
   try {
     if (controller.kind == ControllerKind::Ladrc) {
-      const CascadedLadrc<double> c(res.config.nominal, controller.ladrc);
-      res.layout = control_loop_layout<CascadedLadrc<double>>();
-      if (s.kind == SolverKind::Sampled) {
-        res.sampled = simulate_sampled(res.config, c, s.sampled, opt, [&](const SampledRow& r) { take(r.row); });
-      } else {
-        const ControlLoop<CascadedLadrc<double>> cl(loop.plant(), c, res.config.reference);
-        using X = ControlLoop<CascadedLadrc<double>>::State;
-        auto on_sample = [&](double t, const X& x) { take(control_loop_row(cl, t, x)); };
-        if (s.kind == SolverKind::Cvode)
-          res.stats = simulate_cvode(cl, X::Zero(), opt, s.cvode, on_sample);
-        else
-          simulate_euler(cl, X::Zero(), opt, s.euler_ts, on_sample);
-      }
+      run_control_loop(CascadedLadrc<double>(res.config.nominal, controller.ladrc));
+    } else if (controller.kind == ControllerKind::Pid) {
+      run_control_loop(CascadedPid<double>(res.config.nominal, controller.pid));
     } else if (controller.kind == ControllerKind::BacklashInverse) {
       // The paper's loop with the inverse and without Γ̃; the metrics keep the run's phases.
       ClosedLoopConfig<double> c = res.config;
@@ -388,11 +407,21 @@ inline std::string summary_json(const RunResult& r) {
     w.field("omega_c", l.omega_c).field("omega_o", l.omega_o).field("omega_ci", l.omega_ci).field("omega_oi", l.omega_oi);
     w.field("u_limit", l.u_limit);
   }
+  if (r.controller.kind == ControllerKind::Pid) {
+    const auto& p = r.controller.pid;
+    w.field("omega_c", p.omega_c).field("omega_ci", p.omega_ci).field("n_filter", p.n_filter);
+    w.field("u_limit", p.u_limit);
+    const auto g = p.gains(c.nominal);
+    w.key("gains").begin_object();
+    w.field("kp", g.kp).field("ki", g.ki).field("kd", g.kd).field("tau", g.tau);
+    w.field("kp_i", g.kpi).field("kd_i", g.kdi).field("tau_i", g.taui);
+    w.end_object();
+  }
   if (r.controller.kind == ControllerKind::BacklashInverse)
     w.field("inverse_width", r.controller.inverse_width > 0 ? r.controller.inverse_width : c.nominal.d / 10.0)
         .field("gamma_compensation", false);
   w.end_object();
-  if (r.controller.kind != ControllerKind::Ladrc) {
+  if (r.controller.kind != ControllerKind::Ladrc && r.controller.kind != ControllerKind::Pid) {
     w.key("gains").begin_object();
     w.field("kp1", c.gains.kp1).field("kd1", c.gains.kd1).field("kp2", c.gains.kp2).field("kd2", c.gains.kd2);
     w.end_object();

@@ -32,6 +32,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "adrc/closed_loop.hpp"
@@ -297,6 +298,13 @@ class PaperAdapter {
   double k12_m1, b1_m1, k2_m1, ka_m1, k2_m2, b2_m2, m2_k2;
 };
 
+template <typename D, typename State, typename = void>
+struct has_discrete_signals : std::false_type {};
+template <typename D, typename State>
+struct has_discrete_signals<D, State, std::void_t<decltype(std::declval<const D&>().signals(
+                                          std::declval<const State&>(), Measurement<double>{},
+                                          ReferenceSample<double>{}))>> : std::true_type {};
+
 /// Any controller of adrc/controller_concept.hpp in the loop, by its sampled form; its rows
 /// carry the common columns and the controller's signals at z_k.
 template <typename Controller>
@@ -305,7 +313,14 @@ class ControllerAdapter {
   ControllerAdapter(const Controller& c, double ts) : c_(c), disc_(c.discretize(ts)) {}
   double step(double t, double y1, double y2, const ReferenceSample<double>& ref, bool record) {
     const Measurement<double> y{y1, y2};
-    if (record) sig_ = c_.signals(t, z_, y, ref);
+    if (record) {
+      // The sampled form's own signals when it has them (what step() computes from z_k), else
+      // the continuous form's at z_k.
+      if constexpr (has_discrete_signals<decltype(disc_), typename Controller::State>::value)
+        sig_ = disc_.signals(z_, y, ref);
+      else
+        sig_ = c_.signals(t, z_, y, ref);
+    }
     const auto s = disc_.step(t, z_, y, ref);
     z_ = s.next;
     return s.u;

@@ -470,8 +470,8 @@ inline const std::vector<ScenarioKey>& scenario_keys() {
       v.push_back(only_for(k, {SolverKind::Sampled}, "solver.kind = sampled"));
     }
     v.push_back(choice<ControllerKind>(
-        "controller.kind", "paper_adrc (observers (27)/(28), filters (34), cascade (35)/(36)), ladrc (cascaded linear ADRC) or backlash_inverse (the cascade without Gamma_hat plus a smooth backlash inverse on x1r)",
-        {{"paper_adrc", ControllerKind::PaperAdrc}, {"ladrc", ControllerKind::Ladrc},
+        "controller.kind", "paper_adrc (observers (27)/(28), filters (34), cascade (35)/(36)), ladrc (cascaded linear ADRC), pid (cascaded PID: PID on x3, PD on x1) or backlash_inverse (the cascade without Gamma_hat plus a smooth backlash inverse on x1r)",
+        {{"paper_adrc", ControllerKind::PaperAdrc}, {"ladrc", ControllerKind::Ladrc}, {"pid", ControllerKind::Pid},
          {"backlash_inverse", ControllerKind::BacklashInverse}},
         [](Scenario& s) -> ControllerKind& { return s.controller.kind; }));
     {
@@ -497,6 +497,21 @@ inline const std::vector<ScenarioKey>& scenario_keys() {
       v.push_back(k);
     }
     {
+      auto pid_key = [&](ScenarioKey k) {
+        k.applies = [](const Scenario& s) { return s.controller.kind == ControllerKind::Pid; };
+        k.applies_to = "controller.kind = pid";
+        v.push_back(k);
+      };
+      pid_key(number("pid.omega_c", "rad/s", "PID outer stage's triple pole (pole-placement rule)", C::Positive,
+                     [](Scenario& s) -> double& { return s.controller.pid.omega_c; }));
+      pid_key(number("pid.omega_ci", "rad/s", "PD inner stage's double pole (pole-placement rule)", C::Positive,
+                     [](Scenario& s) -> double& { return s.controller.pid.omega_ci; }));
+      pid_key(number("pid.n_filter", "-", "derivative-filter pole N*omega of each stage, N >= 1", C::Positive,
+                     [](Scenario& s) -> double& { return s.controller.pid.n_filter; }));
+      pid_key(number("pid.u_limit", "V", "actuator limit known to the PID: u clamped, back-calculation anti-windup; 0 = none",
+                     C::NonNegative, [](Scenario& s) -> double& { return s.controller.pid.u_limit; }));
+    }
+    {
       ScenarioKey k = number("backlash_inverse.width", "m", "smoothing width of the backlash inverse; 0 = the rule d/10",
                              C::NonNegative, [](Scenario& s) -> double& { return s.controller.inverse_width; });
       k.applies = [](const Scenario& s) { return s.controller.kind == ControllerKind::BacklashInverse; };
@@ -504,7 +519,7 @@ inline const std::vector<ScenarioKey>& scenario_keys() {
       v.push_back(k);
     }
     // The paper controller's own parameters (which the backlash inverse shares) have no effect
-    // on LADRC.
+    // on LADRC or the PID.
     for (ScenarioKey& k : v) {
       const bool paper_only = k.key.rfind("gains.", 0) == 0 || k.key.rfind("observer.", 0) == 0 ||
                               k.key.rfind("filter.", 0) == 0 || k.key == "solver.switching" ||
@@ -512,7 +527,8 @@ inline const std::vector<ScenarioKey>& scenario_keys() {
       if (!paper_only) continue;
       auto before = k.applies;
       k.applies = [before](const Scenario& s) {
-        return s.controller.kind != ControllerKind::Ladrc && (!before || before(s));
+        return s.controller.kind != ControllerKind::Ladrc && s.controller.kind != ControllerKind::Pid &&
+               (!before || before(s));
       };
       k.applies_to = "controller.kind = paper_adrc or backlash_inverse" +
                      (k.applies_to.empty() ? std::string() : ", " + k.applies_to);
