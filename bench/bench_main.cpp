@@ -31,6 +31,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -319,6 +320,55 @@ BENCHMARK(BM_PaperRunCvodeEps1e6)->Name("PaperRun/cvode_eps1e-6")->Unit(benchmar
 BENCHMARK(BM_PaperRunEuler)->Name("PaperRun/euler_1e-5")->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_PaperRunOdeintDopri5)->Name("PaperRun/odeint_dopri5")->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_OdeintRosenbrockShort)->Name("Odeint/rosenbrock4_0.5s")->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(1);
+// The cost of each controller of the comparison (docs/comparison.md), ns per call: one
+// sampled step at the ECP's Ts = 0.884 ms, and one right-hand side of its continuous closed
+// loop (plant + controller), at the rules' defaults. The paper controller's sampled step is
+// ControllerUpdate/double; its right-hand side is Rhs.
+template <typename C>
+void BM_ControllerStep(benchmark::State& st, C c) {
+  const auto d = c.discretize(8.84e-4);
+  typename C::State z = C::State::Zero();
+  const adrc::ReferenceSample<double> ref{0.004, 0.009, -0.004, 0, 0};
+  double y1 = 0.001;
+  long k = 0;
+  for (auto _ : st) {
+    const auto s = d.step(50.0, z, {y1, 0.002}, ref);
+    z = s.next;
+    benchmark::DoNotOptimize(s.u);
+    y1 += 1e-9 * static_cast<double>(k & 7);
+    ++k;
+  }
+}
+
+template <typename Loop>
+void BM_LoopRhs(benchmark::State& st, Loop loop) {
+  typename Loop::State X = Loop::State::Constant(1e-3);
+  double t = 45.0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(X);
+    const typename Loop::State d = loop.derivative(t, X);
+    benchmark::DoNotOptimize(d);
+    t += 1e-9;
+  }
+}
+
+adrc::ClosedLoop<double> backlash_inverse_loop() {
+  adrc::ClosedLoopConfig<double> c = sim::paper_config(sim::paper_run(kRun), sim::SolverSettings{});
+  c.inverse.width = c.nominal.d / 10.0;
+  c.schedule.gamma_on = std::numeric_limits<double>::infinity();
+  return adrc::ClosedLoop<double>(c);
+}
+template <typename C>
+adrc::ControlLoop<C> loop_of(const C& c) {
+  return adrc::ControlLoop<C>(adrc::TwoMassPlant<double>(adrc::PlantParameters<double>{}), c,
+                              adrc::SineReference<double>(0.01, 1.0));
+}
+
+BENCHMARK_CAPTURE(BM_ControllerStep, ladrc, adrc::CascadedLadrc<double>{})->Name("ControllerStep/ladrc");
+BENCHMARK_CAPTURE(BM_ControllerStep, pid, adrc::CascadedPid<double>{})->Name("ControllerStep/pid");
+BENCHMARK_CAPTURE(BM_LoopRhs, ladrc, loop_of(adrc::CascadedLadrc<double>{}))->Name("LoopRhs/ladrc");
+BENCHMARK_CAPTURE(BM_LoopRhs, pid, loop_of(adrc::CascadedPid<double>{}))->Name("LoopRhs/pid");
+BENCHMARK_CAPTURE(BM_LoopRhs, backlash_inverse, backlash_inverse_loop())->Name("LoopRhs/backlash_inverse");
 BENCHMARK(BM_ControllerUpdate<double>)->Name("ControllerUpdate/double");
 BENCHMARK(BM_ControllerUpdate<float>)->Name("ControllerUpdate/float");
 BENCHMARK(BM_Rhs)->Name("Rhs");

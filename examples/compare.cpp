@@ -1,15 +1,26 @@
 // compare — every controller on the 8 runs (docs/comparison.md): the paper's ADRC, cascaded
-// linear ADRC and the backlash inverse, each with the defaults of the tuning rule stated in its
-// header before any run (no controller is tuned further here). The 4 simulations run on CVODE,
+// linear ADRC, cascaded PID and the backlash inverse, each with the defaults of the tuning rule
+// stated in its header before any run (no controller is tuned further here). The 4 simulations run on CVODE,
 // the 4 experiment emulations on the sampled-data emulation, with the reproduction's metrics and
 // windows. Writes DIR/table.md, DIR/table.json (a list of rows) and DIR/csv/<run>_<controller>.csv
 // (for the overlay figures of scripts/compare_plot.py).
+//   compare --out DIR [--mc N]
+// With --mc N (N > 0), every controller on each d = 0.01 run also gets the ±10 % Monte Carlo of
+// adrc/sim/monte_carlo.hpp (all 8 true parameters, d included; seed 1, so every controller
+// meets the same N plants): p50 and p95 of the last-phase band, a diverged run counted as an
+// infinite band (p95 is then null when more than 5 % diverge).
 #include "run_paper.hpp"
 
 #include <adrc/sim/scenario.hpp>
 
+#include <adrc/sim/monte_carlo.hpp>
+
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -22,13 +33,30 @@ struct Case {
   adrc::sim::ControllerSpec controller;
   adrc::sim::RunResult res{};
   std::string error;
+  long mc_n = 0, mc_diverged = 0;  ///< Monte Carlo runs and how many diverged (0: not computed)
+  double mc_p50 = 0, mc_p95 = 0;   ///< [m]; +inf when a diverged run sits at the rank
 };
+
+// Nearest-rank percentile q of the sorted values.
+double percentile(const std::vector<double>& v, double q) {
+  const auto rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size())));
+  return v[std::min(v.size(), std::max<std::size_t>(rank, 1)) - 1];
+}
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 3 || std::string(argv[1]) != "--out") {
-    std::fprintf(stderr, "usage: %s --out DIR\n", argv[0]);
+  long mc = 0;
+  if (argc == 5 && std::string(argv[3]) == "--mc") {
+    char* end = nullptr;
+    mc = std::strtol(argv[4], &end, 10);
+    if (*end != '\0' || mc <= 0) {
+      std::fprintf(stderr, "compare: --mc expects a number of runs > 0, got '%s'\n", argv[4]);
+      return 2;
+    }
+  }
+  if ((argc != 3 && !(argc == 5 && mc > 0)) || std::string(argv[1]) != "--out") {
+    std::fprintf(stderr, "usage: %s --out DIR [--mc N]\n", argv[0]);
     return 2;
   }
   const std::filesystem::path dir(argv[2]);
@@ -46,19 +74,10 @@ int main(int argc, char** argv) {
                              ControllerKind::BacklashInverse}) {
       Case c;
       c.run = run.name;
-      c.controller.kind = k;
-      // The LADRC rule applied to this run's nominal plant (d does not enter it), with the ESO
-      // fed the clamped u where the run has an actuator limit (the _exp runs: ±10 V).
-      if (k == ControllerKind::Ladrc) {
-        c.controller.ladrc = adrc::LadrcParameters<double>::from_rule(adrc::PlantParameters<double>{});
-        if (run.experiment) c.controller.ladrc.u_limit = adrc::sim::SampledOptions::experiment().actuator.u_max;
-      }
-      // The PID's pole-placement rule, likewise on the nominal plant, with its anti-windup at
-      // the _exp runs' limit.
-      if (k == ControllerKind::Pid) {
-        c.controller.pid = adrc::PidParameters<double>::from_rule(adrc::PlantParameters<double>{});
-        if (run.experiment) c.controller.pid.u_limit = adrc::sim::SampledOptions::experiment().actuator.u_max;
-      }
+      // Each rule applied to the nominal plant (d does not enter them), with the anti-windup
+      // at the actuator limit where the run has one (the _exp runs: ±10 V).
+      c.controller = adrc::sim::rule_controller(
+          k, adrc::PlantParameters<double>{}, run.experiment ? adrc::sim::SampledOptions::experiment().actuator.u_max : 0.0);
       cases.push_back(c);
     }
   examples::parallel_for(cases.size(), [&](std::size_t i) {
@@ -77,10 +96,31 @@ int main(int argc, char** argv) {
       c.error = e.what();
     }
   });
+  if (mc > 0)
+    for (Case& c : cases) {
+      const adrc::sim::PaperRun& run = adrc::sim::paper_run(c.run);
+      if (run.d != 0.01) continue;
+      adrc::sim::MonteCarloSpec spec;
+      spec.run = c.run;
+      spec.n = mc;
+      spec.model = run.experiment ? adrc::sim::MonteCarloModel::Sampled : adrc::sim::MonteCarloModel::Continuous;
+      spec.controller = c.controller;
+      std::fprintf(stderr, "compare: Monte Carlo %s %s (%ld runs)\n", c.run.c_str(),
+                   adrc::sim::to_string(c.controller.kind), mc);
+      std::vector<double> bands;
+      for (const auto& r : adrc::sim::run_monte_carlo(spec)) {
+        c.mc_diverged += r.diverged;
+        bands.push_back(r.diverged ? std::numeric_limits<double>::infinity() : r.bands.back());
+      }
+      std::sort(bands.begin(), bands.end());
+      c.mc_n = mc;
+      c.mc_p50 = percentile(bands, 0.5);
+      c.mc_p95 = percentile(bands, 0.95);
+    }
   adrc::sim::JsonWriter w;
   std::string md =
-      "| run | controller | band [m] | RMS e1 [m] | max abs u band [V] | TV(u) [V/s] | bands none / Gamma / Gamma+Psi [m] |\n"
-      "|---|---|---|---|---|---|---|\n";
+      "| run | controller | band [m] | RMS e1 [m] | max abs u band [V] | TV(u) [V/s] | bands none / Gamma / Gamma+Psi [m] | MC p50 / p95 [m] |\n"
+      "|---|---|---|---|---|---|---|---|\n";
   w.begin_array();
   char line[512];
   int failed = 0;
@@ -114,7 +154,7 @@ int main(int argc, char** argv) {
       ++failed;
       w.key("band_m").null().key("rms_e1_m").null().key("max_abs_u_band_V").null().key("tv_u_per_s").null();
       w.field("error", c.error);
-      std::snprintf(line, sizeof line, "| %s | %s | failed: %.120s | | | | |\n", c.run.c_str(), name, c.error.c_str());
+      std::snprintf(line, sizeof line, "| %s | %s | failed: %.120s | | | | | |\n", c.run.c_str(), name, c.error.c_str());
       md += line;
     } else {
       const auto& ph = c.res.phases;
@@ -129,13 +169,27 @@ int main(int argc, char** argv) {
         w.end_object();
       }
       w.end_array();
-      std::snprintf(line, sizeof line, "| %s | %s | %.3g | %.3g | %.3g | %.4g | %.3g / %.3g / %.3g |\n", c.run.c_str(),
+      char mcs[96] = "";
+      if (c.mc_n > 0)
+        std::snprintf(mcs, sizeof mcs, "%.3g / %.3g%s", c.mc_p50, c.mc_p95,
+                      c.mc_diverged ? (" (" + std::to_string(c.mc_diverged) + " of " + std::to_string(c.mc_n) + " diverged)").c_str() : "");
+      std::snprintf(line, sizeof line, "| %s | %s | %.3g | %.3g | %.3g | %.4g | %.3g / %.3g / %.3g | %s |\n", c.run.c_str(),
                     name, last.max_abs_e1, last.rms_e1_band, last.max_abs_u_band, last.tv_u_band, ph[0].max_abs_e1,
-                    ph[1].max_abs_e1, ph[2].max_abs_e1);
+                    ph[1].max_abs_e1, ph[2].max_abs_e1, mcs);
       md += line;
     }
-    // The ±10 % Monte Carlo of the issue is not computed by this tool yet: null, not a number.
-    w.key("mc_p50_m").null().key("mc_p95_m").null();
+    // The ±10 % Monte Carlo (--mc): null where not computed, or where the percentile is a
+    // diverged run.
+    auto finite_or_null = [&w](const char* key, double v, bool have) {
+      w.key(key);
+      if (have && std::isfinite(v))
+        w.value(v);
+      else
+        w.null();
+    };
+    finite_or_null("mc_p50_m", c.mc_p50, c.mc_n > 0);
+    finite_or_null("mc_p95_m", c.mc_p95, c.mc_n > 0);
+    w.field("mc_n", c.mc_n).field("mc_diverged", c.mc_diverged);
     w.end_object();
   }
   w.end_array();

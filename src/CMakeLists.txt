@@ -8,7 +8,7 @@ add_library(adrc_runs STATIC runs.cpp)
 target_compile_definitions(adrc_runs PUBLIC ADRC_EXTERN_RUNS)
 target_link_libraries(adrc_runs PUBLIC adrc::sim PRIVATE adrc_warnings)
 add_executable(adrc-montecarlo adrc_montecarlo.cpp)
-target_link_libraries(adrc-montecarlo PRIVATE adrc::sim Threads::Threads adrc_warnings)
+target_link_libraries(adrc-montecarlo PRIVATE adrc_runs Threads::Threads adrc_warnings)
 install(TARGETS adrc-montecarlo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # adrc-sim needs CLI11 and nlohmann-json (Debian: libcli11-dev, nlohmann-json3-dev), found in

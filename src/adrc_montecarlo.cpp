@@ -34,7 +34,11 @@ run options (defaults in brackets):
   --model M         continuous (CVODE, the reproduction's loop) or sampled (the experiment
                     emulation: Ts = 1e-5 s, encoder, +-10 V, play backlash) [continuous]
   --t-final T       horizon [s], > 0 [60]
+  --controller K    paper_adrc, ladrc, pid or backlash_inverse, each at its tuning rule's
+                    defaults (LADRC and PID told the +-10 V limit with --model sampled)
+                    [paper_adrc]
   --kp1 --kd1 --kp2 --kd2 G   controller gains of (35)-(36) [158.8, 3.76, 7533, 174.7]
+                    (paper_adrc and backlash_inverse only)
   --threads K       worker threads, 0 = all cores [0]
   --shard k/n       run only shard k of n (0 <= k < n), e.g. from SLURM_ARRAY_TASK_ID
   --out FILE.csv    one row per run: drawn parameters and each phase's error band
@@ -89,6 +93,7 @@ void print_summary(const std::string& spec_line, const adrc::sim::MonteCarloSumm
 
 int run_command(const std::vector<std::string>& args) {
   adrc::sim::MonteCarloSpec spec;
+  bool gains_set = false;  // --kp1 ... given
   adrc::sim::Shard shard;
   unsigned threads = 0;
   std::string out, summary;
@@ -127,13 +132,29 @@ int run_command(const std::vector<std::string>& args) {
         spec.model = adrc::sim::MonteCarloModel::Sampled;
       else
         throw adrc::invalid_argument("--model must be continuous or sampled, got '" + m + "'");
+    } else if (a == "--controller") {
+      const std::string k = value();
+      using adrc::sim::ControllerKind;
+      bool found = false;
+      for (ControllerKind c : {ControllerKind::PaperAdrc, ControllerKind::Ladrc, ControllerKind::Pid,
+                               ControllerKind::BacklashInverse})
+        if (k == adrc::sim::to_string(c)) {
+          spec.controller.kind = c;
+          found = true;
+        }
+      if (!found)
+        throw adrc::invalid_argument("--controller must be paper_adrc, ladrc, pid or backlash_inverse, got '" + k + "'");
     } else if (a == "--kp1") {
+      gains_set = true;
       spec.gains.kp1 = parse_double(a, value());
     } else if (a == "--kd1") {
+      gains_set = true;
       spec.gains.kd1 = parse_double(a, value());
     } else if (a == "--kp2") {
+      gains_set = true;
       spec.gains.kp2 = parse_double(a, value());
     } else if (a == "--kd2") {
+      gains_set = true;
       spec.gains.kd2 = parse_double(a, value());
     } else if (a == "--t-final") {
       spec.t_final = parse_double(a, value());
@@ -148,6 +169,15 @@ int run_command(const std::vector<std::string>& args) {
     }
   }
   if (out.empty()) throw adrc::invalid_argument("--out FILE.csv is required");
+  {
+    using adrc::sim::ControllerKind;
+    const ControllerKind k = spec.controller.kind;
+    if (gains_set && (k == ControllerKind::Ladrc || k == ControllerKind::Pid))
+      throw adrc::invalid_argument(std::string("--kp1/--kd1/--kp2/--kd2 apply to paper_adrc and backlash_inverse, not to --controller ") +
+                                   adrc::sim::to_string(k));
+    const double u_limit = spec.model == adrc::sim::MonteCarloModel::Sampled ? spec.u_limit : 0.0;
+    spec.controller = adrc::sim::rule_controller(k, adrc::PlantParameters<double>{}, u_limit);
+  }
   if (summary.empty()) summary = default_summary(out);
   spec.validate();
   check_writable(out);

@@ -145,14 +145,9 @@ int main(int argc, char** argv) {
         if (std::find(k->choices.begin(), k->choices.end(), print_controller) == k->choices.end())
           throw adrc::invalid_argument("--controller " + print_controller + ": must be one of " + k->type_name());
         k->set(sc, adrc::sim::ScenarioValue(print_controller));
-        if (sc.controller.kind == adrc::sim::ControllerKind::Ladrc) {  // the rule, for this scenario's plant
-          sc.controller.ladrc = adrc::LadrcParameters<double>::from_rule(sc.plant);
-          if (sc.solver.kind == adrc::sim::SolverKind::Sampled) sc.controller.ladrc.u_limit = sc.solver.sampled.actuator.u_max;
-        }
-        if (sc.controller.kind == adrc::sim::ControllerKind::Pid) {  // the rule, for this scenario's plant
-          sc.controller.pid = adrc::PidParameters<double>::from_rule(sc.plant);
-          if (sc.solver.kind == adrc::sim::SolverKind::Sampled) sc.controller.pid.u_limit = sc.solver.sampled.actuator.u_max;
-        }
+        // The controller's rule for this scenario's plant, told the actuator limit of a sampled run.
+        const double u_limit = sc.solver.kind == adrc::sim::SolverKind::Sampled ? sc.solver.sampled.actuator.u_max : 0.0;
+        sc.controller = adrc::sim::rule_controller(sc.controller.kind, sc.plant, u_limit);
       }
       std::fputs(adrc_cli::scenario_json(sc).c_str(), stdout);
       return 0;

@@ -75,9 +75,12 @@ struct MonteCarloSpec {
   double t_final = 60.0;  ///< [s], > 0
   double u_limit = 10.0;  ///< amplifier limit for "hit the limit" [V], > 0
   ControllerGains<double> gains{};  ///< the design under study (default: the paper's and ours)
+  /// The controller (default: the paper's, with `gains`); a baseline uses its own parameters.
+  ControllerSpec controller{};
 
   void validate() const {
     gains.validate();
+    controller.validate();
     paper_run(run);  // throws for an unknown run
     if (n <= 0) detail::fail("MonteCarloSpec", "n", double(n), "number of runs", "> 0");
     spread.validate();
@@ -96,7 +99,9 @@ struct MonteCarloSpec {
                   run.c_str(), to_string(model), n, static_cast<unsigned long long>(seed),
                   t_final, u_limit, s.m1, s.m2, s.k1, s.k2, s.b1, s.b2, s.ka, s.d, gains.kp1,
                   gains.kd1, gains.kp2, gains.kd2);
-    return buf;
+    std::string line = buf;
+    if (controller.kind != ControllerKind::PaperAdrc) line += std::string(" controller=") + to_string(controller.kind);
+    return line;
   }
 };
 
@@ -144,11 +149,12 @@ inline PlantParameters<double> draw_parameters(const MonteCarloSpec& spec,
   return t;
 }
 
-/// Runs study run i. Throws only for bad input; a diverging run is reported, not thrown.
-inline MonteCarloResult run_monte_carlo_one(const MonteCarloSpec& spec, long i) {
+/// Runs study run i through the run driver (run_config, any controller of spec.controller).
+/// Throws only for bad input; a diverging run is reported, not thrown.
+template <int = 0>  // instantiated only where called
+MonteCarloResult run_monte_carlo_one(const MonteCarloSpec& spec, long i) {
   const PaperRun& run = paper_run(spec.run);
-  const SolverSettings settings =
-      spec.model == MonteCarloModel::Continuous ? SolverSettings{} : experiment_settings();
+  SolverSettings settings = spec.model == MonteCarloModel::Continuous ? SolverSettings{} : experiment_settings();
   PaperRun base = run;
   base.experiment = false;  // the truth is drawn here, not the fixed _exp mismatch
   ClosedLoopConfig<double> cfg = paper_config(base, settings);
@@ -160,29 +166,26 @@ inline MonteCarloResult run_monte_carlo_one(const MonteCarloSpec& spec, long i) 
   SimulationOptions opt;
   opt.t_final = spec.t_final;
   if (opt.output_dt > opt.t_final) opt.output_dt = opt.t_final;
+  if (spec.model == MonteCarloModel::Sampled) {
+    settings.sampled.sensors.noise_seed = seed_for(spec.seed, static_cast<std::uint64_t>(i));
+    settings.sampled.actuator.u_max = spec.u_limit;
+  }
+  RunOutput out;
+  out.keep_rows = false;  // the bands online: memory does not grow with the horizon
   try {
-    const ClosedLoop<double> loop(cfg);
-    const double t_end = static_cast<double>(opt.num_outputs()) * opt.output_dt;
-    // The bands online: memory does not grow with the horizon.
-    PhaseAccumulator bands(run.kind, cfg.schedule, t_end, loop.events(0.0, t_end));
+    const RunResult r = run_config(base, cfg, spec.controller, settings, opt, out);
+    double max_abs_u = 0;
+    for (const PhaseMetrics& p : r.phases) {
+      res.bands.push_back(p.max_abs_e1);
+      max_abs_u = std::max(max_abs_u, p.max_abs_u);
+    }
     if (spec.model == MonteCarloModel::Continuous) {
-      double max_abs_u = 0;  // assigned only when the run completes
-      simulate_cvode(loop, State12::Zero(), opt, settings.cvode, [&](double t, const State12& x) {
-        const auto s = loop.evaluate(t, x);
-        bands.add(t, s.ctrl.e1, s.ctrl.u);
-        max_abs_u = std::max(max_abs_u, std::abs(s.ctrl.u));
-      });
       res.max_abs_u = max_abs_u;
       res.hit_limit = res.max_abs_u > spec.u_limit;
     } else {
-      SampledOptions so = settings.sampled;
-      so.sensors.noise_seed = seed_for(spec.seed, static_cast<std::uint64_t>(i));
-      so.actuator.u_max = spec.u_limit;
-      const SampledStats st = simulate_sampled(cfg, so, opt, [&](const SampledRow& r) { bands.add(r.row); });
-      res.max_abs_u = st.max_abs_u_command;
-      res.hit_limit = st.saturated_samples > 0;
+      res.max_abs_u = r.sampled.max_abs_u_command;
+      res.hit_limit = r.sampled.saturated_samples > 0;
     }
-    for (const PhaseMetrics& p : bands.result()) res.bands.push_back(p.max_abs_e1);
   } catch (const solver_error& e) {
     res.diverged = true;
     res.bands.clear();
@@ -196,9 +199,9 @@ using MonteCarloProgress = std::function<void(long done, long total)>;
 
 /// Runs the shard's runs on `threads` threads (0 = all hardware threads), results in index
 /// order. progress (optional) is called from the calling thread about every 0.2 s and at the end.
-inline std::vector<MonteCarloResult> run_monte_carlo(const MonteCarloSpec& spec, const Shard& shard = {},
-                                                     unsigned threads = 0,
-                                                     const MonteCarloProgress& progress = {}) {
+template <int = 0>  // instantiated only where called
+std::vector<MonteCarloResult> run_monte_carlo(const MonteCarloSpec& spec, const Shard& shard = {},
+                                              unsigned threads = 0, const MonteCarloProgress& progress = {}) {
   spec.validate();
   if (shard.n < 1 || shard.k < 0 || shard.k >= shard.n)
     throw adrc::invalid_argument("bad shard " + std::to_string(shard.k) + "/" + std::to_string(shard.n));

@@ -139,6 +139,24 @@ struct ControllerSpec {
   }
 };
 
+/// The controller of kind k at its tuning rule's defaults for the nominal plant (the rules do
+/// not use d), told the actuator limit u_limit [V] (0 = none) where it has an anti-windup
+/// (LADRC, PID). The paper's controller and the backlash inverse take their parameters from
+/// the ClosedLoopConfig.
+inline ControllerSpec rule_controller(ControllerKind k, const PlantParameters<double>& nominal, double u_limit) {
+  ControllerSpec c;
+  c.kind = k;
+  if (k == ControllerKind::Ladrc) {
+    c.ladrc = LadrcParameters<double>::from_rule(nominal);
+    c.ladrc.u_limit = u_limit;
+  }
+  if (k == ControllerKind::Pid) {
+    c.pid = PidParameters<double>::from_rule(nominal);
+    c.pid.u_limit = u_limit;
+  }
+  return c;
+}
+
 /// The CSV columns of a run with controller `c`.
 inline RowLayout row_layout(const ControllerSpec& c) {
   if (c.kind == ControllerKind::Ladrc) return control_loop_layout<CascadedLadrc<double>>();
