@@ -79,6 +79,40 @@ TEST(CascadedController, BacklashInverseShiftsX1rByHalfTheGap) {
   EXPECT_THROW(CascadedController<double>(p, g, adrc::BacklashInverse{-1e-4}), adrc::invalid_argument);
 }
 
+// What the inverse promises (Tao & Kokotović): with m1 at the shifted x1r, the dead zone of the
+// deflection is the deflection the backlash-free design asked for, x3 − x1r0, once the request
+// is outside the smoothing region (|x3 − x1r0| ≥ 5w, w = d/10 as the rule). Against the exact
+// dead zone the remaining error is d/2·(1 − tanh(|δ|/w)) (≤ 4.6e-5·d), by hand; against the
+// model's smooth DZ = Δx + Sat (4) it adds the log-cosh rounding of the corner.
+TEST(CascadedController, BacklashInverseUndoesTheDeadZoneOutsideItsSmoothingWidth) {
+  const auto p = adrc_test::asymmetric_nominal();  // d = 2 mm
+  const auto g = adrc_test::asymmetric_gains();
+  const double w = p.d / 10;
+  const CascadedController<double> plain(p, g), inv(p, g, adrc::BacklashInverse{w});
+  const adrc::SmoothBacklash<double> sat = p.backlash();
+  adrc::ControllerInput<double> in;
+  in.ref = {0.004, 0.009, -0.004, 0, 0};
+  in.y1 = 0.006;
+  int checked = 0;
+  for (double x4 : {-0.03, -0.011, 0.0, 0.013, 0.04})
+    for (double y2 : {-0.006, 0.0, 0.0035, 0.0052, 0.009}) {
+      in.y2 = y2;
+      in.x4_hat = x4;
+      const double x1r0 = plain.compute(in, {}).x1r, x1r = inv.compute(in, {}).x1r;
+      const double delta = y2 - x1r0;  // the deflection x3 − x1 the linear design asks for
+      if (std::abs(delta) < 5 * w) continue;
+      ++checked;
+      const double dz_exact = adrc::exact_dead_zone(y2 - x1r, p.d);
+      EXPECT_NEAR(dz_exact, delta - std::copysign(p.d / 2 * (1 - std::tanh(std::abs(delta) / w)), delta), 1e-15);
+      EXPECT_LT(std::abs(dz_exact - delta), 4.6e-5 * p.d);
+      const double dz_smooth = (y2 - x1r) + sat.paper_sat(y2 - x1r);
+      EXPECT_LT(std::abs(dz_smooth - delta), 1e-4 * p.d) << y2 << " " << x4;
+      // Without the inverse the dead zone eats d/2 of the request.
+      EXPECT_NEAR(std::abs(adrc::exact_dead_zone(y2 - x1r0, p.d) - delta), p.d / 2, 1e-15);
+    }
+  EXPECT_GE(checked, 15);
+}
+
 TEST(CascadedController, MatchesEq39NumbersForX1r) {
   // (39) with the sign of (35): x1r = (158.8 r + 3.76 ṙ + r̈ − Γ̃ − 158.8 e1 − 3.76 ẽ2)/158.8.
   const CascadedController<double> c;

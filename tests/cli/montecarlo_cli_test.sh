@@ -37,5 +37,11 @@ check 2 "--out FILE.csv is required" "" -- run --n 2
 check 1 "does not exist" "" -- run "${common[@]}" --out no/such/dir/x.csv
 check 1 "cannot" /proc/adrc_mc.csv -- run --n 1 --t-final 0.5 --out /proc/adrc_mc.csv
 check 0 "--shard k/n" "" -- --help
+# Another controller: its name in the spec line, and the paper's gains refused for it.
+check 0 "controller=pid" "" -- run "${common[@]}" --controller pid --out pid.csv
+head -1 pid.csv | grep -q 'controller=pid' || { echo "FAIL: pid.csv spec line lacks the controller"; fails=$((fails + 1)); }
+cmp -s pid.csv whole.csv && { echo "FAIL: the PID study equals the paper controller's"; fails=$((fails + 1)); }
+check 2 "apply to paper_adrc and backlash_inverse, not to --controller ladrc" bad.csv -- run --controller ladrc --kp1 100 --out bad.csv
+check 2 "--controller must be paper_adrc, ladrc, pid or backlash_inverse, got 'lqr'" bad.csv -- run --controller lqr --out bad.csv
 if [[ $fails != 0 ]]; then echo "$fails failure(s)"; exit 1; fi
 echo "all adrc-montecarlo CLI checks passed"
