@@ -11,8 +11,11 @@
 // Every sample is recorded (output_dt = Ts), so tv_u_per_s is the exact total variation of the
 // applied, held voltage. Each row also carries the spectral radius of the sampled inner loop
 // (adrc/cascade_analysis.hpp, sampled_inner_loop: nominal plant, the run's gains) — the linear
-// prediction of where the loop stops working. Writes DIR/sweep.json (a list of rows),
-// DIR/sweep.csv and DIR/table.md.
+// prediction of where the loop stops working. The baselines of docs/comparison.md (cascaded
+// LADRC and PID at their rules' defaults, told the ±10 V limit on the _exp runs) run the same
+// cases with their own sampled forms (scheme "zoh": the ZOH current-estimator ESO, the exact-ZOH
+// derivative filters), also with the same parameters at every Ts. Writes DIR/sweep.json (a list
+// of rows), DIR/sweep.csv and DIR/table.md.
 #include "run_paper.hpp"
 
 #include <adrc/cascade_analysis.hpp>
@@ -29,6 +32,7 @@ namespace {
 
 struct Case {
   std::string run;
+  adrc::sim::ControllerSpec controller{};
   bool nominal_loop = false;  ///< the ideal sampled fig08 loop instead of the experiment emulation
   adrc::SampledDiscretization scheme = adrc::SampledDiscretization::Euler;
   double ts = 0;
@@ -37,8 +41,9 @@ struct Case {
   adrc::sim::RunResult res{};
 };
 
-const char* scheme_name(adrc::SampledDiscretization d) {
-  return d == adrc::SampledDiscretization::Implicit ? "implicit" : "explicit";
+const char* scheme_name(const Case& c) {
+  if (c.controller.kind != adrc::sim::ControllerKind::PaperAdrc) return "zoh";
+  return c.scheme == adrc::SampledDiscretization::Implicit ? "implicit" : "explicit";
 }
 
 }  // namespace
@@ -84,6 +89,19 @@ int main(int argc, char** argv) {
         c.ts = ts;
         cases.push_back(c);
       }
+  using adrc::sim::ControllerKind;
+  for (const char* run : {"fig10_tracking_d0.001_exp", "fig12_tracking_d0.01_exp", "fig08_tracking_d0.001"})
+    for (ControllerKind k : {ControllerKind::Ladrc, ControllerKind::Pid})
+      for (double ts : rates) {
+        Case c;
+        c.run = run;
+        c.nominal_loop = std::string(run).find("_exp") == std::string::npos;
+        c.controller = adrc::sim::rule_controller(
+            k, adrc::PlantParameters<double>{},
+            c.nominal_loop ? 0.0 : adrc::sim::SampledOptions::experiment().actuator.u_max);
+        c.ts = ts;
+        cases.push_back(c);
+      }
   // Longest first: the 1e-5 s runs record 6e6 samples each.
   examples::parallel_for(cases.size(), [&](std::size_t i) {
     Case& c = cases[i];
@@ -95,7 +113,15 @@ int main(int argc, char** argv) {
     opt.output_dt = c.ts;
     opt.t_final = t_final;
     try {
-      c.res = examples::run_paper(adrc::sim::paper_run(c.run), adrc::sim::experiment_settings(so), opt);
+      const adrc::sim::PaperRun& run = adrc::sim::paper_run(c.run);
+      const adrc::sim::SolverSettings s = adrc::sim::experiment_settings(so);
+      if (c.controller.kind == adrc::sim::ControllerKind::PaperAdrc) {
+        c.res = examples::run_paper(run, s, opt);
+      } else {
+        adrc::sim::RunOutput out;
+        out.keep_rows = false;
+        c.res = adrc::sim::run_config(run, adrc::sim::paper_config(run, s), c.controller, s, opt, out);
+      }
     } catch (const adrc::solver_error& e) {
       c.diverged = true;
       c.error = e.what();
@@ -105,32 +131,42 @@ int main(int argc, char** argv) {
   });
   for (const Case& c : cases)
     if (!c.error.empty() && !c.diverged) {
-      std::fprintf(stderr, "sample_rate: %s %s Ts=%g failed: %s\n", c.run.c_str(), scheme_name(c.scheme),
+      std::fprintf(stderr, "sample_rate: %s %s %s Ts=%g failed: %s\n", c.run.c_str(),
+                   adrc::sim::to_string(c.controller.kind), scheme_name(c),
                    c.ts, c.error.c_str());
       return 3;
     }
   adrc::sim::JsonWriter w;
   std::string csv = "run,controller,scheme,ts_s,band_m,max_abs_u_band_V,tv_u_per_s,diverged,band_none_m,band_gamma_m\n";
   std::string md =
-      "| run | scheme | Ts [s] | inner-loop spectral radius | band none [m] | band Gamma [m] | band Gamma+Psi [m] | max abs u band [V] | TV(u) [V/s] |\n"
-      "|---|---|---|---|---|---|---|---|---|\n";
+      "| run | controller | scheme | Ts [s] | inner-loop spectral radius | band none [m] | band Gamma [m] | band Gamma+Psi [m] | max abs u band [V] | TV(u) [V/s] |\n"
+      "|---|---|---|---|---|---|---|---|---|---|\n";
   w.begin_array();
   char line[512];
   for (const Case& c : cases) {
     const std::string run = c.nominal_loop ? c.run + "_sampled" : c.run;
     w.begin_object();
-    w.field("run", run).field("controller", "paper_adrc").field("scheme", scheme_name(c.scheme));
+    const char* ctrl = adrc::sim::to_string(c.controller.kind);
+    const bool paper = c.controller.kind == adrc::sim::ControllerKind::PaperAdrc;
+    w.field("run", run).field("controller", ctrl).field("scheme", scheme_name(c));
     w.field("ts_s", c.ts);
+    // The paper cascade's sampled inner loop; not defined for the baselines.
     const double rho = adrc::sampled_inner_loop(adrc::PlantParameters<double>{}, adrc::ControllerGains<double>{}, c.ts)
                            .spectral_radius;
-    w.field("inner_loop_spectral_radius", rho);
+    char rho_text[32] = "–";
+    if (paper) {
+      w.field("inner_loop_spectral_radius", rho);
+      std::snprintf(rho_text, sizeof rho_text, "%.3f", rho);
+    } else {
+      w.key("inner_loop_spectral_radius").null();
+    }
     if (c.diverged) {
       w.key("band_m").null().key("max_abs_u_band_V").null().key("tv_u_per_s").null();
       w.field("diverged", true).field("error", c.error);
-      std::snprintf(line, sizeof line, "%s,paper_adrc,%s,%.6g,,,,true,,\n", run.c_str(), scheme_name(c.scheme), c.ts);
+      std::snprintf(line, sizeof line, "%s,%s,%s,%.6g,,,,true,,\n", run.c_str(), ctrl, scheme_name(c), c.ts);
       csv += line;
-      std::snprintf(line, sizeof line, "| %s | %s | %.4g | %.3f | diverged | | | | |\n", run.c_str(),
-                    scheme_name(c.scheme), c.ts, rho);
+      std::snprintf(line, sizeof line, "| %s | %s | %s | %.4g | %s | diverged | | | | |\n", run.c_str(), ctrl,
+                    scheme_name(c), c.ts, rho_text);
       md += line;
     } else {
       const auto& ph = c.res.phases;
@@ -149,12 +185,12 @@ int main(int argc, char** argv) {
                                         ? double(c.res.sampled.saturated_samples) / double(c.res.sampled.samples)
                                         : 0.0);
       w.field("wall_s", c.res.wall_s);
-      std::snprintf(line, sizeof line, "%s,paper_adrc,%s,%.6g,%.9g,%.9g,%.9g,false,%.9g,%.9g\n", run.c_str(),
-                    scheme_name(c.scheme), c.ts, last.max_abs_e1, last.max_abs_u_band, last.tv_u_band,
+      std::snprintf(line, sizeof line, "%s,%s,%s,%.6g,%.9g,%.9g,%.9g,false,%.9g,%.9g\n", run.c_str(), ctrl,
+                    scheme_name(c), c.ts, last.max_abs_e1, last.max_abs_u_band, last.tv_u_band,
                     ph[0].max_abs_e1, ph[1].max_abs_e1);
       csv += line;
-      std::snprintf(line, sizeof line, "| %s | %s | %.4g | %.3f | %.3g | %.3g | %.3g | %.3g | %.4g |\n",
-                    run.c_str(), scheme_name(c.scheme), c.ts, rho, ph[0].max_abs_e1, ph[1].max_abs_e1, last.max_abs_e1,
+      std::snprintf(line, sizeof line, "| %s | %s | %s | %.4g | %s | %.3g | %.3g | %.3g | %.3g | %.4g |\n",
+                    run.c_str(), ctrl, scheme_name(c), c.ts, rho_text, ph[0].max_abs_e1, ph[1].max_abs_e1, last.max_abs_e1,
                     last.max_abs_u_band, last.tv_u_band);
       md += line;
     }

@@ -4,8 +4,9 @@
 usage: sample_rate_plot.py SWEEP_DIR
 
 Writes SWEEP_DIR/sweep.png: for each run, the last-phase band max|e1| and TV(u) per second
-against Ts, explicit Euler against the implicit discretization; diverged points are marked
-on the axis. Runs with Debian's /usr/bin/python3 and python3-matplotlib.
+against Ts: the paper's controller with explicit Euler and with the implicit discretization,
+and the LADRC and PID baselines with their own ZOH forms; diverged points are marked on the
+axis. Runs with Debian's /usr/bin/python3 and python3-matplotlib.
 """
 import json
 import os
@@ -22,10 +23,14 @@ def main(d):
         rows = json.load(f)
     runs = sorted({r["run"] for r in rows})
     fig, ax = plt.subplots(2, len(runs), figsize=(4.5 * len(runs), 7), squeeze=False)
-    style = {"explicit": ("r", "o", "explicit Euler (paper)"), "implicit": ("b", "s", "implicit (set-valued sign)")}
+    style = {("paper_adrc", "explicit"): ("r", "o", "paper's ADRC, explicit Euler"),
+             ("paper_adrc", "implicit"): ("b", "s", "paper's ADRC, implicit (set-valued sign)"),
+             ("ladrc", "zoh"): ("c", "^", "LADRC (ZOH ESO)"),
+             ("pid", "zoh"): ("m", "v", "PID (ZOH filters)")}
     for j, run in enumerate(runs):
-        for scheme, (color, marker, label) in style.items():
-            pts = sorted((r for r in rows if r["run"] == run and r["scheme"] == scheme), key=lambda r: r["ts_s"])
+        for (ctrl, scheme), (color, marker, label) in style.items():
+            pts = sorted((r for r in rows if r["run"] == run and r["controller"] == ctrl and r["scheme"] == scheme),
+                         key=lambda r: r["ts_s"])
             ok = [r for r in pts if not r["diverged"]]
             bad = [r for r in pts if r["diverged"]]
             for i, key in enumerate(("band_m", "tv_u_per_s")):
@@ -43,7 +48,7 @@ def main(d):
         ax[0][j].legend(fontsize=7)
         for i in range(2):
             ax[i][j].grid(True, which="both", lw=0.3)
-    fig.suptitle("Paper's ADRC at the ECP 210's sample rates (dotted: diverged; grey: 0.884 ms and 4.42 ms)",
+    fig.suptitle("Controllers at the ECP 210's sample rates (dotted: diverged; grey: 0.884 ms and 4.42 ms)",
                  fontsize=10)
     fig.tight_layout()
     out = os.path.join(d, "sweep.png")
