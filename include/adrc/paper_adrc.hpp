@@ -71,6 +71,17 @@ SlidingModeObserver<Scalar> make_position_observer(const PlantParameters<Scalar>
   return SlidingModeObserver<Scalar>({p.b2 / p.m2, g.c4, g.c5, g.c6, g.lambda_x, phi});
 }
 
+/// The cascade's part of one evaluation: the laws (35)/(36) at the compensation the schedule
+/// gives, and the drifts of observers (27) and (28) [m/s²] that the observer step needs
+/// (shared by the continuous form and the sampled one, adrc/sampled_controller.hpp).
+template <typename Scalar>
+struct PaperAdrcLaw {
+  ControllerOutput<Scalar> ctrl;  ///< x1r, e1, ẽ2, e3, u
+  Compensation comp;
+  Scalar drift_e;  ///< −(k1+k2)/m1·e3 + k2/m1·x3 − (k1+k2)/m1·x1r + ka/m1·u, input of (27)
+  Scalar drift_x;  ///< k2/m2·(x1 − x3), input of (28)
+};
+
 /// Everything the paper's controller computes in one evaluation.
 template <typename Scalar>
 struct PaperAdrcEval {
@@ -118,8 +129,26 @@ class PaperAdrc {
   /// Every intermediate signal of the evaluation at (t, z, y, ref).
   PaperAdrcEval<Scalar> evaluate_all(const Scalar& t, const State& z, const Measurement<Scalar>& y,
                                      const ReferenceSample<Scalar>& ref) const {
+    const PaperAdrcLaw<Scalar> l = law(t, z, y, ref);
     PaperAdrcEval<Scalar> s;
-    s.comp = schedule_.at(detail::value_of(t));
+    s.ctrl = l.ctrl;
+    s.comp = l.comp;
+    const typename SlidingModeObserver<Scalar>::State se(z(kE3Hat), z(kE4Hat));
+    const typename SlidingModeObserver<Scalar>::State sx(z(kX3Hat), z(kX4Hat));
+    s.zdot.template segment<2>(kE3Hat) = obs_e_.derivative(se, l.ctrl.e3, l.drift_e);
+    s.zdot.template segment<2>(kX3Hat) = obs_x_.derivative(sx, y.y2, l.drift_x);
+    s.psi_injection = obs_e_.injection(se, l.ctrl.e3);
+    s.gamma_injection = obs_x_.injection(sx, y.y2);
+    s.zdot.template segment<2>(kPsi) = filter_.derivative(z.template segment<2>(kPsi), s.psi_injection);
+    s.zdot.template segment<2>(kGamma) = filter_.derivative(z.template segment<2>(kGamma), s.gamma_injection);
+    return s;
+  }
+
+  /// The laws and the observers' drifts at (t, z, y, ref) (PaperAdrcLaw).
+  PaperAdrcLaw<Scalar> law(const Scalar& t, const State& z, const Measurement<Scalar>& y,
+                           const ReferenceSample<Scalar>& ref) const {
+    PaperAdrcLaw<Scalar> l;
+    l.comp = schedule_.at(detail::value_of(t));
     ControllerInput<Scalar> in;
     in.ref = ref;
     in.y1 = y.y1;
@@ -128,20 +157,16 @@ class PaperAdrc {
     in.e4_hat = z(kE4Hat);
     in.gamma_hat = z(kGamma);
     in.psi_hat = z(kPsi);
-    s.ctrl = controller_.compute(in, s.comp);
-    const Scalar u = s.ctrl.u;
-    const typename SlidingModeObserver<Scalar>::State se(z(kE3Hat), z(kE4Hat));
-    const typename SlidingModeObserver<Scalar>::State sx(z(kX3Hat), z(kX4Hat));
-    const Scalar drift_e = -k12_m1_ * s.ctrl.e3 + k2_m1_ * y.y2 - k12_m1_ * s.ctrl.x1r + ka_m1_ * u;
-    const Scalar drift_x = k2_m2_ * (y.y1 - y.y2);
-    s.zdot.template segment<2>(kE3Hat) = obs_e_.derivative(se, s.ctrl.e3, drift_e);
-    s.zdot.template segment<2>(kX3Hat) = obs_x_.derivative(sx, y.y2, drift_x);
-    s.psi_injection = obs_e_.injection(se, s.ctrl.e3);
-    s.gamma_injection = obs_x_.injection(sx, y.y2);
-    s.zdot.template segment<2>(kPsi) = filter_.derivative(z.template segment<2>(kPsi), s.psi_injection);
-    s.zdot.template segment<2>(kGamma) = filter_.derivative(z.template segment<2>(kGamma), s.gamma_injection);
-    return s;
+    l.ctrl = controller_.compute(in, l.comp);
+    const Scalar u = l.ctrl.u;
+    l.drift_e = -k12_m1_ * l.ctrl.e3 + k2_m1_ * y.y2 - k12_m1_ * l.ctrl.x1r + ka_m1_ * u;
+    l.drift_x = k2_m2_ * (y.y1 - y.y2);
+    return l;
   }
+
+  const SlidingModeObserver<Scalar>& error_observer() const { return obs_e_; }     ///< (27)
+  const SlidingModeObserver<Scalar>& position_observer() const { return obs_x_; }  ///< (28)
+  const ButterworthLowPass2<Scalar>& filter() const { return filter_; }            ///< (34)
 
   ControllerEval<Scalar, 8> evaluate(const Scalar& t, const State& z, const Measurement<Scalar>& y,
                                      const ReferenceSample<Scalar>& ref) const {

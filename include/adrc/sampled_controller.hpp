@@ -35,6 +35,7 @@
 #include "adrc/closed_loop.hpp"
 #include "adrc/controller.hpp"
 #include "adrc/detail/validation.hpp"
+#include "adrc/paper_adrc.hpp"
 #include "adrc/sliding_mode_observer.hpp"
 
 namespace adrc {
@@ -76,10 +77,7 @@ class SampledController {
       : cfg_((cfg.schedule.validate(), cfg)),
         ts_(ts),
         method_(method),
-        controller_(cfg.nominal, cfg.gains, cfg.inverse),
-        obs_e_(make_error_observer(cfg.nominal, cfg.observer, cfg.phi)),
-        obs_x_(make_position_observer(cfg.nominal, cfg.observer, cfg.phi)),
-        filter_(cfg.filter),
+        adrc_(cfg.nominal, cfg.gains, cfg.observer, cfg.filter, cfg.phi, cfg.schedule, cfg.inverse),
         zoh_(cfg.filter,
              (detail::require_positive("SampledController", "ts", ts, "sample time [s]"), ts)) {
     if (method == SampledDiscretization::Implicit) {
@@ -93,18 +91,15 @@ class SampledController {
                      "super-twisting gain [m^0.5/s] (discretization implicit)",
                      "0: no implicit super-twisting discretization is provided");
     }
-    const auto& p = cfg_.nominal;
-    k12_m1_ = (p.k1 + p.k2) / p.m1;
-    k2_m1_ = p.k2 / p.m1;
-    ka_m1_ = p.ka / p.m1;
-    k2_m2_ = p.k2 / p.m2;
   }
 
   const State& state() const { return z_; }
   void reset(const State& z = State::Zero()) { z_ = z; }
   Scalar ts() const { return ts_; }
   SampledDiscretization discretization() const { return method_; }
-  const CascadedController<Scalar>& cascade() const { return controller_; }
+  const CascadedController<Scalar>& cascade() const { return adrc_.cascade(); }
+  /// The continuous-time controller whose laws and observers this one samples.
+  const PaperAdrc<Scalar>& continuous() const { return adrc_; }
   const ClosedLoopConfig<Scalar>& config() const { return cfg_; }
 
   /// One sample: returns u_k and the signals at t_k, and advances the internal state.
@@ -118,43 +113,34 @@ class SampledController {
   SampledStep<Scalar> step(const Scalar& t, const Scalar& y1, const Scalar& y2,
                            const ReferenceSample<Scalar>& ref) {
     SampledStep<Scalar> s;
-    ControllerInput<Scalar> in;
-    in.ref = ref;
-    in.y1 = y1;
-    in.y2 = y2;
-    in.x4_hat = z_(kX4Hat);
-    in.e4_hat = z_(kE4Hat);
-    in.gamma_hat = z_(kGamma);
-    in.psi_hat = z_(kPsi);
-    s.ctrl = controller_.compute(in, cfg_.schedule.at(detail::value_of(t)));
-    const Scalar u = s.ctrl.u;
-    const typename SlidingModeObserver<Scalar>::State se(z_(kE3Hat), z_(kE4Hat));
-    const typename SlidingModeObserver<Scalar>::State sx(z_(kX3Hat), z_(kX4Hat));
-    const Scalar drift_e = -k12_m1_ * s.ctrl.e3 + k2_m1_ * y2 - k12_m1_ * s.ctrl.x1r + ka_m1_ * u;
-    const Scalar drift_x = k2_m2_ * (y1 - y2);
+    const Measurement<Scalar> y{y1, y2};
+    const auto& filter = adrc_.filter();
     if (method_ == SampledDiscretization::Implicit) {
-      const auto ie = obs_e_.implicit_step(se, s.ctrl.e3, drift_e, ts_);
-      const auto ix = obs_x_.implicit_step(sx, y2, drift_x, ts_);
+      // The laws of the continuous controller, then the observers' implicit step.
+      const PaperAdrcLaw<Scalar> l = adrc_.law(t, z_, y, ref);
+      s.ctrl = l.ctrl;
+      const typename SlidingModeObserver<Scalar>::State se(z_(kE3Hat), z_(kE4Hat));
+      const typename SlidingModeObserver<Scalar>::State sx(z_(kX3Hat), z_(kX4Hat));
+      const auto ie = adrc_.error_observer().implicit_step(se, l.ctrl.e3, l.drift_e, ts_);
+      const auto ix = adrc_.position_observer().implicit_step(sx, y2, l.drift_x, ts_);
       s.psi_injection = ie.injection;
       s.gamma_injection = ix.injection;
       s.zdot.template segment<2>(kE3Hat) = (ie.next - se) / ts_;
       s.zdot.template segment<2>(kX3Hat) = (ix.next - sx) / ts_;
-      s.zdot.template segment<2>(kPsi) = filter_.derivative(z_.template segment<2>(kPsi), s.psi_injection);
-      s.zdot.template segment<2>(kGamma) =
-          filter_.derivative(z_.template segment<2>(kGamma), s.gamma_injection);
+      s.zdot.template segment<2>(kPsi) = filter.derivative(z_.template segment<2>(kPsi), s.psi_injection);
+      s.zdot.template segment<2>(kGamma) = filter.derivative(z_.template segment<2>(kGamma), s.gamma_injection);
       z_.template segment<2>(kE3Hat) = ie.next;
       z_.template segment<2>(kX3Hat) = ix.next;
       z_.template segment<2>(kPsi) = zoh_.next(z_.template segment<2>(kPsi), s.psi_injection);
       z_.template segment<2>(kGamma) = zoh_.next(z_.template segment<2>(kGamma), s.gamma_injection);
       return s;
     }
-    s.psi_injection = obs_e_.injection(se, s.ctrl.e3);
-    s.gamma_injection = obs_x_.injection(sx, y2);
-    s.zdot.template segment<2>(kE3Hat) = obs_e_.derivative(se, s.ctrl.e3, drift_e);
-    s.zdot.template segment<2>(kX3Hat) = obs_x_.derivative(sx, y2, drift_x);
-    s.zdot.template segment<2>(kPsi) = filter_.derivative(z_.template segment<2>(kPsi), s.psi_injection);
-    s.zdot.template segment<2>(kGamma) =
-        filter_.derivative(z_.template segment<2>(kGamma), s.gamma_injection);
+    // Explicit observers: the continuous controller's rates at z_k, times Ts (or ZOH filters).
+    const PaperAdrcEval<Scalar> e = adrc_.evaluate_all(t, z_, y, ref);
+    s.ctrl = e.ctrl;
+    s.psi_injection = e.psi_injection;
+    s.gamma_injection = e.gamma_injection;
+    s.zdot = e.zdot;
     if (method_ == SampledDiscretization::Euler) {
       z_ += ts_ * s.zdot;
     } else {
@@ -169,11 +155,8 @@ class SampledController {
   ClosedLoopConfig<Scalar> cfg_;
   Scalar ts_;
   SampledDiscretization method_;
-  CascadedController<Scalar> controller_;
-  SlidingModeObserver<Scalar> obs_e_, obs_x_;
-  ButterworthLowPass2<Scalar> filter_;
+  PaperAdrc<Scalar> adrc_;
   DiscreteButterworthLowPass2<Scalar> zoh_;
-  Scalar k12_m1_, k2_m1_, ka_m1_, k2_m2_;
   State z_ = State::Zero();
 };
 
