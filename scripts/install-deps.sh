@@ -4,7 +4,7 @@
 set -euo pipefail
 
 ADRC_PACKAGES=(cmake g++ libeigen3-dev libsundials-dev libgtest-dev libbenchmark-dev
-               python3-matplotlib nlohmann-json3-dev libcli11-dev)
+               python3-matplotlib nlohmann-json3-dev libcli11-dev libnlopt-cxx-dev)
 # Callers may add packages for optional parts, e.g. bench.sh adds libboost-dev (odeint, used by
 # the benchmark comparison only).
 # shellcheck disable=SC2206

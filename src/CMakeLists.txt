@@ -20,3 +20,18 @@ if(CLI11_FOUND AND nlohmann_json_FOUND)
 else()
   message(STATUS "adrc: CLI11 or nlohmann_json not found; adrc-sim is off")
 endif()
+
+# adrc-tune needs NLopt's C++ interface as well (Debian: libnlopt-cxx-dev).
+# Found by file rather than by package: Debian ships two NLoptConfig.cmake (C in cmake/nlopt,
+# C++ in cmake/nlopt_cxx), and find_package(NLopt) may pick the C one.
+find_path(ADRC_NLOPT_INCLUDE_DIR nlopt.hpp)
+find_library(ADRC_NLOPT_CXX_LIBRARY nlopt_cxx)
+if(CLI11_FOUND AND nlohmann_json_FOUND AND ADRC_NLOPT_INCLUDE_DIR AND ADRC_NLOPT_CXX_LIBRARY)
+  add_executable(adrc-tune adrc_tune.cpp)
+  target_include_directories(adrc-tune SYSTEM PRIVATE ${ADRC_NLOPT_INCLUDE_DIR})
+  target_link_libraries(adrc-tune PRIVATE adrc_runs ${ADRC_NLOPT_CXX_LIBRARY} CLI11::CLI11 nlohmann_json::nlohmann_json
+                        Threads::Threads adrc_warnings)
+  install(TARGETS adrc-tune RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+else()
+  message(STATUS "adrc: NLopt (libnlopt-cxx-dev), CLI11 or nlohmann_json not found; adrc-tune is off")
+endif()

@@ -22,6 +22,16 @@ adrc_test_binary(adrc_core_tests ${ADRC_CORE_TESTS})
 target_link_libraries(adrc_core_tests PRIVATE adrc::adrc)
 gtest_discover_tests(adrc_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
 
+# The tuner on NLopt (adrc/sim/tuner.hpp), on problems with known optima.
+find_path(ADRC_NLOPT_INCLUDE_DIR nlopt.hpp)
+find_library(ADRC_NLOPT_CXX_LIBRARY nlopt_cxx)
+if(ADRC_NLOPT_INCLUDE_DIR AND ADRC_NLOPT_CXX_LIBRARY)
+  add_executable(tuner_test tuner_test.cpp)
+  target_include_directories(tuner_test SYSTEM PRIVATE ${ADRC_NLOPT_INCLUDE_DIR})
+  target_link_libraries(tuner_test PRIVATE adrc::adrc ${ADRC_NLOPT_CXX_LIBRARY} GTest::gtest_main adrc_warnings)
+  gtest_discover_tests(tuner_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
+endif()
+
 # The committed fuzz corpus, replayed through each target's entry point (no libFuzzer needed).
 add_executable(fuzz_numerics_replay fuzz/fuzz_numerics.cpp fuzz/replay_main.cpp)
 target_link_libraries(fuzz_numerics_replay PRIVATE adrc::adrc adrc_warnings)
@@ -74,6 +84,12 @@ if(TARGET adrc-montecarlo)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/montecarlo_cli_test.sh
             $<TARGET_FILE:adrc-montecarlo> ${CMAKE_CURRENT_BINARY_DIR}/cli-montecarlo)
   set_tests_properties(cli.montecarlo PROPERTIES LABELS cli TIMEOUT 300)
+endif()
+if(TARGET adrc-tune AND TARGET adrc-sim)
+  add_test(NAME cli.tune
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/tune_cli_test.sh
+            $<TARGET_FILE:adrc-tune> $<TARGET_FILE:adrc-sim> ${CMAKE_CURRENT_BINARY_DIR}/cli-tune)
+  set_tests_properties(cli.tune PROPERTIES LABELS cli TIMEOUT 300)
 endif()
 if(TARGET adrc-sim)
   add_executable(scenario_test scenario_test.cpp)

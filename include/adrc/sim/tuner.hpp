@@ -1,0 +1,286 @@
+// adrc/sim/tuner.hpp — bounded, derivative-free minimization of a simulation objective on NLopt
+// (Debian libnlopt-cxx-dev; https://nlopt.readthedocs.io). No optimizer of our own: this header
+// maps the problem onto NLopt, guards it, and records it.
+//
+// Problem: minimize f(p) over the box lo_i ≤ p_i ≤ hi_i, subject to g(p) ≤ 0 when the problem
+// has a constraint (e.g. g = max|u| in the band windows − u_max [V]). The evaluation returns
+// both. NLopt works on the normalized x_i = (p_i − lo_i)/(hi_i − lo_i) ∈ [0, 1], so that
+// parameters of different units and magnitudes get the same initial step (NLopt's default:
+// a fraction of the box). Algorithms (TuneAlgorithm):
+//   Cobyla      NLOPT_LN_COBYLA: linear approximations, the constraint natively (the default);
+//   Bobyqa      NLOPT_LN_BOBYQA: quadratic models, box only;
+//   NelderMead  NLOPT_LN_NELDERMEAD: simplex with bounds, box only;
+//   Sbplx       NLOPT_LN_SBPLX: Rowan's subplex, box only.
+// The box-only algorithms take a constraint through NLopt's augmented Lagrangian
+// (NLOPT_AUGLAG with the chosen algorithm as its subsidiary optimizer).
+//
+// A candidate whose evaluation throws adrc::solver_error (the run diverged, CVODE failed) or
+// adrc::invalid_argument (the parameters are inconsistent, e.g. an observer slower than its
+// loop) is a bad candidate, not a failure of the search: it gets objective = failure_objective
+// and constraint = +failure_objective, and its message is kept in the history. Anything else
+// propagates.
+//
+// Reproducible: the same problem, start, options and seed (nlopt::srand, for algorithms with
+// random choices) give the same sequence of evaluations. Budget = the number of evaluations.
+#pragma once
+
+#include <nlopt.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <exception>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "adrc/detail/validation.hpp"
+#include "adrc/exceptions.hpp"
+
+namespace adrc::sim {
+
+/// One tuned parameter: its name (for messages and outputs), its box and its start [its unit].
+struct TuneParameter {
+  std::string name;
+  double lower = 0, upper = 0, start = 0;
+
+  void validate() const {
+    const char* w = "TuneParameter";
+    if (name.empty()) throw adrc::invalid_argument("TuneParameter: empty name");
+    if (!std::isfinite(lower) || !std::isfinite(upper))
+      throw adrc::invalid_argument("TuneParameter " + name + ": bounds must be finite, got [" +
+                                   detail::format_value(lower) + ", " + detail::format_value(upper) + "]");
+    if (!(lower < upper))
+      throw adrc::invalid_argument("TuneParameter " + name + ": empty or inverted bounds [" +
+                                   detail::format_value(lower) + ", " + detail::format_value(upper) +
+                                   "] (need lower < upper)");
+    if (!(start >= lower && start <= upper))
+      detail::fail(w, "start", start, ("start of " + name).c_str(), "within its bounds");
+  }
+};
+
+enum class TuneAlgorithm { Cobyla, Bobyqa, NelderMead, Sbplx };
+
+inline const char* to_string(TuneAlgorithm a) {
+  switch (a) {
+    case TuneAlgorithm::Cobyla: return "cobyla";
+    case TuneAlgorithm::Bobyqa: return "bobyqa";
+    case TuneAlgorithm::NelderMead: return "neldermead";
+    case TuneAlgorithm::Sbplx: return "sbplx";
+  }
+  return "?";
+}
+
+inline TuneAlgorithm tune_algorithm(const std::string& name) {
+  for (TuneAlgorithm a : {TuneAlgorithm::Cobyla, TuneAlgorithm::Bobyqa, TuneAlgorithm::NelderMead, TuneAlgorithm::Sbplx})
+    if (name == to_string(a)) return a;
+  throw adrc::invalid_argument("unknown tuning algorithm '" + name + "': one of cobyla, bobyqa, neldermead, sbplx");
+}
+
+struct TuneOptions {
+  TuneAlgorithm algorithm = TuneAlgorithm::Cobyla;
+  long budget = 100;          ///< evaluations, > 0
+  double xtol_rel = 1e-4;     ///< stop when a step changes every normalized x by less, > 0
+  std::uint64_t seed = 1;     ///< nlopt::srand
+  bool constrained = false;   ///< g(p) ≤ 0 is part of the problem
+  /// Objective of a diverged or invalid candidate, > 0. It must exceed every objective a valid
+  /// candidate can have, or the search walks into the failing region: 10 m is above every band
+  /// of a run that did not diverge (the default divergence limit is 10 m).
+  double failure_objective = 10.0;
+
+  void validate() const {
+    if (budget <= 0) detail::fail("TuneOptions", "budget", double(budget), "number of evaluations", "> 0");
+    detail::require_positive("TuneOptions", "xtol_rel", xtol_rel, "relative tolerance on x");
+    detail::require_positive("TuneOptions", "failure_objective", failure_objective, "objective of a failed candidate");
+  }
+};
+
+/// What an evaluation returns (the caller fills objective and constraint).
+struct TuneValue {
+  double objective = 0;   ///< f(p), to minimize
+  double constraint = 0;  ///< g(p); feasible when ≤ 0 (ignored unless TuneOptions::constrained)
+};
+
+/// One evaluation as recorded.
+struct TuneEvaluation {
+  long index = 0;              ///< 1-based, in the order NLopt asked
+  std::vector<double> p;       ///< the parameters [their units]
+  TuneValue value;
+  bool feasible = true;        ///< constraint ≤ 0 (always when unconstrained) and not failed
+  std::string failure;         ///< the message when the candidate diverged or was invalid
+};
+
+struct TuneResult {
+  std::vector<double> best_p;  ///< the best feasible candidate (else the least infeasible)
+  TuneValue best;
+  bool best_feasible = false;
+  long best_index = 0;
+  long evaluations = 0;
+  double wall_s = 0;
+  std::string stop_reason;     ///< NLopt's result code, e.g. "MAXEVAL_REACHED"
+  std::vector<TuneEvaluation> history;
+};
+
+namespace detail_tune {
+
+inline const char* result_name(nlopt::result r) {
+  switch (r) {
+    case nlopt::SUCCESS: return "SUCCESS";
+    case nlopt::STOPVAL_REACHED: return "STOPVAL_REACHED";
+    case nlopt::FTOL_REACHED: return "FTOL_REACHED";
+    case nlopt::XTOL_REACHED: return "XTOL_REACHED";
+    case nlopt::MAXEVAL_REACHED: return "MAXEVAL_REACHED";
+    case nlopt::MAXTIME_REACHED: return "MAXTIME_REACHED";
+    case nlopt::ROUNDOFF_LIMITED: return "ROUNDOFF_LIMITED";
+    case nlopt::FORCED_STOP: return "FORCED_STOP";
+    default: return "FAILURE";
+  }
+}
+
+inline nlopt::algorithm local_algorithm(TuneAlgorithm a) {
+  switch (a) {
+    case TuneAlgorithm::Cobyla: return nlopt::LN_COBYLA;
+    case TuneAlgorithm::Bobyqa: return nlopt::LN_BOBYQA;
+    case TuneAlgorithm::NelderMead: return nlopt::LN_NELDERMEAD;
+    case TuneAlgorithm::Sbplx: return nlopt::LN_SBPLX;
+  }
+  return nlopt::LN_COBYLA;
+}
+
+// The state NLopt's C callbacks reach: the problem, and the last evaluation (NLopt asks for the
+// objective and the constraint at the same x one after the other; each x is evaluated once).
+struct Context {
+  const std::vector<TuneParameter>* params;
+  const std::function<TuneValue(const std::vector<double>&)>* f;
+  const TuneOptions* opt;
+  TuneResult* res;
+  std::vector<double> last_x;
+  TuneValue last{};
+  bool have_last = false;
+  std::exception_ptr error;  // an exception that is not a bad candidate, rethrown after NLopt
+
+  std::vector<double> physical(const std::vector<double>& x) const {
+    std::vector<double> p(x.size());
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const TuneParameter& q = (*params)[i];
+      const double xi = std::min(1.0, std::max(0.0, x[i]));  // COBYLA may step a hair outside
+      p[i] = q.lower + xi * (q.upper - q.lower);
+    }
+    return p;
+  }
+
+  const TuneValue& at(const std::vector<double>& x) {
+    if (have_last && x == last_x) return last;
+    TuneEvaluation e;
+    e.index = static_cast<long>(res->history.size()) + 1;
+    e.p = physical(x);
+    try {
+      e.value = (*f)(e.p);
+      if (!std::isfinite(e.value.objective) || (opt->constrained && !std::isfinite(e.value.constraint)))
+        throw adrc::solver_error("tune", "NON_FINITE_OBJECTIVE", 0.0, "the evaluation returned a non-finite value");
+      e.feasible = !opt->constrained || e.value.constraint <= 0.0;
+    } catch (const adrc::solver_error& err) {
+      e.failure = std::string("diverged: ") + err.what();
+    } catch (const adrc::invalid_argument& err) {
+      e.failure = std::string("invalid: ") + err.what();
+    }
+    if (!e.failure.empty()) {
+      e.value = {opt->failure_objective, opt->failure_objective};
+      e.feasible = false;
+    }
+    // Best: feasible before infeasible; then the lower objective (feasible) or the lower
+    // constraint violation (infeasible, not failed before failed).
+    const bool better = [&] {
+      if (res->history.empty()) return true;
+      if (e.feasible != res->best_feasible) return e.feasible;
+      if (e.feasible) return e.value.objective < res->best.objective;
+      return e.value.constraint < res->best.constraint;
+    }();
+    if (better) {
+      res->best_p = e.p;
+      res->best = e.value;
+      res->best_feasible = e.feasible;
+      res->best_index = e.index;
+    }
+    res->history.push_back(e);
+    last_x = x;
+    last = e.value;
+    have_last = true;
+    return last;
+  }
+};
+
+// NLopt's C++ wrapper turns an exception in a callback into a bare result code; keep it and
+// stop the search instead, so that tune() rethrows the original.
+inline double guarded(Context* c, unsigned n, const double* x, bool constraint) {
+  try {
+    const TuneValue& v = c->at(std::vector<double>(x, x + n));
+    return constraint ? v.constraint : v.objective;
+  } catch (...) {
+    c->error = std::current_exception();
+    throw nlopt::forced_stop();
+  }
+}
+
+inline double objective_cb(unsigned n, const double* x, double* grad, void* data) {
+  (void)grad;  // derivative-free algorithms only: NLopt never asks for it
+  return guarded(static_cast<Context*>(data), n, x, false);
+}
+
+inline double constraint_cb(unsigned n, const double* x, double* grad, void* data) {
+  (void)grad;
+  return guarded(static_cast<Context*>(data), n, x, true);
+}
+
+}  // namespace detail_tune
+
+/// Minimizes f over the box of `params` from their starts (see the header comment). Throws
+/// adrc::invalid_argument for a bad problem (no parameter, empty or inverted bounds, a start
+/// outside them, a bad option).
+inline TuneResult tune(const std::vector<TuneParameter>& params,
+                       const std::function<TuneValue(const std::vector<double>&)>& f, const TuneOptions& opt) {
+  if (params.empty()) throw adrc::invalid_argument("tune: no parameter to tune");
+  for (const auto& p : params) p.validate();
+  opt.validate();
+  const auto n = static_cast<unsigned>(params.size());
+  TuneResult res;
+  detail_tune::Context ctx{&params, &f, &opt, &res, {}, {}, false, nullptr};
+  const nlopt::algorithm local = detail_tune::local_algorithm(opt.algorithm);
+  const bool auglag = opt.constrained && opt.algorithm != TuneAlgorithm::Cobyla;
+  nlopt::opt o(auglag ? nlopt::AUGLAG : local, n);
+  o.set_lower_bounds(std::vector<double>(n, 0.0));
+  o.set_upper_bounds(std::vector<double>(n, 1.0));
+  o.set_min_objective(detail_tune::objective_cb, &ctx);
+  if (opt.constrained) o.add_inequality_constraint(detail_tune::constraint_cb, &ctx, 0.0);
+  o.set_maxeval(static_cast<int>(std::min<long>(opt.budget, std::numeric_limits<int>::max())));
+  o.set_xtol_rel(opt.xtol_rel);
+  if (auglag) {
+    nlopt::opt sub(local, n);
+    sub.set_xtol_rel(opt.xtol_rel);
+    sub.set_maxeval(static_cast<int>(std::min<long>(opt.budget, std::numeric_limits<int>::max())));
+    o.set_local_optimizer(sub);
+  }
+  nlopt::srand(static_cast<unsigned long>(opt.seed));
+  std::vector<double> x(n);
+  for (unsigned i = 0; i < n; ++i) x[i] = (params[i].start - params[i].lower) / (params[i].upper - params[i].lower);
+  const auto t0 = std::chrono::steady_clock::now();
+  double fx = 0;
+  try {
+    res.stop_reason = detail_tune::result_name(o.optimize(x, fx));
+  } catch (const nlopt::roundoff_limited&) {
+    res.stop_reason = "ROUNDOFF_LIMITED";
+  } catch (const nlopt::forced_stop&) {
+    res.stop_reason = "FORCED_STOP";
+  } catch (const std::invalid_argument& e) {
+    if (ctx.error) std::rethrow_exception(ctx.error);
+    throw adrc::invalid_argument(std::string("tune: NLopt refused the problem: ") + e.what());
+  }
+  if (ctx.error) std::rethrow_exception(ctx.error);
+  res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  res.evaluations = static_cast<long>(res.history.size());
+  return res;
+}
+
+}  // namespace adrc::sim

@@ -1,0 +1,319 @@
+// adrc-tune — tune scenario keys with NLopt (include/adrc/sim/tuner.hpp).
+//
+//   adrc-tune SCENARIO.json [SCENARIO.json ...] --param KEY=LO:HI [--param ...] --out DIR
+//             [--u-max V] [--algorithm cobyla|bobyqa|neldermead|sbplx] [--budget N]
+//             [--xtol X] [--robust N [--spread S]] [--seed S] [--threads K] [--set KEY=VALUE ...]
+//
+// Objective (stated in every output): the worst, over the given scenarios, of the last phase's
+// band max|e1| [m] (the reproduction's metric and window); with --u-max, subject to the worst
+// max|u| over the last phase's band windows ≤ u_max [V]. --robust N: each scenario is run on N
+// seeded true plants drawn within ±spread (default 10 %) of its nominal values in all 8
+// parameters (adrc/sim/monte_carlo.hpp's draws), and the objective and constraint are the p90
+// over the N draws of those worst values (a diverged draw counts as a band of 10 m).
+// Each tuned key must be a number key of the scenario table (adrc-sim --list-keys) that takes
+// effect in every scenario; the search starts from the first scenario's value of each key.
+// Runs on all cores (--threads). The same scenarios, keys, bounds, budget and seed give the same
+// result.
+//
+// Writes DIR/summary.json (the objective, the search, the best values), DIR/history.csv (one
+// row per evaluation) and DIR/best/<scenario name>.json (each scenario with the best values: a
+// file adrc-sim runs); scripts/tune_plot.py DIR draws DIR/history.png. DIR must exist.
+// Exit codes: 0 success; 2 bad usage or input (named); 3 no candidate met the constraint (the
+// outputs are still written, and say so); 1 other errors (I/O).
+#include <CLI/CLI.hpp>
+
+#include <adrc/sim/monte_carlo.hpp>
+#include <adrc/sim/tuner.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <unistd.h>
+#include <vector>
+
+#include "scenario_file.hpp"
+
+namespace {
+
+using adrc::sim::Scenario;
+using adrc::sim::ScenarioKey;
+
+struct Param {
+  const ScenarioKey* key;
+  adrc::sim::TuneParameter box;
+};
+
+Param parse_param(const std::string& text, const std::vector<Scenario>& scenarios,
+                  const std::vector<std::string>& files) {
+  const auto eq = text.find('='), colon = text.rfind(':');
+  if (eq == std::string::npos || colon == std::string::npos || colon < eq)
+    throw adrc::invalid_argument("--param " + text + ": expected KEY=LO:HI, e.g. gains.kp1=100:300");
+  const std::string name = text.substr(0, eq);
+  const ScenarioKey& k = adrc_cli::lookup(name, "--param");
+  if (k.type != ScenarioKey::Type::Number)
+    throw adrc::invalid_argument("--param " + name + ": only number keys can be tuned (it is " + k.type_name() + ")");
+  auto number = [&](const std::string& s, const char* which) {
+    char* end = nullptr;
+    const double v = std::strtod(s.c_str(), &end);
+    if (s.empty() || *end != '\0')
+      throw adrc::invalid_argument("--param " + text + ": the " + which + " bound '" + s + "' is not a number");
+    return v;
+  };
+  Param p{&k, {name, number(text.substr(eq + 1, colon - eq - 1), "lower"), number(text.substr(colon + 1), "upper"), 0}};
+  if (!std::isfinite(p.box.lower) || !std::isfinite(p.box.upper) || !(p.box.lower < p.box.upper))
+    throw adrc::invalid_argument("--param " + text + ": empty or inverted bounds (need finite LO < HI)");
+  for (double b : {p.box.lower, p.box.upper}) {
+    try {
+      k.check(adrc::sim::ScenarioValue(b));
+    } catch (const adrc::invalid_argument& e) {
+      throw adrc::invalid_argument("--param " + text + ": a bound is outside the key's range: " + e.what());
+    }
+  }
+  for (std::size_t i = 0; i < scenarios.size(); ++i)
+    if (!adrc::sim::key_applies(k, scenarios[i]))
+      throw adrc::invalid_argument("--param " + name + ": the key has no effect in " + files[i] + " (it applies only with " +
+                                   k.applies_to + ")");
+  const auto v = k.get(scenarios[0]);
+  const double start = v ? std::get<double>(*v) : 0.5 * (p.box.lower + p.box.upper);
+  if (!(start >= p.box.lower && start <= p.box.upper))
+    throw adrc::invalid_argument("--param " + text + ": the search starts from " + files[0] + "'s value " + name + " = " +
+                                 adrc::detail::format_value(start) + ", which is outside the bounds");
+  p.box.start = start;
+  return p;
+}
+
+double percentile90(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const auto rank = static_cast<std::size_t>(std::ceil(0.9 * static_cast<double>(v.size())));
+  return v[std::min(v.size(), std::max<std::size_t>(rank, 1)) - 1];
+}
+
+void parallel_for(std::size_t n, unsigned threads, const std::function<void(std::size_t)>& body) {
+  std::atomic<std::size_t> next{0};
+  std::exception_ptr error;
+  std::mutex m;
+  auto worker = [&] {
+    for (std::size_t i; (i = next++) < n;) {
+      try {
+        body(i);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(m);
+        if (!error) error = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < std::min<std::size_t>(threads, n); ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+}
+
+std::string csv_escape(std::string s) {
+  for (char& c : s)
+    if (c == '"' || c == '\n' || c == '\r') c = '\'';
+  return "\"" + s + "\"";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"adrc-tune: tune scenario keys of the 2DOF mass-spring-damper loop with NLopt.\n"
+               "Objective: the worst last-phase band max|e1| over the scenarios (p90 over seeded plant draws with "
+               "--robust), with --u-max subject to max|u| in the band windows <= u_max."};
+  std::vector<std::string> files, params, sets;
+  std::string out, algorithm = "cobyla";
+  double u_max = 0, xtol = 1e-4, spread = 0.1;
+  long budget = 100, robust = 0, seed = 1;
+  unsigned threads = 0;
+  app.add_option("scenario", files, "scenario files (JSON; adrc-sim --print-scenario NAME writes one)")->required();
+  app.add_option("--param", params, "a number key to tune and its bounds, KEY=LO:HI (repeatable)")->required()->type_name("KEY=LO:HI");
+  app.add_option("--out", out, "output directory (must exist)")->required()->type_name("DIR");
+  app.add_option("--u-max", u_max, "constraint: max|u| in the last phase's band windows <= this [V] (0 = none)")->check(CLI::NonNegativeNumber);
+  app.add_option("--algorithm", algorithm, "cobyla (default; the constraint natively), bobyqa, neldermead or sbplx (box only; "
+                                           "a constraint through NLopt's augmented Lagrangian)");
+  app.add_option("--budget", budget, "number of evaluations [100]");
+  app.add_option("--xtol", xtol, "stop when a step changes every normalized parameter by less [1e-4]");
+  app.add_option("--robust", robust, "N > 0: the p90 over N seeded plant draws per scenario [0 = the nominal plant]");
+  app.add_option("--spread", spread, "with --robust: relative half-width of the draws of all 8 plant parameters [0.1]");
+  app.add_option("--seed", seed, "seed of the draws and of NLopt [1]");
+  app.add_option("--threads", threads, "worker threads, 0 = all cores [0]");
+  app.add_option("--set", sets, "override a key in every scenario, e.g. --set simulation.t_final=20 (repeatable)")->type_name("KEY=VALUE");
+  app.footer("Exit codes: 0 success; 2 bad usage or input; 3 no candidate met the constraint; 1 other errors (I/O).");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  try {
+    std::vector<Scenario> scenarios;
+    for (const auto& f : files) {
+      Scenario s = adrc_cli::load_scenario_file(f);
+      for (const auto& a : sets) adrc_cli::apply_override(s, a);
+      try {
+        s.validate();
+      } catch (const adrc::invalid_argument& e) {
+        throw adrc::invalid_argument(f + (sets.empty() ? ": " : " with --set: ") + e.what());
+      }
+      scenarios.push_back(s);
+    }
+    std::vector<Param> ps;
+    for (const auto& t : params) {
+      ps.push_back(parse_param(t, scenarios, files));
+      for (std::size_t j = 0; j + 1 < ps.size(); ++j)
+        if (ps[j].box.name == ps.back().box.name) throw adrc::invalid_argument("--param " + ps.back().box.name + " is given twice");
+    }
+    if (budget <= 0) throw adrc::invalid_argument("--budget must be > 0, got " + std::to_string(budget));
+    if (robust < 0) throw adrc::invalid_argument("--robust must be >= 0, got " + std::to_string(robust));
+    if (seed < 0) throw adrc::invalid_argument("--seed must be >= 0, got " + std::to_string(seed));
+    adrc::sim::MonteCarloSpec draws;  // only its seed and spread are used
+    draws.seed = static_cast<std::uint64_t>(seed);
+    draws.spread = adrc::sim::ParameterSpread::all(spread);
+    draws.spread.validate();
+    adrc::sim::TuneOptions opt;
+    opt.algorithm = adrc::sim::tune_algorithm(algorithm);
+    opt.budget = budget;
+    opt.xtol_rel = xtol;
+    opt.seed = static_cast<std::uint64_t>(seed);
+    opt.constrained = u_max > 0;
+    opt.validate();
+    adrc::sim::require_writable_directory(out);
+    std::filesystem::create_directories(std::filesystem::path(out) / "best");
+    if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+
+    const long n_draws = robust > 0 ? robust : 1;
+    const std::size_t jobs = scenarios.size() * static_cast<std::size_t>(n_draws);
+    auto with = [&](Scenario s, const std::vector<double>& p) {
+      for (std::size_t i = 0; i < ps.size(); ++i) {
+        const adrc::sim::ScenarioValue v(p[i]);
+        ps[i].key->check(v);
+        adrc::sim::assign(s, *ps[i].key, v);
+      }
+      return s;
+    };
+    const bool tty = ::isatty(STDERR_FILENO) != 0;
+    long count = 0;
+    auto evaluate = [&](const std::vector<double>& p) {
+      std::vector<double> band(jobs), umax(jobs);
+      parallel_for(jobs, threads, [&](std::size_t j) {
+        const std::size_t si = j % scenarios.size();
+        const long d = static_cast<long>(j / scenarios.size());
+        Scenario s = with(scenarios[si], p);
+        if (robust > 0) {
+          const adrc::PlantParameters<double> t = adrc::sim::draw_parameters(draws, s.plant, d);
+          const double v[8] = {t.m1, t.m2, t.k1, t.k2, t.b1, t.b2, t.ka, t.d};
+          for (int i = 0; i < 8; ++i) s.truth[adrc::sim::ParameterSpread::kNames[i]] = v[i];
+        }
+        s.validate();
+        adrc::sim::RunOutput o;
+        o.keep_rows = false;
+        try {
+          const adrc::sim::RunResult r = adrc::sim::run_scenario(s, o);
+          band[j] = r.phases.back().max_abs_e1;
+          umax[j] = r.phases.back().max_abs_u_band;
+        } catch (const adrc::solver_error&) {
+          if (robust == 0) throw;  // the nominal candidate diverged: a bad candidate
+          band[j] = umax[j] = opt.failure_objective;
+        }
+      });
+      std::vector<double> wb(static_cast<std::size_t>(n_draws), 0.0), wu(static_cast<std::size_t>(n_draws), 0.0);
+      for (std::size_t j = 0; j < jobs; ++j) {
+        const std::size_t d = j / scenarios.size();
+        wb[d] = std::max(wb[d], band[j]);
+        wu[d] = std::max(wu[d], umax[j]);
+      }
+      adrc::sim::TuneValue v;
+      v.objective = robust > 0 ? percentile90(wb) : wb[0];
+      v.constraint = (robust > 0 ? percentile90(wu) : wu[0]) - u_max;
+      if (tty) std::fprintf(stderr, "\r  evaluation %ld: objective %.4g m   ", ++count, v.objective);
+      return v;
+    };
+    std::vector<adrc::sim::TuneParameter> boxes;
+    for (const auto& p : ps) boxes.push_back(p.box);
+    const adrc::sim::TuneResult res = adrc::sim::tune(boxes, evaluate, opt);
+    if (tty) std::fprintf(stderr, "\n");
+
+    // Outputs.
+    const std::string objective = std::string(robust > 0 ? "p90 over " + std::to_string(robust) + " plant draws (±" +
+                                                               adrc::detail::format_value(100 * spread) + " % in m1 m2 k1 k2 b1 b2 ka d, seed " +
+                                                               std::to_string(seed) + ") of " : "") +
+                                  "the worst over the scenarios of the last phase's band max|e1| [m]";
+    const std::string constraint = opt.constrained ? (robust > 0 ? "p90 of " : std::string()) +
+                                                         "the worst max|u| over the last phase's band windows <= " +
+                                                         adrc::detail::format_value(u_max) + " V"
+                                                   : "none";
+    adrc::sim::JsonWriter w;
+    w.begin_object();
+    w.field("objective", objective).field("constraint", constraint);
+    w.field("algorithm", adrc::sim::to_string(opt.algorithm)).field("budget", budget).field("xtol_rel", xtol);
+    w.field("seed", seed).field("robust_draws", robust).field("threads", static_cast<long>(threads));
+    w.key("scenarios").begin_array();
+    for (const auto& f : files) w.value(f);
+    w.end_array();
+    w.key("parameters").begin_array();
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      w.begin_object();
+      w.field("key", ps[i].box.name).field("unit", ps[i].key->unit).field("lower", ps[i].box.lower);
+      w.field("upper", ps[i].box.upper).field("start", ps[i].box.start).field("best", res.best_p[i]);
+      w.end_object();
+    }
+    w.end_array();
+    const auto& first = res.history.front();
+    w.key("start").begin_object().field("objective", first.value.objective).field("constraint", first.value.constraint);
+    w.field("feasible", first.feasible).end_object();
+    w.key("best").begin_object().field("objective", res.best.objective).field("constraint", res.best.constraint);
+    w.field("feasible", res.best_feasible).field("evaluation", res.best_index).end_object();
+    long failed = 0;
+    for (const auto& e : res.history) failed += !e.failure.empty();
+    w.field("evaluations", res.evaluations).field("failed_candidates", failed);
+    w.field("stop_reason", res.stop_reason).field("wall_s", res.wall_s);
+    w.end_object();
+    std::string csv = "evaluation";
+    for (const auto& p : ps) csv += "," + p.box.name + (p.key->unit.empty() ? "" : " [" + p.key->unit + "]");
+    csv += ",objective [m],constraint [V],feasible,failure\n";
+    char buf[64];
+    for (const auto& e : res.history) {
+      csv += std::to_string(e.index);
+      for (double x : e.p) {
+        std::snprintf(buf, sizeof buf, ",%.17g", x);
+        csv += buf;
+      }
+      std::snprintf(buf, sizeof buf, ",%.17g,%.17g,%s,", e.value.objective, e.value.constraint, e.feasible ? "true" : "false");
+      csv += buf + csv_escape(e.failure) + "\n";
+    }
+    adrc::sim::write_file_atomically((std::filesystem::path(out) / "summary.json").string(), w.str() + "\n");
+    adrc::sim::write_file_atomically((std::filesystem::path(out) / "history.csv").string(), csv);
+    for (std::size_t i = 0; i < scenarios.size(); ++i) {
+      Scenario b = with(scenarios[i], res.best_p);
+      const std::string name = b.name.empty() ? "scenario_" + std::to_string(i) : b.name;
+      adrc::sim::write_file_atomically((std::filesystem::path(out) / "best" / (name + ".json")).string(),
+                                       adrc_cli::scenario_json(b));
+    }
+    std::printf("objective: %s\nconstraint: %s\n", objective.c_str(), constraint.c_str());
+    std::printf("%s, %ld evaluations (%ld failed candidates) in %.1f s, stop: %s\n", adrc::sim::to_string(opt.algorithm),
+                res.evaluations, failed, res.wall_s, res.stop_reason.c_str());
+    std::printf("start: objective %.6g m%s\n", first.value.objective, first.feasible ? "" : " (infeasible)");
+    std::printf("best (evaluation %ld): objective %.6g m, constraint %.6g%s\n", res.best_index, res.best.objective,
+                res.best.constraint, res.best_feasible ? "" : " — NOT FEASIBLE");
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      std::printf("  %s = %.9g %s\n", ps[i].box.name.c_str(), res.best_p[i], ps[i].key->unit.c_str());
+    std::printf("wrote %s/summary.json, history.csv, best/\n", out.c_str());
+    if (!res.best_feasible) {
+      std::fprintf(stderr, "adrc-tune: no candidate met the constraint (or every candidate failed); the best shown is not feasible\n");
+      return 3;
+    }
+    return 0;
+  } catch (const adrc::invalid_argument& e) {
+    std::fprintf(stderr, "adrc-tune: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "adrc-tune: error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,74 @@
+#!/usr/bin/env bash
+# adrc-tune from the shell: a short search writes its summary, history and best scenario (which
+# adrc-sim runs), the same inputs give the same history, and every bad input exits 2 with a
+# message naming the problem and writes nothing.
+# usage: tune_cli_test.sh ADRC_TUNE ADRC_SIM WORKDIR
+set -u
+tool=$1
+sim=$2
+work=$3
+rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
+fails=0
+check() {  # check EXPECTED_RC EXPECTED_TEXT -- ARGS...
+  local want=$1 text=$2
+  shift 3
+  "$tool" "$@" >out.txt 2>err.txt
+  local rc=$?
+  if [[ $rc != "$want" ]]; then echo "FAIL ($*): exit $rc, expected $want"; cat err.txt out.txt; fails=$((fails + 1)); fi
+  if ! grep -qF -- "$text" err.txt out.txt; then echo "FAIL ($*): no '$text' in output"; cat err.txt out.txt; fails=$((fails + 1)); fi
+}
+"$sim" --print-scenario fig09_tracking_d0.01 --controller ladrc >ladrc.json || exit 1
+"$sim" --print-scenario fig08_tracking_d0.001 >paper.json || exit 1
+short=(--set simulation.t_final=1.5)
+mkdir -p a b bad
+check 0 "best (evaluation" -- ladrc.json "${short[@]}" --param ladrc.omega_c=10:30 --param ladrc.omega_ci=60:120 \
+  --budget 6 --out a
+for f in a/summary.json a/history.csv a/best/fig09_tracking_d0.01.json; do
+  [[ -s $f ]] || { echo "FAIL: $f missing"; fails=$((fails + 1)); }
+done
+/usr/bin/python3 - a <<'PY' || fails=$((fails + 1))
+import csv, json, sys
+d = sys.argv[1]
+s = json.load(open(f"{d}/summary.json"))
+for k in ("objective", "constraint", "algorithm", "budget", "seed", "parameters", "start", "best", "evaluations",
+          "failed_candidates", "stop_reason", "wall_s"):
+    assert k in s, f"summary lacks {k}"
+assert "last phase's band max|e1|" in s["objective"], s["objective"]
+rows = list(csv.DictReader(open(f"{d}/history.csv")))
+assert len(rows) == s["evaluations"] <= 6, (len(rows), s["evaluations"])
+best = min(float(r["objective [m]"]) for r in rows if r["feasible"] == "true")
+assert abs(best - s["best"]["objective"]) <= 1e-9 * best, (best, s["best"])  # JSON: 10 digits
+assert s["best"]["objective"] <= s["start"]["objective"]
+sc = json.load(open(f"{d}/best/fig09_tracking_d0.01.json"))
+assert abs(sc["ladrc"]["omega_c"] - s["parameters"][0]["best"]) <= 1e-9 * sc["ladrc"]["omega_c"], sc["ladrc"]
+PY
+# The best scenario runs in adrc-sim.
+"$sim" a/best/fig09_tracking_d0.01.json --out a >/dev/null || { echo "FAIL: adrc-sim cannot run the best scenario"; fails=$((fails + 1)); }
+# Same inputs, same history.
+check 0 "best (evaluation" -- ladrc.json "${short[@]}" --param ladrc.omega_c=10:30 --param ladrc.omega_ci=60:120 \
+  --budget 6 --out b
+cmp -s <(cut -d, -f1-5 a/history.csv) <(cut -d, -f1-5 b/history.csv) || { echo "FAIL: the same search gave another history"; fails=$((fails + 1)); }
+# A constraint that no candidate can meet: exit 3, outputs written and saying so.
+check 3 "NOT FEASIBLE" -- ladrc.json "${short[@]}" --param ladrc.omega_c=10:30 --u-max 0.001 --budget 3 --out b
+grep -q '"feasible": false' b/summary.json || { echo "FAIL: infeasible summary"; fails=$((fails + 1)); }
+# Diverging candidates are reported, not fatal: with a divergence limit of at most 0.2 mm every
+# candidate "diverges" on the 1 cm sine, so all are failed and none is feasible (exit 3).
+check 3 "(3 failed candidates)" -- paper.json "${short[@]}" --set simulation.divergence_limit=1.5e-4 \
+  --param simulation.divergence_limit=1e-4:2e-4 --budget 3 --out b
+grep -q '"failed_candidates": 3' b/summary.json || { echo "FAIL: failed candidates not counted"; fails=$((fails + 1)); }
+grep -q 'diverged: ' b/history.csv || { echo "FAIL: history lacks the divergence"; fails=$((fails + 1)); }
+# Bad input.
+check 2 "unknown key 'ladrc.omega'" -- ladrc.json --param ladrc.omega=1:2 --out bad
+check 2 "empty or inverted bounds" -- ladrc.json --param ladrc.omega_c=30:10 --out bad
+check 2 "empty or inverted bounds" -- ladrc.json --param ladrc.omega_c=20:20 --out bad
+check 2 "expected KEY=LO:HI" -- ladrc.json --param ladrc.omega_c=20 --out bad
+check 2 "--budget must be > 0, got 0" -- ladrc.json --param ladrc.omega_c=10:30 --budget 0 --out bad
+check 2 "gains.kp1: the key has no effect in ladrc.json" -- ladrc.json --param gains.kp1=100:200 --out bad
+check 2 "only number keys can be tuned" -- ladrc.json --param solver.kind=1:2 --out bad
+check 2 "which is outside the bounds" -- ladrc.json --param ladrc.omega_c=30:40 --out bad
+check 2 "unknown tuning algorithm 'lbfgs'" -- ladrc.json --param ladrc.omega_c=10:30 --algorithm lbfgs --out bad
+check 2 "is given twice" -- ladrc.json --param ladrc.omega_c=10:30 --param ladrc.omega_c=10:20 --out bad
+check 1 "does not exist" -- ladrc.json --param ladrc.omega_c=10:30 --out no/such
+[[ -z $(ls bad) ]] || { echo "FAIL: bad input left files in bad/"; fails=$((fails + 1)); }
+if [[ $fails != 0 ]]; then echo "$fails failure(s)"; exit 1; fi
+echo "ok"

@@ -1,0 +1,163 @@
+// Tests of adrc/sim/tuner.hpp on problems with known optima: a constrained quadratic (optimum on
+// the constraint, by hand), the same box problem with every algorithm, and two gains of a linear
+// plant placed by their closed-loop poles (eigenvalues, not formulas); bad candidates, the
+// budget, reproducibility, and the named errors.
+#include "adrc/sim/tuner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <complex>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace tuner_test {
+
+using adrc::sim::TuneAlgorithm;
+using adrc::sim::TuneOptions;
+using adrc::sim::TuneParameter;
+using adrc::sim::TuneValue;
+
+const std::vector<TuneParameter> kBox = {{"a", 0.0, 10.0, 8.0}, {"b", -5.0, 5.0, 4.0}};
+
+TuneValue quadratic(const std::vector<double>& p) {
+  return {(p[0] - 3) * (p[0] - 3) + 10 * (p[1] + 1) * (p[1] + 1), p[0] + p[1] - 1};
+}
+
+// min (a − 3)² + 10(b + 1)² s.t. a + b ≤ 1: on the line b = 1 − a, 2(a − 3) = 20(2 − a), so
+// a = 46/22 = 23/11, b = −12/11 (the unconstrained optimum (3, −1) violates it by 1).
+TEST(Tune, CobylaFindsTheConstrainedOptimumOnTheConstraint) {
+  TuneOptions o;
+  o.constrained = true;
+  o.budget = 400;
+  o.xtol_rel = 1e-8;
+  const auto r = adrc::sim::tune(kBox, quadratic, o);
+  ASSERT_TRUE(r.best_feasible);
+  EXPECT_NEAR(r.best_p[0], 23.0 / 11.0, 2e-3);
+  EXPECT_NEAR(r.best_p[1], -12.0 / 11.0, 2e-3);
+  EXPECT_LE(r.best.constraint, 1e-9);
+  EXPECT_LE(r.evaluations, 400);
+  EXPECT_EQ(r.history.size(), static_cast<std::size_t>(r.evaluations));
+  EXPECT_DOUBLE_EQ(r.history.front().p[0], 8.0);  // starts at the given start
+}
+
+TEST(Tune, EveryAlgorithmFindsTheBoxOptimum) {
+  for (TuneAlgorithm a : {TuneAlgorithm::Cobyla, TuneAlgorithm::Bobyqa, TuneAlgorithm::NelderMead, TuneAlgorithm::Sbplx}) {
+    TuneOptions o;
+    o.algorithm = a;
+    o.budget = 600;
+    o.xtol_rel = 1e-8;
+    const auto r = adrc::sim::tune(kBox, quadratic, o);
+    EXPECT_NEAR(r.best_p[0], 3.0, 2e-3) << adrc::sim::to_string(a);
+    EXPECT_NEAR(r.best_p[1], -1.0, 2e-3) << adrc::sim::to_string(a);
+  }
+  // A box-only algorithm with the constraint goes through the augmented Lagrangian.
+  TuneOptions o;
+  o.algorithm = TuneAlgorithm::Bobyqa;
+  o.constrained = true;
+  o.budget = 2000;
+  o.xtol_rel = 1e-8;
+  const auto r = adrc::sim::tune(kBox, quadratic, o);
+  ASSERT_TRUE(r.best_feasible);
+  EXPECT_NEAR(r.best_p[0], 23.0 / 11.0, 1e-2);
+}
+
+// Two gains of a linear plant: a PD on the double integrator ÿ = u, u = −kp·y − kd·ẏ. The
+// objective is measured on the closed loop's eigenvalues (ωn = |λ|, ζ = −Re λ/|λ|), targeting
+// ωn = 10 rad/s and ζ = 0.7; its optimum is kp = ωn² = 100, kd = 2ζωn = 14.
+TEST(Tune, PlacesTwoGainsOfALinearPlantByTheirPoles) {
+  auto f = [](const std::vector<double>& p) {
+    Eigen::Matrix2d A;
+    A << 0, 1, -p[0], -p[1];
+    const Eigen::Vector2cd l = Eigen::EigenSolver<Eigen::Matrix2d>(A).eigenvalues();
+    const double wn = std::sqrt(std::abs(l(0) * l(1)));  // |λ1 λ2| = ωn²
+    const double zeta = -(l(0) + l(1)).real() / (2 * wn);
+    return TuneValue{(wn - 10) * (wn - 10) + 100 * (zeta - 0.7) * (zeta - 0.7), 0.0};
+  };
+  TuneOptions o;
+  o.algorithm = TuneAlgorithm::Bobyqa;
+  o.budget = 500;
+  o.xtol_rel = 1e-9;
+  const auto r = adrc::sim::tune({{"kp", 1.0, 400.0, 30.0}, {"kd", 0.5, 60.0, 3.0}}, f, o);
+  EXPECT_NEAR(r.best_p[0], 100.0, 0.1);
+  EXPECT_NEAR(r.best_p[1], 14.0, 0.02);
+}
+
+// A diverging or invalid candidate is a bad candidate: recorded, penalized, and the search goes
+// on to the optimum. From (5.5, 2.5) the first steps (a quarter of the box) reach both failing
+// regions, a > 6 and b > 3.
+TEST(Tune, DivergedAndInvalidCandidatesAreRecordedNotFatal) {
+  auto f = [](const std::vector<double>& p) {
+    if (p[0] > 6) throw adrc::solver_error("simulate", "DIVERGED", 1.5, "plant state beyond the limit");
+    if (p[1] > 3) throw adrc::invalid_argument("LadrcParameters.omega_o = 1: must be >= omega_c");
+    return quadratic(p);
+  };
+  TuneOptions o;
+  o.budget = 300;
+  o.xtol_rel = 1e-8;
+  o.failure_objective = 1e4;  // above every value of the quadratic on the box (≤ 385)
+  auto box = kBox;
+  box[0].start = 5.5;
+  box[1].start = 2.5;
+  const auto r = adrc::sim::tune(box, f, o);
+  EXPECT_TRUE(r.history.front().failure.empty());
+  long diverged = 0, invalid = 0;
+  for (const auto& e : r.history) {
+    if (e.failure.empty()) continue;
+    EXPECT_FALSE(e.feasible);
+    EXPECT_DOUBLE_EQ(e.value.objective, o.failure_objective);
+    diverged += e.failure.rfind("diverged: ", 0) == 0;
+    invalid += e.failure.rfind("invalid: ", 0) == 0;
+  }
+  EXPECT_GE(diverged, 1);
+  EXPECT_GE(invalid, 1);
+  ASSERT_TRUE(r.best_feasible);
+  EXPECT_NEAR(r.best_p[0], 3.0, 2e-3);
+  EXPECT_NEAR(r.best_p[1], -1.0, 2e-3);
+  // A search that starts inside a failing region sees a plateau and cannot leave it: it ends
+  // with no feasible candidate, which the result says.
+  box[0].start = 8.0;
+  const auto stuck = adrc::sim::tune(box, f, o);
+  EXPECT_FALSE(stuck.best_feasible);
+  // Any other exception is not a bad candidate: it propagates.
+  auto g = [](const std::vector<double>&) -> TuneValue { throw std::logic_error("bug"); };
+  EXPECT_THROW(adrc::sim::tune(kBox, g, o), std::logic_error);
+}
+
+TEST(Tune, TheSameProblemAndSeedGiveTheSameHistoryAndTheBudgetHolds) {
+  TuneOptions o;
+  o.algorithm = TuneAlgorithm::NelderMead;
+  o.budget = 37;
+  o.seed = 5;
+  const auto a = adrc::sim::tune(kBox, quadratic, o), b = adrc::sim::tune(kBox, quadratic, o);
+  ASSERT_EQ(a.history.size(), b.history.size());
+  for (std::size_t i = 0; i < a.history.size(); ++i) EXPECT_EQ(a.history[i].p, b.history[i].p) << i;
+  EXPECT_EQ(a.evaluations, 37);
+  EXPECT_EQ(a.stop_reason, "MAXEVAL_REACHED");
+}
+
+TEST(Tune, BadProblemsAreNamed) {
+  auto expect_error = [](const std::vector<TuneParameter>& ps, const TuneOptions& o, const std::string& text) {
+    try {
+      (void)adrc::sim::tune(ps, quadratic, o);
+      ADD_FAILURE() << text << ": accepted";
+    } catch (const adrc::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
+    }
+  };
+  const TuneOptions ok;
+  expect_error({}, ok, "no parameter to tune");
+  expect_error({{"a", 2.0, 1.0, 1.5}}, ok, "TuneParameter a: empty or inverted bounds [2, 1]");
+  expect_error({{"a", 1.0, 1.0, 1.0}}, ok, "TuneParameter a: empty or inverted bounds [1, 1]");
+  expect_error({{"a", 0.0, 1.0, 3.0}}, ok, "TuneParameter.start = 3: start of a must be within its bounds");
+  expect_error({{"a", 0.0, std::nan(""), 0.0}}, ok, "bounds must be finite");
+  TuneOptions o;
+  o.budget = 0;
+  expect_error(kBox, o, "TuneOptions.budget = 0");
+  EXPECT_THROW(adrc::sim::tune_algorithm("lbfgs"), adrc::invalid_argument);
+  EXPECT_EQ(adrc::sim::tune_algorithm("sbplx"), TuneAlgorithm::Sbplx);
+}
+
+}  // namespace tuner_test
