@@ -4,7 +4,8 @@
 # the convergence evidence convergence.md, the inner-loop gain scan gain_scan.md and the
 # experiment-emulation ablation experiment_ablation.md; and the sample-rate sweep under
 # build/sample_rate/ (scripts/sample_rate.sh, docs/sample_rate.md); and the controller
-# comparison under build/compare/ (scripts/compare.sh, docs/comparison.md).
+# comparison under build/compare/ (scripts/compare.sh, docs/comparison.md); and one fair tuning
+# round under build/tune_round/ (scripts/tune_round.sh, docs/tuning.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
@@ -33,11 +34,14 @@ echo
 echo "Sample-rate sweep (explicit vs implicit observers, Ts = 1e-5 .. 4.42e-3 s):"
 ./scripts/sample_rate.sh --no-build
 echo
-echo "Controller comparison (paper's ADRC, LADRC, backlash inverse; rule defaults):"
+echo "Controller comparison (paper's ADRC, LADRC, PID, backlash inverse; rule defaults):"
 ./scripts/compare.sh --no-build
+# One fair tuning round of every controller (docs/tuning.md): build/tune_round/.
+./scripts/tune_round.sh --no-build
 echo
 echo "Figures: $out/figures/   Table: $out/table.md"
 echo "Convergence: $out/convergence.md   Gain scan: $out/gain_scan.md"
 echo "Experiment ablation: $out/experiment_ablation.md"
 echo "Sample-rate sweep: build/sample_rate/table.md, build/sample_rate/sweep.png"
 echo "Controller comparison: build/compare/table.md, build/compare/figures/"
+echo "Tuning round: build/tune_round/table.md"
