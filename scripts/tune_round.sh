@@ -8,6 +8,8 @@
 #   ladrc             ladrc.omega_c [8, 40], ladrc.omega_ci [40, 200] rad/s
 #   pid               pid.omega_c [8, 40], pid.omega_ci [40, 200] rad/s
 #   backlash_inverse  gains.kp1 [50, 400] 1/s², backlash_inverse.width [1e-4, 5e-3] m
+# and the first improved design of the limit-cycle study, the paper's controller with α·Γ̃:
+#   paper_alpha       filter.gamma_scale [0, 1], filter.omega_c [5, 200] rad/s (from α = 1)
 # Writes build/tune_round/<controller>/ (adrc-tune's outputs and history.png) and
 # build/tune_round/table.md. A few minutes on 2 cores.
 set -euo pipefail
@@ -27,16 +29,19 @@ declare -A params=(
   [ladrc]="--param ladrc.omega_c=8:40 --param ladrc.omega_ci=40:200"
   [pid]="--param pid.omega_c=8:40 --param pid.omega_ci=40:200"
   [backlash_inverse]="--param gains.kp1=50:400 --param backlash_inverse.width=1e-4:5e-3"
+  [paper_alpha]="--param filter.gamma_scale=0:1 --param filter.omega_c=5:200"
 )
 {
   echo "| controller | start: worst band [m] | start: max abs u band [V] | tuned: worst band [m] | tuned: max abs u band [V] | evaluations (failed) | tuned parameters |"
   echo "|---|---|---|---|---|---|---|"
 } >"$out/table.md"
-for c in paper_adrc ladrc pid backlash_inverse; do
+for c in paper_adrc ladrc pid backlash_inverse paper_alpha; do
   d="$out/$c"
   mkdir -p "$d"
-  "$sim" --print-scenario fig09_tracking_d0.01 --controller "$c" >"$d/fig09.json"
-  "$sim" --print-scenario fig13_regulation_d0.01 --controller "$c" >"$d/fig13.json"
+  kind=$c
+  [ "$c" = paper_alpha ] && kind=paper_adrc
+  "$sim" --print-scenario fig09_tracking_d0.01 --controller "$kind" >"$d/fig09.json"
+  "$sim" --print-scenario fig13_regulation_d0.01 --controller "$kind" >"$d/fig13.json"
   # The inverse's width starts from the rule d/10 = 1e-3 m, written out so that it can be tuned.
   if [ "$c" = backlash_inverse ]; then
     for f in "$d/fig09.json" "$d/fig13.json"; do

@@ -59,6 +59,68 @@ TEST(SampledController, EulerSampledLoopEqualsEulerContinuousLoop) {
   EXPECT_GT(std::abs(x(2)), 1e-3);
 }
 
+// α·Γ̃ (adrc/paper_adrc.hpp, gamma_scale): before Γ̃ is fed forward the loop does not depend on
+// α, so every state is the same and the Γ̃ filter's states are exactly α times the α = 1 ones
+// (the filter is linear and starts at rest); afterwards the continuous and the sampled paths
+// still agree, so both consume the same scaled estimate.
+TEST(PaperAdrc, GammaScaleScalesTheFedForwardEstimateOnly) {
+  adrc::ClosedLoopConfig<double> c = adrc_test::asymmetric_config({adrc::Switching::Sign, 0.0});
+  c.schedule = {0.3, 0.45};
+  adrc::ClosedLoopConfig<double> a = c;
+  a.gamma_scale = 0.6;
+  const adrc::ClosedLoop<double> l1(c), l6(a);
+  using CL = adrc::ClosedLoop<double>;
+  CL::State X1 = CL::State::Zero(), X6 = CL::State::Zero();
+  const double h = 1e-5;
+  for (int k = 0; k < 29000; ++k) {  // to 0.29 s < gamma_on
+    X1 += h * l1.derivative(k * h, X1);
+    X6 += h * l6.derivative(k * h, X6);
+  }
+  ASSERT_GT(std::abs(X1(CL::kGamma)), 1e-3);
+  for (int i = 0; i < 12; ++i) {
+    const double want = (i == CL::kGamma || i == CL::kGammaDot) ? 0.6 * X1(i) : X1(i);
+    EXPECT_NEAR(X6(i), want, 1e-12 * (1 + std::abs(want))) << i;
+  }
+  // After gamma_on the trajectories part (α changes the loop), and the sampled form at Ts = h
+  // with explicit Euler still equals the continuous loop under Euler, as for α = 1.
+  adrc::SampledController<double> sc(a, h);
+  const adrc::TwoMassPlant<double> plant(a.nominal, a.truth);
+  CL::State X = CL::State::Zero();
+  Eigen::Vector4d x = Eigen::Vector4d::Zero();
+  for (int k = 0; k < 60000; ++k) {
+    const auto st = sc.step(k * h, x(0), x(2));
+    x += h * plant.derivative(x, st.ctrl.u);
+    X += h * l6.derivative(k * h, X);
+  }
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(x(i), X(i), 1e-12 + 1e-9 * std::abs(X(i))) << i;
+  for (int i = 0; i < 8; ++i) EXPECT_NEAR(sc.state()(i), X(4 + i), 1e-9 + 1e-7 * std::abs(X(4 + i))) << i;
+  X1 = CL::State::Zero();
+  for (int k = 0; k < 60000; ++k) X1 += h * l1.derivative(k * h, X1);
+  EXPECT_GT(std::abs(X1(CL::kX3) - X(CL::kX3)), 1e-7);  // α acts once Γ̃ is fed forward
+  // The implicit sampled form scales its multiplier the same way.
+  adrc::SampledController<double> i1(c, 8.84e-4, adrc::SampledDiscretization::Implicit),
+      i6(a, 8.84e-4, adrc::SampledDiscretization::Implicit);
+  x = Eigen::Vector4d::Zero();
+  for (int k = 0; k < 300; ++k) {  // to 0.265 s < gamma_on, on the same measurements
+    const double t = k * 8.84e-4;
+    const auto s1 = i1.step(t, x(0), x(2));
+    const auto s6 = i6.step(t, x(0), x(2));
+    EXPECT_DOUBLE_EQ(s6.ctrl.u, s1.ctrl.u);
+    for (int j = 0; j < 40; ++j) x += 8.84e-4 / 40 * plant.derivative(x, s1.ctrl.u);
+  }
+  EXPECT_NEAR(i6.state()(6), 0.6 * i1.state()(6), 1e-12 * (1 + std::abs(i1.state()(6))));
+  // α outside [0, 1] or NaN is named.
+  for (double bad : {-0.1, 1.5, std::nan("")}) {
+    a.gamma_scale = bad;
+    try {
+      const adrc::ClosedLoop<double> l(a);
+      ADD_FAILURE() << bad;
+    } catch (const adrc::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("PaperAdrc.gamma_scale"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(SampledController, RejectsBadSampleTime) {
   try {
     adrc::SampledController<double>({}, 0.0);

@@ -45,6 +45,7 @@ struct ClosedLoopConfig {
   CompensationSchedule schedule{};
   Reference<Scalar> reference{SineReference<Scalar>{}};
   BacklashInverse inverse{};  ///< off by default (the paper's controller)
+  double gamma_scale = 1.0;   ///< α of α·Γ̃ in (35), in [0, 1] (adrc/paper_adrc.hpp); 1 = the paper
 };
 
 /// Every intermediate signal of one right-hand-side evaluation.
@@ -70,7 +71,8 @@ class ClosedLoop {
   explicit ClosedLoop(const ClosedLoopConfig<Scalar>& cfg = {})
       : cfg_((cfg.schedule.validate(), cfg)),
         loop_(TwoMassPlant<Scalar>(cfg.nominal, cfg.truth, cfg.forces),
-              PaperAdrc<Scalar>(cfg.nominal, cfg.gains, cfg.observer, cfg.filter, cfg.phi, cfg.schedule, cfg.inverse),
+              PaperAdrc<Scalar>(cfg.nominal, cfg.gains, cfg.observer, cfg.filter, cfg.phi, cfg.schedule, cfg.inverse,
+                                cfg.gamma_scale),
               cfg.reference) {
     const auto& p = cfg_.nominal;
     k2_m2_ = p.k2 / p.m2;
@@ -136,6 +138,7 @@ class ClosedLoop {
     c.phi = cfg_.phi.template cast<T>();
     c.schedule = cfg_.schedule;
     c.inverse = cfg_.inverse;
+    c.gamma_scale = cfg_.gamma_scale;
     c.reference = cast_reference<T>(cfg_.reference);
     return ClosedLoop<T>(c);
   }

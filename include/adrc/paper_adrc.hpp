@@ -13,6 +13,13 @@
 // coefficients are the nominal plant's. With a BacklashInverse (adrc/controller.hpp) x1r is
 // shifted across the gap before e3 and u (the backlash-inverse baseline). The sampled form is adrc::SampledController
 // (adrc/sampled_controller.hpp), reached through discretize(ts, method).
+// Γ̃ scale α ∈ [0, 1] (gamma_scale, default 1 = the paper): (35) uses α·Γ̃ instead of Γ̃ — the
+// first improved design of the limit-cycle study, which weakens the unit-gain Γ̃ loop across the
+// gap. It is applied at the Γ̃ filter's input, c6·φ(x3 − x̃3) → α·c6·φ(x3 − x̃3): the filter is
+// linear and starts at rest, so z6, z7 are then exactly α·Γ̃ and α·dΓ̃/dt, and every consumer of
+// them (x1r, its derivative in the recorder, the sampled form) sees the scaled estimate with no
+// second code path. The recorded Γ̃ column is therefore α·Γ̃. α = 1 leaves every value as before
+// (1·x = x in IEEE arithmetic).
 #pragma once
 
 #include <Eigen/Core>
@@ -103,16 +110,19 @@ class PaperAdrc {
   PaperAdrc(const PlantParameters<Scalar>& nominal, const ControllerGains<Scalar>& gains,
             const ObserverGains<Scalar>& observer, const ButterworthParameters<Scalar>& filter,
             const SwitchingFunction<Scalar>& phi, const CompensationSchedule& schedule,
-            const BacklashInverse& inverse = {})
+            const BacklashInverse& inverse = {}, double gamma_scale = 1.0)
       : nominal_(nominal),
         observer_gains_(observer),
         filter_parameters_(filter),
         phi_(phi),
         schedule_((schedule.validate(), schedule)),
+        gamma_scale_(gamma_scale),
         controller_(nominal, gains, inverse),
         obs_e_(make_error_observer(nominal, observer, phi)),
         obs_x_(make_position_observer(nominal, observer, phi)),
         filter_(filter) {
+    if (!(gamma_scale >= 0.0 && gamma_scale <= 1.0))
+      detail::fail("PaperAdrc", "gamma_scale", gamma_scale, "Gamma_hat scale alpha of (35) [-]", "in [0, 1]");
     k12_m1_ = (nominal.k1 + nominal.k2) / nominal.m1;
     k2_m1_ = nominal.k2 / nominal.m1;
     ka_m1_ = nominal.ka / nominal.m1;
@@ -125,6 +135,8 @@ class PaperAdrc {
   const ButterworthParameters<Scalar>& filter_parameters() const { return filter_parameters_; }
   const SwitchingFunction<Scalar>& phi() const { return phi_; }
   const CompensationSchedule& schedule() const { return schedule_; }
+  /// α of the Γ̃ feed-forward (header comment) [–].
+  double gamma_scale() const { return gamma_scale_; }
 
   /// Every intermediate signal of the evaluation at (t, z, y, ref).
   PaperAdrcEval<Scalar> evaluate_all(const Scalar& t, const State& z, const Measurement<Scalar>& y,
@@ -138,7 +150,7 @@ class PaperAdrc {
     s.zdot.template segment<2>(kE3Hat) = obs_e_.derivative(se, l.ctrl.e3, l.drift_e);
     s.zdot.template segment<2>(kX3Hat) = obs_x_.derivative(sx, y.y2, l.drift_x);
     s.psi_injection = obs_e_.injection(se, l.ctrl.e3);
-    s.gamma_injection = obs_x_.injection(sx, y.y2);
+    s.gamma_injection = Scalar(gamma_scale_) * obs_x_.injection(sx, y.y2);
     s.zdot.template segment<2>(kPsi) = filter_.derivative(z.template segment<2>(kPsi), s.psi_injection);
     s.zdot.template segment<2>(kGamma) = filter_.derivative(z.template segment<2>(kGamma), s.gamma_injection);
     return s;
@@ -203,7 +215,7 @@ class PaperAdrc {
   PaperAdrc<T> cast() const {
     return PaperAdrc<T>(nominal_.template cast<T>(), controller_.gains().template cast<T>(),
                         observer_gains_.template cast<T>(), ButterworthParameters<T>{T(detail::value_of(filter_parameters_.omega_c))},
-                        phi_.template cast<T>(), schedule_, controller_.inverse());
+                        phi_.template cast<T>(), schedule_, controller_.inverse(), gamma_scale_);
   }
 
  private:
@@ -212,6 +224,7 @@ class PaperAdrc {
   ButterworthParameters<Scalar> filter_parameters_;
   SwitchingFunction<Scalar> phi_;
   CompensationSchedule schedule_;
+  double gamma_scale_;
   CascadedController<Scalar> controller_;
   SlidingModeObserver<Scalar> obs_e_, obs_x_;
   ButterworthLowPass2<Scalar> filter_;

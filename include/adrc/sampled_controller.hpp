@@ -77,7 +77,7 @@ class SampledController {
       : cfg_((cfg.schedule.validate(), cfg)),
         ts_(ts),
         method_(method),
-        adrc_(cfg.nominal, cfg.gains, cfg.observer, cfg.filter, cfg.phi, cfg.schedule, cfg.inverse),
+        adrc_(cfg.nominal, cfg.gains, cfg.observer, cfg.filter, cfg.phi, cfg.schedule, cfg.inverse, cfg.gamma_scale),
         zoh_(cfg.filter,
              (detail::require_positive("SampledController", "ts", ts, "sample time [s]"), ts)) {
     if (method == SampledDiscretization::Implicit) {
@@ -124,7 +124,7 @@ class SampledController {
       const auto ie = adrc_.error_observer().implicit_step(se, l.ctrl.e3, l.drift_e, ts_);
       const auto ix = adrc_.position_observer().implicit_step(sx, y2, l.drift_x, ts_);
       s.psi_injection = ie.injection;
-      s.gamma_injection = ix.injection;
+      s.gamma_injection = Scalar(adrc_.gamma_scale()) * ix.injection;  // α·Γ̃ (adrc/paper_adrc.hpp)
       s.zdot.template segment<2>(kE3Hat) = (ie.next - se) / ts_;
       s.zdot.template segment<2>(kX3Hat) = (ix.next - sx) / ts_;
       s.zdot.template segment<2>(kPsi) = filter.derivative(z_.template segment<2>(kPsi), s.psi_injection);

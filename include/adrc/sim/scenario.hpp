@@ -5,7 +5,7 @@
 // Keys use the paper's symbols, grouped: plant.{m1 m2 k1 k2 b1 b2 ka d rho} (nominal, what the
 // controller uses), truth.{same} (the integrated plant; each defaults to plant.*),
 // truth.backlash, forces.{f1 f2}, reference.{kind amplitude omega level period rise},
-// gains.{kp1 kd1 kp2 kd2}, observer.{c1..c6 lambda_e lambda_x}, filter.omega_c,
+// gains.{kp1 kd1 kp2 kd2}, observer.{c1..c6 lambda_e lambda_x}, filter.{omega_c gamma_scale},
 // schedule.{gamma_on psi_on}, solver.{kind switching epsilon rtol atol_scale max_step
 // max_num_steps max_order ts}, sampled.{discretization plant_max_step encoder_resolution
 // noise_std noise_seed u_max dac_bits delay}, simulation.{t_final output_dt divergence_limit}.
@@ -70,6 +70,7 @@ struct Scenario {
   ControllerGains<double> gains{};
   ObserverGains<double> observer{};
   ButterworthParameters<double> filter{};
+  double gamma_scale = 1.0;  ///< α of α·Γ̃ in (35) (adrc/paper_adrc.hpp)
   CompensationSchedule schedule{};
   SolverSettings solver{};
   SimulationOptions simulation{};
@@ -104,6 +105,7 @@ struct Scenario {
     c.gains = gains;
     c.observer = observer;
     c.filter = filter;
+    c.gamma_scale = gamma_scale;
     c.phi = solver.phi;
     c.schedule = schedule;
     c.reference = reference.build();
@@ -165,6 +167,7 @@ inline Scenario paper_scenario(const PaperRun& run) {
   s.gains = c.gains;
   s.observer = c.observer;
   s.filter = c.filter;
+  s.gamma_scale = c.gamma_scale;
   s.schedule = c.schedule;
   s.reference.kind = run.kind == ReferenceKind::Tracking ? ReferenceShape::Sine : ReferenceShape::Pulse;
   return s;
@@ -393,6 +396,9 @@ inline const std::vector<ScenarioKey>& scenario_keys() {
     }
     v.push_back(number("filter.omega_c", "rad/s", "Butterworth cut-off omega_c of (34)", C::Positive,
                        [](Scenario& s) -> double& { return s.filter.omega_c; }));
+    v.push_back(number("filter.gamma_scale", "-",
+                       "alpha: (35) feeds forward alpha*Gamma_hat, in [0, 1] (1 = the paper; the Gamma_hat filter's input is scaled)",
+                       C::NonNegative, [](Scenario& s) -> double& { return s.gamma_scale; }));
     v.push_back(number("schedule.gamma_on", "s", "time Gamma~ compensation switches on", C::Finite,
                        [](Scenario& s) -> double& { return s.schedule.gamma_on; }));
     v.push_back(number("schedule.psi_on", "s", "time Psi~ compensation switches on", C::Finite,
