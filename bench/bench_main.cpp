@@ -354,7 +354,7 @@ void BM_LoopRhs(benchmark::State& st, Loop loop) {
 
 adrc::ClosedLoop<double> backlash_inverse_loop() {
   adrc::ClosedLoopConfig<double> c = sim::paper_config(sim::paper_run(kRun), sim::SolverSettings{});
-  c.inverse.width = c.nominal.d / 10.0;
+  c.inverse = adrc::BacklashInverse::from_rule(c.nominal.d);
   c.schedule.gamma_on = std::numeric_limits<double>::infinity();
   return adrc::ClosedLoop<double>(c);
 }

@@ -147,7 +147,8 @@ int main(int argc, char** argv) {
       w.field("c1", o.c1).field("c2", o.c2).field("c3", o.c3).field("c4", o.c4).field("c5", o.c5).field("c6", o.c6);
       w.field("omega_c", adrc::ButterworthParameters<double>{}.omega_c);
       if (c.controller.kind == ControllerKind::BacklashInverse)
-        w.field("inverse_width", adrc::sim::paper_run(c.run).d / 10.0).field("gamma_compensation", false);
+        w.field("inverse_width", adrc::BacklashInverse::from_rule(adrc::sim::paper_run(c.run).d).width)
+            .field("gamma_compensation", false);
     }
     w.end_object();
     if (!c.error.empty()) {

@@ -4,9 +4,13 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
+#include <complex>
 #include <vector>
 
+#include "adrc/cascade_analysis.hpp"
 #include "adrc/ideal_controller.hpp"
 #include "asymmetric.hpp"
 
@@ -111,6 +115,55 @@ TEST(CascadedController, BacklashInverseUndoesTheDeadZoneOutsideItsSmoothingWidt
       EXPECT_NEAR(std::abs(adrc::exact_dead_zone(y2 - x1r0, p.d) - delta), p.d / 2, 1e-15);
     }
   EXPECT_GE(checked, 15);
+}
+
+// The poles the backlash-inverse baseline's rule promises: on the linear plant (gap d → 0,
+// spring engaged) and away from the inverse's switching region (|x1r0 − x3| ≫ w, where its
+// slope vanishes), the cascade with the inverse and exact velocity estimates (x̃4 = x4,
+// ẽ4 = x2 − ẋ1r) is the linear cascade of (35)/(36) without Γ̃: the eigenvalues of its
+// Jacobian (central differences) are those of adrc/cascade_analysis.hpp's state matrix.
+TEST(CascadedController, BacklashInverseLoopHasTheCascadePolesOnTheLinearPlant) {
+  adrc::PlantParameters<double> p = adrc_test::asymmetric_nominal();
+  p.d = 1e-7;
+  const auto g = adrc_test::asymmetric_gains();
+  const CascadedController<double> inv(p, g, adrc::BacklashInverse::from_rule(p.d));
+  const adrc::TwoMassPlant<double> plant(p);
+  auto x1r_of = [&](double x3, double x4) {
+    adrc::ControllerInput<double> in;  // r ≡ 0
+    in.y2 = x3;
+    in.x4_hat = x4;
+    return inv.compute(in, {}).x1r;
+  };
+  auto f = [&](const Eigen::Vector4d& X) {
+    const double x4dot = plant.derivative(X, 0.0)(3);  // ẋ4 does not depend on u
+    const double h = 1e-7;
+    const double x1r_dot = (x1r_of(X(2) + h * X(3), X(3) + h * x4dot) - x1r_of(X(2) - h * X(3), X(3) - h * x4dot)) / (2 * h);
+    adrc::ControllerInput<double> in;
+    in.y1 = X(0);
+    in.y2 = X(2);
+    in.x4_hat = X(3);
+    in.e4_hat = X(1) - x1r_dot;
+    return plant.derivative(X, inv.compute(in, {}).u);
+  };
+  const Eigen::Vector4d X0(0.0, 0.0, 0.002, 0.0);  // x3 − x1 = 2 mm = 2e4·d: engaged
+  ASSERT_GT(std::abs(x1r_of(X0(2), X0(3)) - X0(2)), 1e3 * p.d / 10);  // far from the switching region
+  Eigen::Matrix4d J;
+  for (int j = 0; j < 4; ++j) {
+    const double h = 1e-6;
+    J.col(j) = (f(X0 + h * Eigen::Vector4d::Unit(j)) - f(X0 - h * Eigen::Vector4d::Unit(j))) / (2 * h);
+  }
+  const Eigen::Matrix4d A = adrc::cascade_matrix(p, g);
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) EXPECT_NEAR(J(i, j), A(i, j), 1e-4 * (1 + std::abs(A(i, j)))) << i << "," << j;
+  auto sorted = [](Eigen::Vector4cd v) {
+    std::vector<std::complex<double>> r(v.data(), v.data() + 4);
+    std::sort(r.begin(), r.end(), [](auto a, auto b) { return a.real() != b.real() ? a.real() < b.real() : a.imag() < b.imag(); });
+    return r;
+  };
+  const auto got = sorted(Eigen::EigenSolver<Eigen::Matrix4d>(J).eigenvalues());
+  const auto want = sorted(adrc::cascade_poles(p, g).closed_loop);
+  for (int i = 0; i < 4; ++i) EXPECT_LT(std::abs(got[i] - want[i]), 1e-3 * std::abs(want[i])) << i;
+  EXPECT_LT(want[3].real(), 0.0);
 }
 
 TEST(CascadedController, MatchesEq39NumbersForX1r) {

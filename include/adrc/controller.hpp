@@ -20,6 +20,7 @@
 
 #include <cmath>
 
+#include "adrc/backlash_inverse.hpp"
 #include "adrc/detail/scalar.hpp"
 #include "adrc/detail/validation.hpp"
 #include "adrc/plant.hpp"
@@ -46,20 +47,6 @@ struct ControllerGains {
   ControllerGains<T> cast() const {
     auto v = [](const Scalar& x) { return T(detail::value_of(x)); };
     return {v(kp1), v(kd1), v(kp2), v(kd2)};
-  }
-};
-
-/// The smooth backlash inverse on the virtual reference (Tao & Kokotović): x1r is shifted by
-/// half the gap in the direction of the deflection the outer loop asks for,
-///   x1r ← x1r + d/2·tanh((x1r − x3)/width),
-/// so that m1 is commanded across the gap to where spring 2 transmits the force (35) wants.
-/// width [m] > 0 smooths the sign; 0 = off (the paper's controller). d is the nominal gap.
-struct BacklashInverse {
-  double width = 0.0;  ///< [m], >= 0; 0 = no inverse
-
-  bool enabled() const { return width > 0.0; }
-  void validate() const {
-    detail::require_nonnegative("BacklashInverse", "width", width, "smoothing width of the inverse [m]");
   }
 };
 

@@ -48,6 +48,13 @@ PY
 check 0 "best (evaluation" -- ladrc.json "${short[@]}" --param ladrc.omega_c=10:30 --param ladrc.omega_ci=60:120 \
   --budget 6 --out b
 cmp -s <(cut -d, -f1-5 a/history.csv) <(cut -d, -f1-5 b/history.csv) || { echo "FAIL: the same search gave another history"; fails=$((fails + 1)); }
+# Robust mode: the p90 over seeded plant draws, stated in the summary; repeatable.
+check 0 "objective: p90 over 3 plant draws" -- ladrc.json "${short[@]}" --param ladrc.omega_c=10:30 --robust 3 --budget 2 --out b
+grep -q '"robust_draws": 3' b/summary.json || { echo "FAIL: robust summary"; fails=$((fails + 1)); }
+cp b/history.csv robust1.csv
+check 0 "objective: p90 over 3 plant draws" -- ladrc.json "${short[@]}" --param ladrc.omega_c=10:30 --robust 3 --budget 2 --threads 1 --out b
+cmp -s <(cut -d, -f1-4 robust1.csv) <(cut -d, -f1-4 b/history.csv) || { echo "FAIL: robust search depends on the thread count"; fails=$((fails + 1)); }
+check 2 "ParameterSpread.m1 = 1.5" -- ladrc.json --param ladrc.omega_c=10:30 --robust 2 --spread 1.5 --out bad
 # A constraint that no candidate can meet: exit 3, outputs written and saying so.
 check 3 "NOT FEASIBLE" -- ladrc.json "${short[@]}" --param ladrc.omega_c=10:30 --u-max 0.001 --budget 3 --out b
 grep -q '"feasible": false' b/summary.json || { echo "FAIL: infeasible summary"; fails=$((fails + 1)); }

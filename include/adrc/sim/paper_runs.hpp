@@ -108,7 +108,7 @@ inline const PaperRun& paper_run(const std::string& name) {
 ///   Ladrc            cascaded linear ADRC (adrc/ladrc_controller.hpp);
 ///   Pid              cascaded PID: PID on x3, PD on x1 (adrc/pid_controller.hpp);
 ///   BacklashInverse  the paper's cascade without Γ̃ (Ψ̃ on its schedule) plus the smooth
-///                    backlash inverse on x1r (adrc/controller.hpp, BacklashInverse), width by
+///                    backlash inverse on x1r (adrc/backlash_inverse.hpp), width by
 ///                    the rule width = d/10 of the nominal gap — the smoothness 1/ρ = d/10 of
 ///                    the model's own Sat (4) — unless given.
 enum class ControllerKind { PaperAdrc, Ladrc, Pid, BacklashInverse };
@@ -300,7 +300,8 @@ RunResult run_config(const PaperRun& meta, const ClosedLoopConfig<double>& cfg,
     } else if (controller.kind == ControllerKind::BacklashInverse) {
       // The paper's loop with the inverse and without Γ̃; the metrics keep the run's phases.
       ClosedLoopConfig<double> c = res.config;
-      c.inverse.width = controller.inverse_width > 0 ? controller.inverse_width : c.nominal.d / 10.0;
+      c.inverse = controller.inverse_width > 0 ? BacklashInverse{controller.inverse_width}
+                                               : BacklashInverse::from_rule(c.nominal.d);
       c.schedule.gamma_on = std::numeric_limits<double>::infinity();
       if (s.kind == SolverKind::Sampled) {
         res.sampled = simulate_sampled(c, s.sampled, opt, [&](const SampledRow& r) { take(r.row); });
@@ -436,7 +437,8 @@ inline std::string summary_json(const RunResult& r) {
     w.end_object();
   }
   if (r.controller.kind == ControllerKind::BacklashInverse)
-    w.field("inverse_width", r.controller.inverse_width > 0 ? r.controller.inverse_width : c.nominal.d / 10.0)
+    w.field("inverse_width", r.controller.inverse_width > 0 ? r.controller.inverse_width
+                                                            : BacklashInverse::from_rule(c.nominal.d).width)
         .field("gamma_compensation", false);
   w.end_object();
   if (r.controller.kind != ControllerKind::Ladrc && r.controller.kind != ControllerKind::Pid) {
