@@ -17,6 +17,7 @@
 
 #include "adrc/control_loop.hpp"
 #include "asymmetric.hpp"
+#include "controller_checks.hpp"
 
 namespace {
 
@@ -66,14 +67,7 @@ TEST(LinearEso, RampDisturbanceLeavesTheErrorsItsBandwidthPredicts) {
   }
 }
 
-// Coefficients of ∏(s − λi), highest power first.
-Eigen::VectorXd char_poly_of_roots(const Eigen::VectorXcd& r) {
-  Eigen::VectorXcd c = Eigen::VectorXcd::Zero(r.size() + 1);
-  c(0) = 1.0;
-  for (int k = 0; k < r.size(); ++k)
-    for (int i = k + 1; i >= 1; --i) c(i) -= r(k) * c(i - 1);
-  return c.real();
-}
+using adrc_test::poly_of_roots;
 
 TEST(DiscreteLinearEso, ErrorMatrixHasTheTripleEigenvalueExpOfMinusOmegaTs) {
   for (double ts : {1e-4, 8.84e-4, 4.42e-3}) {
@@ -81,7 +75,7 @@ TEST(DiscreteLinearEso, ErrorMatrixHasTheTripleEigenvalueExpOfMinusOmegaTs) {
     const adrc::DiscreteLinearEso<double> d(wo, 3.0, ts);
     const Eigen::RowVector3d C(1, 0, 0);
     const Eigen::Matrix3d E = (Eigen::Matrix3d::Identity() - d.gain() * C) * d.phi();
-    const Eigen::VectorXd got = char_poly_of_roots(Eigen::EigenSolver<Eigen::Matrix3d>(E).eigenvalues());
+    const Eigen::VectorXd got = poly_of_roots(Eigen::EigenSolver<Eigen::Matrix3d>(E).eigenvalues());
     const Eigen::Vector4d want(1.0, -3 * beta, 3 * beta * beta, -beta * beta * beta);  // (z − β)³
     for (int i = 0; i < 4; ++i) EXPECT_NEAR(got(i), want(i), 1e-12) << "ts=" << ts << " i=" << i;
     // Φ, Γ are the exact ZOH of the chain: Φ = e^{A·Ts}, Γ = ∫ e^{A·s} ds · B.
@@ -112,10 +106,10 @@ TEST(CascadedLadrc, InnerStageOnADoubleIntegratorHasThePromisedPoles) {
   };
   Eigen::Matrix<double, 5, 5> A;
   for (int j = 0; j < 5; ++j) A.col(j) = f(Eigen::Matrix<double, 5, 1>::Unit(j));
-  const Eigen::VectorXd got = char_poly_of_roots(Eigen::EigenSolver<Eigen::Matrix<double, 5, 5>>(A).eigenvalues());
+  const Eigen::VectorXd got = poly_of_roots(Eigen::EigenSolver<Eigen::Matrix<double, 5, 5>>(A).eigenvalues());
   Eigen::VectorXcd roots(5);
   roots << -70.0, -70.0, -260.0, -260.0, -260.0;
-  const Eigen::VectorXd want = char_poly_of_roots(roots);
+  const Eigen::VectorXd want = poly_of_roots(roots);
   for (int i = 0; i < 6; ++i) EXPECT_NEAR(got(i), want(i), 1e-9 * std::abs(want(i))) << i;
 }
 
@@ -165,43 +159,11 @@ TEST(CascadedLadrc, EngagedLoopMatchesTheHandBuiltStateMatrix) {
   EXPECT_LT(ev.real().maxCoeff(), 0.0);
 }
 
-// The sampled form converges to the continuous one as Ts → 0 (first order): the engaged
-// asymmetric plant under ZOH (RK4 substeps), 1 s of a 5 mm / 2 rad/s sine.
-double sampled_vs_continuous(double ts) {
-  const adrc::PlantParameters<double> p = adrc_test::asymmetric_nominal();
-  const CascadedLadrc<double> c(p, LadrcParameters<double>::from_rule(p, 140.0));
-  const adrc::TwoMassPlant<double> plant(p, adrc_test::asymmetric_truth());
-  const adrc::SineReference<double> ref(0.005, 2.0);
-  const adrc::ControlLoop<CascadedLadrc<double>> loop(plant, c, ref);
-  const auto disc = c.discretize(ts);
-  Eigen::Matrix<double, 10, 1> X = Eigen::Matrix<double, 10, 1>::Zero();  // continuous, RK4 at 1e-5
-  Eigen::Vector4d x = Eigen::Vector4d::Zero();
-  CascadedLadrc<double>::State z = CascadedLadrc<double>::State::Zero();
-  const int sub = std::max(1, static_cast<int>(std::lround(ts / 1e-5)));
-  const double h = ts / sub;
-  double worst = 0;
-  const long n = std::lround(1.0 / ts);
-  for (long k = 0; k < n; ++k) {
-    const double t = static_cast<double>(k) * ts;
-    const auto s = disc.step(t, z, {x(0), x(2)}, ref(t));
-    z = s.next;
-    for (int j = 0; j < sub; ++j) {
-      const double tj = t + j * h;
-      auto fp = [&](const Eigen::Vector4d& xs) { return plant.derivative(xs, s.u); };
-      const Eigen::Vector4d a1 = fp(x), a2 = fp(x + h / 2 * a1), a3 = fp(x + h / 2 * a2), a4 = fp(x + h * a3);
-      x += h / 6 * (a1 + 2 * a2 + 2 * a3 + a4);
-      const auto k1 = loop.derivative(tj, X), k2 = loop.derivative(tj + h / 2, X + h / 2 * k1),
-                 k3 = loop.derivative(tj + h / 2, X + h / 2 * k2), k4 = loop.derivative(tj + h, X + h * k3);
-      X += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
-    }
-    worst = std::max(worst, std::abs(x(2) - X(2)));
-  }
-  EXPECT_GT(std::abs(X.head<4>().cwiseAbs().maxCoeff()), 1e-3);
-  return worst;
-}
-
+// The sampled form converges to the continuous one as Ts → 0 (first order; tests/controller_checks.hpp).
 TEST(CascadedLadrc, SampledFormConvergesToTheContinuousOne) {
-  const double a = sampled_vs_continuous(1e-3), b = sampled_vs_continuous(1e-4);
+  const auto p = adrc_test::asymmetric_nominal();
+  const CascadedLadrc<double> c(p, LadrcParameters<double>::from_rule(p, 140.0));
+  const double a = adrc_test::sampled_vs_continuous(c, 1e-3), b = adrc_test::sampled_vs_continuous(c, 1e-4);
   EXPECT_LT(b, 0.2 * a);
   EXPECT_LT(b, 1e-4);  // against a 5 mm reference
 }

@@ -16,6 +16,7 @@
 
 #include "adrc/control_loop.hpp"
 #include "asymmetric.hpp"
+#include "controller_checks.hpp"
 
 namespace pid_test {
 
@@ -25,14 +26,7 @@ using Pid = CascadedPid<double>;
 
 static_assert(adrc::is_controller<Pid>);
 
-// Coefficients of ∏(s − λi), highest power first.
-Eigen::VectorXd poly_of_roots(const Eigen::VectorXcd& r) {
-  Eigen::VectorXcd c = Eigen::VectorXcd::Zero(r.size() + 1);
-  c(0) = 1.0;
-  for (int k = 0; k < r.size(); ++k)
-    for (int i = k + 1; i >= 1; --i) c(i) -= r(k) * c(i - 1);
-  return c.real();
-}
+using adrc_test::poly_of_roots;
 
 template <int N>
 void expect_poles(const Eigen::Matrix<double, N, N>& A, const Eigen::VectorXcd& want_roots) {
@@ -161,43 +155,11 @@ TEST(CascadedPid, SampledStepIsTheFilteredDifferenceByHand) {
   EXPECT_NEAR(sf.u, gf.kpi * (x1rf + 3e-4) - gf.kdi * (-3e-4 + 5e-4) / 0.01, 1e-9 * std::abs(sf.u));
 }
 
-// The sampled form converges to the continuous one as Ts → 0 (first order): the engaged
-// asymmetric plant under ZOH (RK4 substeps), 1 s of a 5 mm / 2 rad/s sine.
-double sampled_vs_continuous(double ts) {
-  const adrc::PlantParameters<double> p = adrc_test::asymmetric_nominal();
-  const Pid c(p, PidParameters<double>::from_rule(p, 140.0));
-  const adrc::TwoMassPlant<double> plant(p, adrc_test::asymmetric_truth());
-  const adrc::SineReference<double> ref(0.005, 2.0);
-  const adrc::ControlLoop<Pid> loop(plant, c, ref);
-  const auto disc = c.discretize(ts);
-  Eigen::Matrix<double, 7, 1> X = Eigen::Matrix<double, 7, 1>::Zero();
-  Eigen::Vector4d x = Eigen::Vector4d::Zero();
-  Pid::State z = Pid::State::Zero();
-  const int sub = std::max(1, static_cast<int>(std::lround(ts / 1e-5)));
-  const double h = ts / sub;
-  double worst = 0;
-  const long n = std::lround(1.0 / ts);
-  for (long k = 0; k < n; ++k) {
-    const double t = static_cast<double>(k) * ts;
-    const auto s = disc.step(t, z, {x(0), x(2)}, ref(t));
-    z = s.next;
-    for (int j = 0; j < sub; ++j) {
-      const double tj = t + j * h;
-      auto fp = [&](const Eigen::Vector4d& xs) { return plant.derivative(xs, s.u); };
-      const Eigen::Vector4d a1 = fp(x), a2 = fp(x + h / 2 * a1), a3 = fp(x + h / 2 * a2), a4 = fp(x + h * a3);
-      x += h / 6 * (a1 + 2 * a2 + 2 * a3 + a4);
-      const auto k1 = loop.derivative(tj, X), k2 = loop.derivative(tj + h / 2, X + h / 2 * k1),
-                 k3 = loop.derivative(tj + h / 2, X + h / 2 * k2), k4 = loop.derivative(tj + h, X + h * k3);
-      X += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
-    }
-    worst = std::max(worst, std::abs(x(2) - X(2)));
-  }
-  EXPECT_GT(std::abs(X.head<4>().cwiseAbs().maxCoeff()), 1e-3);
-  return worst;
-}
-
+// The sampled form converges to the continuous one as Ts → 0 (first order; tests/controller_checks.hpp).
 TEST(CascadedPid, SampledFormConvergesToTheContinuousOne) {
-  const double a = sampled_vs_continuous(1e-3), b = sampled_vs_continuous(1e-4);
+  const auto p = adrc_test::asymmetric_nominal();
+  const Pid c(p, PidParameters<double>::from_rule(p, 140.0));
+  const double a = adrc_test::sampled_vs_continuous(c, 1e-3), b = adrc_test::sampled_vs_continuous(c, 1e-4);
   EXPECT_LT(b, 0.2 * a);
   EXPECT_LT(b, 1e-4);  // against a 5 mm reference
 }
