@@ -37,11 +37,6 @@ struct Case {
   double mc_p50 = 0, mc_p95 = 0;   ///< [m]; +inf when a diverged run sits at the rank
 };
 
-// Nearest-rank percentile q of the sorted values.
-double percentile(const std::vector<double>& v, double q) {
-  const auto rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size())));
-  return v[std::min(v.size(), std::max<std::size_t>(rank, 1)) - 1];
-}
 
 }  // namespace
 
@@ -114,8 +109,8 @@ int main(int argc, char** argv) {
       }
       std::sort(bands.begin(), bands.end());
       c.mc_n = mc;
-      c.mc_p50 = percentile(bands, 0.5);
-      c.mc_p95 = percentile(bands, 0.95);
+      c.mc_p50 = adrc::sim::percentile_sorted(bands, 0.5);
+      c.mc_p95 = adrc::sim::percentile_sorted(bands, 0.95);
     }
   adrc::sim::JsonWriter w;
   std::string md =
@@ -129,17 +124,8 @@ int main(int argc, char** argv) {
     w.begin_object();
     w.field("controller", name).field("run", c.run);
     w.key("parameters").begin_object();
-    if (c.controller.kind == ControllerKind::Ladrc) {
-      const auto& l = c.controller.ladrc;
-      w.field("omega_c", l.omega_c).field("omega_o", l.omega_o).field("omega_ci", l.omega_ci).field("omega_oi", l.omega_oi);
-      w.field("u_limit", l.u_limit);
-    } else if (c.controller.kind == ControllerKind::Pid) {
-      const auto& p = c.controller.pid;
-      const auto g = p.gains(adrc::PlantParameters<double>{});
-      w.field("omega_c", p.omega_c).field("omega_ci", p.omega_ci).field("n_filter", p.n_filter);
-      w.field("u_limit", p.u_limit);
-      w.field("kp", g.kp).field("ki", g.ki).field("kd", g.kd).field("tau", g.tau);
-      w.field("kp_i", g.kpi).field("kd_i", g.kdi).field("tau_i", g.taui);
+    if (c.controller.kind == ControllerKind::Ladrc || c.controller.kind == ControllerKind::Pid) {
+      adrc::sim::baseline_parameter_fields(w, c.controller, adrc::PlantParameters<double>{});
     } else {
       const adrc::ControllerGains<double> g;
       const adrc::ObserverGains<double> o;

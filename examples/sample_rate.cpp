@@ -115,13 +115,9 @@ int main(int argc, char** argv) {
     try {
       const adrc::sim::PaperRun& run = adrc::sim::paper_run(c.run);
       const adrc::sim::SolverSettings s = adrc::sim::experiment_settings(so);
-      if (c.controller.kind == adrc::sim::ControllerKind::PaperAdrc) {
-        c.res = examples::run_paper(run, s, opt);
-      } else {
-        adrc::sim::RunOutput out;
-        out.keep_rows = false;
-        c.res = adrc::sim::run_config(run, adrc::sim::paper_config(run, s), c.controller, s, opt, out);
-      }
+      adrc::sim::RunOutput out;
+      out.keep_rows = false;
+      c.res = adrc::sim::run_config(run, adrc::sim::paper_config(run, s), c.controller, s, opt, out);
     } catch (const adrc::solver_error& e) {
       c.diverged = true;
       c.error = e.what();

@@ -23,15 +23,14 @@
 #include <CLI/CLI.hpp>
 
 #include <adrc/sim/monte_carlo.hpp>
+#include <adrc/sim/parallel.hpp>
 #include <adrc/sim/tuner.hpp>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <limits>
-#include <mutex>
 #include <string>
 #include <thread>
 #include <unistd.h>
@@ -90,29 +89,7 @@ Param parse_param(const std::string& text, const std::vector<Scenario>& scenario
 
 double percentile90(std::vector<double> v) {
   std::sort(v.begin(), v.end());
-  const auto rank = static_cast<std::size_t>(std::ceil(0.9 * static_cast<double>(v.size())));
-  return v[std::min(v.size(), std::max<std::size_t>(rank, 1)) - 1];
-}
-
-void parallel_for(std::size_t n, unsigned threads, const std::function<void(std::size_t)>& body) {
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr error;
-  std::mutex m;
-  auto worker = [&] {
-    for (std::size_t i; (i = next++) < n;) {
-      try {
-        body(i);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(m);
-        if (!error) error = std::current_exception();
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < std::min<std::size_t>(threads, n); ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
+  return adrc::sim::percentile_sorted(v, 0.9);
 }
 
 std::string csv_escape(std::string s) {
@@ -201,7 +178,7 @@ int main(int argc, char** argv) {
     long count = 0;
     auto evaluate = [&](const std::vector<double>& p) {
       std::vector<double> band(jobs), umax(jobs);
-      parallel_for(jobs, threads, [&](std::size_t j) {
+      adrc::sim::parallel_for(jobs, threads, [&](std::size_t j) {
         const std::size_t si = j % scenarios.size();
         const long d = static_cast<long>(j / scenarios.size());
         Scenario s = with(scenarios[si], p);

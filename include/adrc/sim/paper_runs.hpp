@@ -363,6 +363,27 @@ RunResult run_paper(const PaperRun& run, const SolverSettings& s,
   return run_config(run, paper_config(run, s), s, opt);
 }
 
+/// The parameters of a LADRC or PID controller c as fields of the open JSON object (the PID's
+/// also with the gains its rule gives for the nominal plant, as a "gains" object); nothing for
+/// the other kinds, whose parameters live in the ClosedLoopConfig.
+inline void baseline_parameter_fields(JsonWriter& w, const ControllerSpec& c, const PlantParameters<double>& nominal) {
+  if (c.kind == ControllerKind::Ladrc) {
+    const auto& l = c.ladrc;
+    w.field("omega_c", l.omega_c).field("omega_o", l.omega_o).field("omega_ci", l.omega_ci).field("omega_oi", l.omega_oi);
+    w.field("u_limit", l.u_limit);
+  }
+  if (c.kind == ControllerKind::Pid) {
+    const auto& p = c.pid;
+    w.field("omega_c", p.omega_c).field("omega_ci", p.omega_ci).field("n_filter", p.n_filter);
+    w.field("u_limit", p.u_limit);
+    const auto g = p.gains(nominal);
+    w.key("gains").begin_object();
+    w.field("kp", g.kp).field("ki", g.ki).field("kd", g.kd).field("tau", g.tau);
+    w.field("kp_i", g.kpi).field("kd_i", g.kdi).field("tau_i", g.taui);
+    w.end_object();
+  }
+}
+
 /// The summary JSON of a run (keys as specified for build/reproduce/summary/<run>.json).
 inline std::string summary_json(const RunResult& r) {
   JsonWriter w;
@@ -421,21 +442,7 @@ inline std::string summary_json(const RunResult& r) {
   }
   w.key("controller").begin_object();
   w.field("kind", to_string(r.controller.kind));
-  if (r.controller.kind == ControllerKind::Ladrc) {
-    const auto& l = r.controller.ladrc;
-    w.field("omega_c", l.omega_c).field("omega_o", l.omega_o).field("omega_ci", l.omega_ci).field("omega_oi", l.omega_oi);
-    w.field("u_limit", l.u_limit);
-  }
-  if (r.controller.kind == ControllerKind::Pid) {
-    const auto& p = r.controller.pid;
-    w.field("omega_c", p.omega_c).field("omega_ci", p.omega_ci).field("n_filter", p.n_filter);
-    w.field("u_limit", p.u_limit);
-    const auto g = p.gains(c.nominal);
-    w.key("gains").begin_object();
-    w.field("kp", g.kp).field("ki", g.ki).field("kd", g.kd).field("tau", g.tau);
-    w.field("kp_i", g.kpi).field("kd_i", g.kdi).field("tau_i", g.taui);
-    w.end_object();
-  }
+  baseline_parameter_fields(w, r.controller, c.nominal);
   if (r.controller.kind == ControllerKind::BacklashInverse)
     w.field("inverse_width", r.controller.inverse_width > 0 ? r.controller.inverse_width
                                                             : BacklashInverse::from_rule(c.nominal.d).width)
