@@ -5,7 +5,8 @@
 # experiment-emulation ablation experiment_ablation.md; and the sample-rate sweep under
 # build/sample_rate/ (scripts/sample_rate.sh, docs/sample_rate.md); and the controller
 # comparison under build/compare/ (scripts/compare.sh, docs/comparison.md); and one fair tuning
-# round under build/tune_round/ (scripts/tune_round.sh, docs/tuning.md).
+# round under build/tune_round/ (scripts/tune_round.sh, docs/tuning.md); and the limit-cycle
+# analysis under build/limit_cycle/ (docs/limit_cycle.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
@@ -25,6 +26,11 @@ build/examples/convergence_study --out "$out/convergence.md"
 echo
 echo "Inner-loop gain scan (nonlinear loop, Euler):"
 build/examples/gain_scan --out "$out/gain_scan.md"
+echo
+echo "The Gamma_hat limit cycle: harmonic balance against simulation (docs/limit_cycle.md):"
+mkdir -p build/limit_cycle
+build/examples/limit_cycle --out build/limit_cycle >/dev/null
+echo "build/limit_cycle/limit_cycle.md"
 echo
 echo "Experiment emulation, one effect at a time:"
 build/examples/experiment_ablation --out "$out/experiment_ablation.md"

@@ -13,4 +13,5 @@
 #include "adrc/sliding_mode_observer.hpp"
 #include "adrc/switching.hpp"
 #include "adrc/cascade_analysis.hpp"
+#include "adrc/describing_function.hpp"
 #include "adrc/sampled_controller.hpp"
