@@ -106,8 +106,8 @@ int main(int argc, char** argv) {
                  "print a built-in paper scenario as an editable file; one of:" + run_names())
       ->type_name("NAME");
   app.add_option("--controller", print_controller,
-                 "with --print-scenario: the controller of the printed scenario (paper_adrc, ladrc, pid "
-                 "or backlash_inverse; its parameters at their tuning-rule defaults)")
+                 "with --print-scenario: the controller of the printed scenario (paper_adrc, ladrc, pid, backlash_inverse "
+                 "or play_inverse; its parameters at their tuning-rule defaults)")
       ->type_name("KIND");
   app.add_option("--max-wall", max_wall,
                  "stop the run after this many seconds of wall time (exit 4, no output files)")

@@ -54,6 +54,7 @@ struct ControllerGains {
 struct Compensation {
   bool gamma = false;  ///< add Γ̃ in x1r (35)
   bool psi = false;    ///< add Ψ̃ in u (36)
+  bool inverse = true; ///< apply the backlash inverse, when the controller has one
 };
 
 /// What the controller reads in one evaluation.
@@ -66,6 +67,9 @@ struct ControllerInput {
   Scalar e4_hat = Scalar(0);      ///< ẽ4 from (27) [m/s]
   Scalar gamma_hat = Scalar(0);   ///< Γ̃ [m/s²]
   Scalar psi_hat = Scalar(0);     ///< Ψ̃ [m/s²]
+  /// Held spring-2 deflection estimate p̂ [m] of a hysteresis-aware inverse (adrc/play_inverse_adrc.hpp);
+  /// 0 = the memoryless dead-zone inverse of adrc/backlash_inverse.hpp.
+  Scalar deflection_hat = Scalar(0);
 };
 
 template <typename Scalar = double>
@@ -117,9 +121,9 @@ class CascadedController {
     out.e1 = in.y2 - in.ref.r;
     out.e2_hat = in.x4_hat - in.ref.rd;
     out.x1r = virtual_reference(in.ref, out.e1, out.e2_hat, comp.gamma ? in.gamma_hat : Scalar(0));
-    if (inverse_.enabled()) {
+    if (inverse_.enabled() && comp.inverse) {
       using std::tanh;
-      out.x1r += p_.d / Scalar(2) * tanh((out.x1r - in.y2) / Scalar(inverse_.width));
+      out.x1r += p_.d / Scalar(2) * tanh((out.x1r - in.y2 + in.deflection_hat) / Scalar(inverse_.width));
     }
     out.e3 = in.y1 - out.x1r;
     out.u = control(in.y2, out.x1r, out.e3, in.e4_hat, comp.psi ? in.psi_hat : Scalar(0));

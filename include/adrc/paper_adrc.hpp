@@ -23,6 +23,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <limits>
 #include <vector>
 
 #include "adrc/butterworth.hpp"
@@ -53,8 +54,12 @@ struct ObserverGains {
 struct CompensationSchedule {
   double gamma_on = 20.0;
   double psi_on = 40.0;
-  Compensation at(double t) const { return {t >= gamma_on, t >= psi_on}; }
+  /// When a backlash inverse (if any) switches on [s]; −∞ = always (the backlash-inverse baseline).
+  double inverse_on = -std::numeric_limits<double>::infinity();
+  Compensation at(double t) const { return {t >= gamma_on, t >= psi_on, t >= inverse_on}; }
   void validate() const {
+    if (std::isnan(inverse_on))
+      detail::fail("CompensationSchedule", "inverse_on", inverse_on, "switch time [s]", "not NaN");
     if (std::isnan(gamma_on))
       detail::fail("CompensationSchedule", "gamma_on", gamma_on, "switch time [s]", "not NaN");
     if (std::isnan(psi_on))
@@ -139,9 +144,11 @@ class PaperAdrc {
   double gamma_scale() const { return gamma_scale_; }
 
   /// Every intermediate signal of the evaluation at (t, z, y, ref).
+  /// `deflection_hat`: p̂ [m] for a hysteresis-aware inverse (ControllerInput), else 0.
   PaperAdrcEval<Scalar> evaluate_all(const Scalar& t, const State& z, const Measurement<Scalar>& y,
-                                     const ReferenceSample<Scalar>& ref) const {
-    const PaperAdrcLaw<Scalar> l = law(t, z, y, ref);
+                                     const ReferenceSample<Scalar>& ref,
+                                     const Scalar& deflection_hat = Scalar(0)) const {
+    const PaperAdrcLaw<Scalar> l = law(t, z, y, ref, deflection_hat);
     PaperAdrcEval<Scalar> s;
     s.ctrl = l.ctrl;
     s.comp = l.comp;
@@ -158,7 +165,7 @@ class PaperAdrc {
 
   /// The laws and the observers' drifts at (t, z, y, ref) (PaperAdrcLaw).
   PaperAdrcLaw<Scalar> law(const Scalar& t, const State& z, const Measurement<Scalar>& y,
-                           const ReferenceSample<Scalar>& ref) const {
+                           const ReferenceSample<Scalar>& ref, const Scalar& deflection_hat = Scalar(0)) const {
     PaperAdrcLaw<Scalar> l;
     l.comp = schedule_.at(detail::value_of(t));
     ControllerInput<Scalar> in;
@@ -169,6 +176,7 @@ class PaperAdrc {
     in.e4_hat = z(kE4Hat);
     in.gamma_hat = z(kGamma);
     in.psi_hat = z(kPsi);
+    in.deflection_hat = deflection_hat;
     l.ctrl = controller_.compute(in, l.comp);
     const Scalar u = l.ctrl.u;
     l.drift_e = -k12_m1_ * l.ctrl.e3 + k2_m1_ * y.y2 - k12_m1_ * l.ctrl.x1r + ka_m1_ * u;
@@ -189,7 +197,7 @@ class PaperAdrc {
   /// The compensation switch times in (t0, t1).
   std::vector<double> events(double t0, double t1) const {
     std::vector<double> e;
-    for (double ts : {schedule_.gamma_on, schedule_.psi_on})
+    for (double ts : {schedule_.gamma_on, schedule_.psi_on, schedule_.inverse_on})
       if (ts > t0 && ts < t1) e.push_back(ts);
     return e;
   }

@@ -115,8 +115,20 @@ check 0 "wrote out/fig09_tracking_d0.01.csv" -- ladrc.json "${short[@]}" --out o
 head -1 out/fig09_tracking_d0.01.csv | grep -q 'z3 \[m/s^2\],w1 \[m\]' || { echo "FAIL: LADRC CSV header"; fails=$((fails + 1)); }
 grep -q '"kind": "ladrc"' out/fig09_tracking_d0.01.json || { echo "FAIL: LADRC summary lacks its kind"; fails=$((fails + 1)); }
 rm -f out/*
-check 2 "gains.kp1 is set but has no effect with solver.kind = cvode, controller.kind = ladrc: it applies only with controller.kind = paper_adrc or backlash_inverse" \
+check 2 "gains.kp1 is set but has no effect with solver.kind = cvode, controller.kind = ladrc: it applies only with controller.kind = paper_adrc, backlash_inverse or play_inverse" \
   -- ladrc.json "${short[@]}" --set gains.kp1=100 --out out
+# The improved design (play_inverse): its keys printed, its columns, Γ̃'s scale refused for it.
+"$tool" --print-scenario fig12_tracking_d0.01_exp --controller play_inverse >play.json || { echo "FAIL: --controller play_inverse"; exit 1; }
+grep -q '"kappa": 1000' play.json || { echo "FAIL: play_inverse scenario lacks kappa"; fails=$((fails + 1)); }
+grep -q '"gamma_scale"' play.json && { echo "FAIL: play_inverse scenario prints filter.gamma_scale"; fails=$((fails + 1)); }
+check 0 "wrote out/fig12_tracking_d0.01_exp.csv" -- play.json "${short[@]}" --out out
+head -1 out/fig12_tracking_d0.01_exp.csv | grep -q 'Psi_hat \[m/s^2\],deflection_hat \[m\]' || { echo "FAIL: play_inverse CSV header"; fails=$((fails + 1)); }
+grep -q '"kind": "play_inverse"' out/fig12_tracking_d0.01_exp.json || { echo "FAIL: play_inverse summary lacks its kind"; fails=$((fails + 1)); }
+rm -f out/*
+check 2 "controller.kind = play_inverse: it applies only with controller.kind = paper_adrc or backlash_inverse" \
+  -- play.json "${short[@]}" --set filter.gamma_scale=0.5 --out out
+check 2 "play_inverse.kappa = 0: relaxation rate" -- play.json "${short[@]}" --set play_inverse.kappa=0 --out out
+check 2 "play_inverse.width is set but has no effect" -- fig08.json "${short[@]}" --set play_inverse.width=1e-3 --out out
 check 2 "LadrcParameters.omega_o" -- ladrc.json "${short[@]}" --set ladrc.omega_o=1 --out out
 check 2 "ladrc.omega_ci is set but has no effect" -- fig08.json "${short[@]}" --set ladrc.omega_ci=50 --out out
 # The cascaded PID, on a sampled experiment emulation: its rule's parameters with the

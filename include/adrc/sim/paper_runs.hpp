@@ -32,6 +32,7 @@
 #include "adrc/control_loop.hpp"
 #include "adrc/ladrc_controller.hpp"
 #include "adrc/pid_controller.hpp"
+#include "adrc/play_inverse_adrc.hpp"
 #include "adrc/sim/json.hpp"
 #include "adrc/sim/metrics.hpp"
 #include "adrc/sim/recorder.hpp"
@@ -111,13 +112,14 @@ inline const PaperRun& paper_run(const std::string& name) {
 ///                    backlash inverse on x1r (adrc/backlash_inverse.hpp), width by
 ///                    the rule width = d/10 of the nominal gap — the smoothness 1/ρ = d/10 of
 ///                    the model's own Sat (4) — unless given.
-enum class ControllerKind { PaperAdrc, Ladrc, Pid, BacklashInverse };
+enum class ControllerKind { PaperAdrc, Ladrc, Pid, BacklashInverse, PlayInverse };
 
 inline const char* to_string(ControllerKind k) {
   switch (k) {
     case ControllerKind::Ladrc: return "ladrc";
     case ControllerKind::Pid: return "pid";
     case ControllerKind::BacklashInverse: return "backlash_inverse";
+    case ControllerKind::PlayInverse: return "play_inverse";
     case ControllerKind::PaperAdrc: break;
   }
   return "paper_adrc";
@@ -131,7 +133,9 @@ struct ControllerSpec {
   LadrcParameters<double> ladrc{};  ///< ControllerKind::Ladrc
   PidParameters<double> pid{};      ///< ControllerKind::Pid
   double inverse_width = 0.0;       ///< ControllerKind::BacklashInverse [m]; 0 = the rule d/10
+  PlayInverseParameters play_inverse{};  ///< ControllerKind::PlayInverse
   void validate() const {
+    if (kind == ControllerKind::PlayInverse) play_inverse.validate();
     if (kind == ControllerKind::Ladrc) ladrc.validate();
     if (kind == ControllerKind::Pid) pid.validate();
     detail::require_nonnegative("ControllerSpec", "inverse_width", inverse_width,
@@ -161,6 +165,7 @@ inline ControllerSpec rule_controller(ControllerKind k, const PlantParameters<do
 inline RowLayout row_layout(const ControllerSpec& c) {
   if (c.kind == ControllerKind::Ladrc) return control_loop_layout<CascadedLadrc<double>>();
   if (c.kind == ControllerKind::Pid) return control_loop_layout<CascadedPid<double>>();
+  if (c.kind == ControllerKind::PlayInverse) return control_loop_layout<PlayInverseAdrc<double>>();
   return paper_layout();
 }
 
@@ -297,6 +302,10 @@ RunResult run_config(const PaperRun& meta, const ClosedLoopConfig<double>& cfg,
       run_control_loop(CascadedLadrc<double>(res.config.nominal, controller.ladrc));
     } else if (controller.kind == ControllerKind::Pid) {
       run_control_loop(CascadedPid<double>(res.config.nominal, controller.pid));
+    } else if (controller.kind == ControllerKind::PlayInverse) {
+      const ClosedLoopConfig<double>& c = res.config;
+      run_control_loop(PlayInverseAdrc<double>(c.nominal, c.gains, c.observer, c.filter, c.phi, c.schedule,
+                                               controller.play_inverse));
     } else if (controller.kind == ControllerKind::BacklashInverse) {
       // The paper's loop with the inverse and without Γ̃; the metrics keep the run's phases.
       ClosedLoopConfig<double> c = res.config;
@@ -443,6 +452,10 @@ inline std::string summary_json(const RunResult& r) {
   w.key("controller").begin_object();
   w.field("kind", to_string(r.controller.kind));
   baseline_parameter_fields(w, r.controller, c.nominal);
+  if (r.controller.kind == ControllerKind::PlayInverse) {
+    w.field("inverse_width", r.controller.play_inverse.effective_width(c.nominal.d));
+    w.field("play_kappa", r.controller.play_inverse.kappa).field("gamma_compensation", false);
+  }
   if (r.controller.kind == ControllerKind::BacklashInverse)
     w.field("inverse_width", r.controller.inverse_width > 0 ? r.controller.inverse_width
                                                             : BacklashInverse::from_rule(c.nominal.d).width)

@@ -305,6 +305,13 @@ struct has_discrete_signals<D, State, std::void_t<decltype(std::declval<const D&
                                           std::declval<const State&>(), Measurement<double>{},
                                           ReferenceSample<double>{}))>> : std::true_type {};
 
+template <typename D, typename State, typename = void>
+struct has_discrete_signals_t : std::false_type {};
+template <typename D, typename State>
+struct has_discrete_signals_t<D, State, std::void_t<decltype(std::declval<const D&>().signals(
+                                            0.0, std::declval<const State&>(), Measurement<double>{},
+                                            ReferenceSample<double>{}))>> : std::true_type {};
+
 /// Any controller of adrc/controller_concept.hpp in the loop, by its sampled form; its rows
 /// carry the common columns and the controller's signals at z_k.
 template <typename Controller>
@@ -316,7 +323,9 @@ class ControllerAdapter {
     if (record) {
       // The sampled form's own signals when it has them (what step() computes from z_k), else
       // the continuous form's at z_k.
-      if constexpr (has_discrete_signals<decltype(disc_), typename Controller::State>::value)
+      if constexpr (has_discrete_signals_t<decltype(disc_), typename Controller::State>::value)
+        sig_ = disc_.signals(t, z_, y, ref);
+      else if constexpr (has_discrete_signals<decltype(disc_), typename Controller::State>::value)
         sig_ = disc_.signals(z_, y, ref);
       else
         sig_ = c_.signals(t, z_, y, ref);

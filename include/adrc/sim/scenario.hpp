@@ -476,9 +476,9 @@ inline const std::vector<ScenarioKey>& scenario_keys() {
       v.push_back(only_for(k, {SolverKind::Sampled}, "solver.kind = sampled"));
     }
     v.push_back(choice<ControllerKind>(
-        "controller.kind", "paper_adrc (observers (27)/(28), filters (34), cascade (35)/(36)), ladrc (cascaded linear ADRC), pid (cascaded PID: PID on x3, PD on x1) or backlash_inverse (the cascade without Gamma_hat plus a smooth backlash inverse on x1r)",
+        "controller.kind", "paper_adrc (observers (27)/(28), filters (34), cascade (35)/(36)), ladrc (cascaded linear ADRC), pid (cascaded PID: PID on x3, PD on x1), backlash_inverse (the cascade without Gamma_hat plus a smooth backlash inverse on x1r) or play_inverse (the improved design: the cascade with a hysteresis-aware inverse on a play model of x3 - x1 instead of Gamma_hat)",
         {{"paper_adrc", ControllerKind::PaperAdrc}, {"ladrc", ControllerKind::Ladrc}, {"pid", ControllerKind::Pid},
-         {"backlash_inverse", ControllerKind::BacklashInverse}},
+         {"backlash_inverse", ControllerKind::BacklashInverse}, {"play_inverse", ControllerKind::PlayInverse}},
         [](Scenario& s) -> ControllerKind& { return s.controller.kind; }));
     {
       const std::pair<const char*, const char*> ladrc[4] = {
@@ -524,19 +524,32 @@ inline const std::vector<ScenarioKey>& scenario_keys() {
       k.applies_to = "controller.kind = backlash_inverse";
       v.push_back(k);
     }
-    // The paper controller's own parameters (which the backlash inverse shares) have no effect
-    // on LADRC or the PID.
+    {
+      auto play_key = [&](ScenarioKey k) {
+        k.applies = [](const Scenario& s) { return s.controller.kind == ControllerKind::PlayInverse; };
+        k.applies_to = "controller.kind = play_inverse";
+        v.push_back(k);
+      };
+      play_key(number("play_inverse.width", "m", "smoothing width w of the hysteresis-aware inverse; 0 = the rule d/10",
+                      C::NonNegative, [](Scenario& s) -> double& { return s.controller.play_inverse.width; }));
+      play_key(number("play_inverse.kappa", "1/s", "relaxation rate of the continuous play model of x3 - x1 (sampled: exact operator)",
+                      C::Positive, [](Scenario& s) -> double& { return s.controller.play_inverse.kappa; }));
+    }
+    // The paper controller's own parameters (which the backlash inverses share) have no effect
+    // on LADRC or the PID; the play inverse never feeds Γ̃ forward and samples by Euler only.
     for (ScenarioKey& k : v) {
       const bool paper_only = k.key.rfind("gains.", 0) == 0 || k.key.rfind("observer.", 0) == 0 ||
                               k.key.rfind("filter.", 0) == 0 || k.key == "solver.switching" ||
                               k.key == "solver.epsilon" || k.key == "sampled.discretization";
       if (!paper_only) continue;
+      const bool not_play = k.key == "filter.gamma_scale" || k.key == "sampled.discretization";
       auto before = k.applies;
-      k.applies = [before](const Scenario& s) {
+      k.applies = [before, not_play](const Scenario& s) {
         return s.controller.kind != ControllerKind::Ladrc && s.controller.kind != ControllerKind::Pid &&
-               (!before || before(s));
+               !(not_play && s.controller.kind == ControllerKind::PlayInverse) && (!before || before(s));
       };
-      k.applies_to = "controller.kind = paper_adrc or backlash_inverse" +
+      k.applies_to = std::string(not_play ? "controller.kind = paper_adrc or backlash_inverse"
+                                          : "controller.kind = paper_adrc, backlash_inverse or play_inverse") +
                      (k.applies_to.empty() ? std::string() : ", " + k.applies_to);
     }
     v.push_back(number("simulation.t_final", "s", "horizon", C::Positive,

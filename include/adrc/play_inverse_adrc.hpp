@@ -1,0 +1,182 @@
+// adrc/play_inverse_adrc.hpp — the improved controller of docs/improved.md: the paper's cascade
+// (35)/(36) with its observers (27)/(28) and filters (34), in which the Γ̃ stage is replaced by a
+// hysteresis-aware backlash inverse driven by a play-operator model of the measured deflection.
+//
+// Why (docs/limit_cycle.md): Γ̃ estimates the gap's own motion, Γ = k2/m2·sat(x3 − x1), so
+// feeding it back closes a loop of unit DC gain across the gap that limit-cycles for α > α*.
+// Both x1 and x3 are measured, so the deflection Δx = x3 − x1 [m] is known and the gap can be
+// cancelled by a model instead of estimated through the observer.
+//
+// The model. The spring-2 deflection held by the gap is the play operator of Δx (eq. (2),
+// adrc/play_operator.hpp, width d = the nominal gap):
+//   p̂ = P_d[Δx]:  p̂ stays while |Δx − p̂| < d/2 and is dragged along at Δx ∓ d/2 otherwise.
+// The inverse. The backlash-free outer law (35) without Γ̃ gives x1r0, i.e. the deflection
+// δ* = x3 − x1r0 that would produce the wanted spring force. To make P_d[x3 − x1] = δ*, m1 must
+// be at x3 − δ* − d/2 when δ* has to grow past p̂ and at x3 − δ* + d/2 when it has to fall below
+// it; smoothed over a width w [m]:
+//   x1r = x1r0 − d/2·tanh((δ* − p̂)/w) = x1r0 + d/2·tanh((x1r0 − x3 + p̂)/w).
+// With p̂ ≡ 0 this is the memoryless dead-zone inverse of adrc/backlash_inverse.hpp (the
+// baseline): the difference is that a deflection the gap holds (δ* ≈ p̂ ≠ 0) is not re-crossed.
+// Compensation schedule: the inverse switches on at the run's Γ̃ time (it is this design's
+// backlash stage), Ψ̃ at its time; Γ̃ itself is never fed forward.
+//
+// State z (9): z0..z7 the paper's controller (adrc/paper_adrc.hpp), z8 = p̂ [m].
+// Continuous form: p̂ follows the play operator as a relaxation,
+//   dp̂/dt = κ·DZ(Δx − p̂),  DZ(v) = v − clamp(v, −d/2, d/2),  κ [1/s] > 0,
+// continuous in the state (what CVODE needs) and equal to P_d up to a lag of |Δẋ|/κ in Δx.
+// Sampled form (discretize(ts)): the exact operator per sample, read → p̂_k = clamp(p̂_{k−1},
+// Δx_k − d/2, Δx_k + d/2) → u_k → observers and filters by explicit Euler (the paper's dSPACE
+// scheme, SampledDiscretization::Euler).
+// Tuning rule (stated before any run): w = d/10 as for the baseline inverse; κ = 1000 1/s,
+// ≈ 11× the inner loop's ωn2 = 89 rad/s, so that p̂'s lag is outside the loop's bandwidth.
+#pragma once
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "adrc/backlash_inverse.hpp"
+#include "adrc/controller_concept.hpp"
+#include "adrc/detail/validation.hpp"
+#include "adrc/paper_adrc.hpp"
+
+namespace adrc {
+
+/// Parameters of the hysteresis-aware inverse (header comment).
+struct PlayInverseParameters {
+  double width = 0.0;     ///< smoothing width w [m], >= 0; 0 = the rule d/10
+  double kappa = 1000.0;  ///< relaxation rate κ of the continuous play model [1/s], > 0
+
+  void validate() const {
+    detail::require_nonnegative("PlayInverseParameters", "width", width, "inverse smoothing width w [m] (0 = d/10)");
+    detail::require_positive("PlayInverseParameters", "kappa", kappa, "play-model relaxation rate kappa [1/s]");
+  }
+  /// w for a nominal gap d [m]: width, or the rule d/10 when width is 0.
+  double effective_width(double d) const { return width > 0.0 ? width : BacklashInverse::from_rule(d).width; }
+};
+
+template <typename Scalar_ = double>
+class PlayInverseAdrc {
+ public:
+  using Scalar = Scalar_;
+  static constexpr int kStates = 9;
+  using State = Eigen::Matrix<Scalar, 9, 1>;
+  static constexpr int kDeflection = 8;
+
+  static std::vector<std::string> signal_names() {
+    return {"x3_hat [m]", "x4_hat [m/s]", "e3_hat [m]", "e4_hat [m/s]", "Gamma_hat [m/s^2]", "Psi_hat [m/s^2]",
+            "deflection_hat [m]"};
+  }
+
+  /// `schedule`: the run's; its gamma_on becomes the inverse's switch-on time.
+  PlayInverseAdrc(const PlantParameters<Scalar>& nominal, const ControllerGains<Scalar>& gains,
+                  const ObserverGains<Scalar>& observer, const ButterworthParameters<Scalar>& filter,
+                  const SwitchingFunction<Scalar>& phi, const CompensationSchedule& schedule,
+                  const PlayInverseParameters& p = {})
+      : p_((p.validate(), p)),
+        schedule_(schedule),
+        adrc_(nominal, gains, observer, filter, phi, inner_schedule(schedule),
+              BacklashInverse{p.effective_width(detail::value_of(nominal.d))}, 1.0),
+        half_gap_(nominal.d / Scalar(2)) {}
+
+  const PaperAdrc<Scalar>& paper() const { return adrc_; }
+  const PlayInverseParameters& parameters() const { return p_; }
+
+  ControllerEval<Scalar, 9> evaluate(const Scalar& t, const State& z, const Measurement<Scalar>& y,
+                                     const ReferenceSample<Scalar>& ref) const {
+    const Scalar p = z(kDeflection);
+    const PaperAdrcEval<Scalar> e = adrc_.evaluate_all(t, z.template head<8>(), y, ref, p);
+    ControllerEval<Scalar, 9> out;
+    out.u = e.ctrl.u;
+    out.zdot.template head<8>() = e.zdot;
+    const Scalar v = y.y2 - y.y1 - p;
+    Scalar dz(0);
+    if (v > half_gap_) dz = v - half_gap_;
+    if (v < -half_gap_) dz = v + half_gap_;
+    out.zdot(kDeflection) = Scalar(p_.kappa) * dz;
+    return out;
+  }
+
+  RecordedSignals<7> signals(const Scalar& t, const State& z, const Measurement<Scalar>& y,
+                             const ReferenceSample<Scalar>& ref) const {
+    return record(adrc_.law(t, z.template head<8>(), y, ref, z(kDeflection)), z, z(kDeflection));
+  }
+
+  std::vector<double> events(double t0, double t1) const { return adrc_.events(t0, t1); }
+  double position_tolerance() const { return adrc_.position_tolerance(); }
+  Eigen::Matrix<double, 9, 1> absolute_tolerance() const {
+    Eigen::Matrix<double, 9, 1> a;
+    a << adrc_.absolute_tolerance(), adrc_.position_tolerance();
+    return a;
+  }
+  void require_continuous(const char* who) const { adrc_.require_continuous(who); }
+
+  template <typename T>
+  PlayInverseAdrc<T> cast() const {
+    const PaperAdrc<T> a = adrc_.template cast<T>();
+    return PlayInverseAdrc<T>(a.nominal(), a.cascade().gains(), a.observer_gains(), a.filter_parameters(), a.phi(),
+                              schedule_, p_);
+  }
+
+  /// The sampled form at sample time ts [s] > 0 (header comment).
+  class Discrete {
+   public:
+    Discrete(const PlayInverseAdrc& c, Scalar ts) : c_(c), ts_(ts) {
+      detail::require_positive("PlayInverseAdrc::discretize", "ts", detail::value_of(ts), "sample time [s]");
+    }
+    SampledEval<Scalar, 9> step(const Scalar& t, const State& z, const Measurement<Scalar>& y,
+                                const ReferenceSample<Scalar>& ref) const {
+      const Scalar p = c_.play_update(z(kDeflection), y);
+      const PaperAdrcEval<Scalar> e = c_.adrc_.evaluate_all(t, z.template head<8>(), y, ref, p);
+      SampledEval<Scalar, 9> s;
+      s.u = e.ctrl.u;
+      s.next.template head<8>() = z.template head<8>() + ts_ * e.zdot;
+      s.next(kDeflection) = p;
+      return s;
+    }
+    /// The signals step() computes at t_k from z_k and y_k (p̂ after this sample's update).
+    RecordedSignals<7> signals(const Scalar& t, const State& z, const Measurement<Scalar>& y,
+                               const ReferenceSample<Scalar>& ref) const {
+      const Scalar p = c_.play_update(z(kDeflection), y);
+      return c_.record(c_.adrc_.law(t, z.template head<8>(), y, ref, p), z, p);
+    }
+
+   private:
+    PlayInverseAdrc c_;
+    Scalar ts_;
+  };
+  Discrete discretize(Scalar ts) const { return Discrete(*this, ts); }
+
+  /// The exact play operator of width d on Δx = y2 − y1, from the held value p [m].
+  Scalar play_update(const Scalar& p, const Measurement<Scalar>& y) const {
+    const Scalar dx = y.y2 - y.y1;
+    return std::min(dx + half_gap_, std::max(dx - half_gap_, p));
+  }
+
+ private:
+  static CompensationSchedule inner_schedule(const CompensationSchedule& s) {
+    s.validate();
+    CompensationSchedule in = s;
+    in.inverse_on = s.gamma_on;
+    in.gamma_on = std::numeric_limits<double>::infinity();
+    return in;
+  }
+  RecordedSignals<7> record(const PaperAdrcLaw<Scalar>& l, const State& z, const Scalar& p) const {
+    RecordedSignals<7> r;
+    r.x1r = detail::value_of(l.ctrl.x1r);
+    using A = PaperAdrc<Scalar>;
+    constexpr int order[6] = {A::kX3Hat, A::kX4Hat, A::kE3Hat, A::kE4Hat, A::kGamma, A::kPsi};  // signal_names()
+    for (std::size_t i = 0; i < 6; ++i) r.values[i] = detail::value_of(z(order[i]));
+    r.values[6] = detail::value_of(p);
+    return r;
+  }
+
+  PlayInverseParameters p_;
+  CompensationSchedule schedule_;
+  PaperAdrc<Scalar> adrc_;
+  Scalar half_gap_;
+};
+
+}  // namespace adrc

@@ -1,0 +1,146 @@
+// Tests of adrc/play_inverse_adrc.hpp on the asymmetric plant: the hysteresis-aware inverse
+// undoes the play operator (checked with adrc/play_operator.hpp, tested on its own), reduces to
+// the dead-zone baseline with p̂ = 0, follows its schedule, and its two forms update p̂ as stated.
+#include "adrc/play_inverse_adrc.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "adrc/play_operator.hpp"
+#include "asymmetric.hpp"
+
+namespace {
+
+adrc::PlayInverseAdrc<double> make(double width = 0.0, double kappa = 700.0, adrc::CompensationSchedule sched = {}) {
+  const adrc::ClosedLoopConfig<double> c = adrc_test::asymmetric_config({adrc::Switching::Tanh, 1e-4});
+  return adrc::PlayInverseAdrc<double>(c.nominal, c.gains, c.observer, c.filter, c.phi, sched,
+                                       adrc::PlayInverseParameters{width, kappa});
+}
+
+adrc::PlayInverseAdrc<double>::State state(double p) {
+  adrc::PlayInverseAdrc<double>::State z;
+  z << 1e-4, -2e-3, 3e-4, 5e-3, 0.07, -0.4, 0.3, 2.0, p;  // Γ̃ = 0.3 m/s²: must not enter x1r
+  return z;
+}
+
+const adrc::ReferenceSample<double> kRef{0.006, 0.004, -0.002};
+
+// x1r0: the outer law (35) without Γ̃ at (z, y); the inverse's input.
+double unshifted(const adrc::PlayInverseAdrc<double>& c, const adrc::PlayInverseAdrc<double>::State& z,
+                 const adrc::Measurement<double>& y) {
+  const auto& casc = c.paper().cascade();
+  const double e1 = y.y2 - kRef.r, e2 = z(adrc::PaperAdrc<double>::kX4Hat) - kRef.rd;
+  return casc.virtual_reference(kRef, e1, e2, 0.0);
+}
+
+TEST(PlayInverse, UndoesThePlayOperatorInBothDirectionsAndHoldsInsideTheBand) {
+  const auto c = make();
+  const double d = adrc_test::asymmetric_nominal().d, h = d / 2, w = d / 10;
+  for (double p0 : {-0.4 * d, 0.0, 0.7 * d}) {
+    for (double gap_to_target : {-3.0 * d, -0.8 * d, 0.0, 0.5 * d, 2.5 * d}) {
+      // Choose x3 so that δ* = x3 − x1r0 = p0 + gap_to_target (x1r0 depends on x3 through e1).
+      const auto z = state(p0);
+      const double y1 = 0.001;
+      // δ*(x3) is affine in x3: solve by two evaluations.
+      auto delta_star = [&](double x3) { return x3 - unshifted(c, z, {y1, x3}); };
+      const double a = delta_star(0.0), b = delta_star(0.01) - a;
+      const double x3 = (p0 + gap_to_target - a) / b * 0.01;
+      const double target = delta_star(x3);
+      ASSERT_NEAR(target, p0 + gap_to_target, 1e-12);
+      const auto s = c.signals(30.0, z, {y1, x3}, kRef);  // inverse on (t ≥ gamma_on)
+      // m1 at the shifted x1r: the play operator, from p0, gives the new held deflection.
+      adrc::PlayOperatord play(d, p0);
+      const double p1 = play.update(x3 - s.x1r);
+      // Exact beyond the smoothing: |δ* − p0| ≫ w moves p to δ* up to h·(1 − tanh(|δ*−p0|/w)).
+      const double miss = h * (1.0 - std::tanh(std::abs(gap_to_target) / w));
+      EXPECT_NEAR(p1, target, miss + 1e-12) << "p0 " << p0 << " δ*−p0 " << gap_to_target;
+      if (gap_to_target == 0.0) {
+        EXPECT_NEAR(s.x1r, unshifted(c, z, {y1, x3}), 1e-15);  // holds: no crossing
+      }
+    }
+  }
+}
+
+TEST(PlayInverse, WithZeroHeldDeflectionItIsTheDeadZoneBaseline) {
+  const auto c = make(2e-4);
+  const adrc::ClosedLoopConfig<double> cfg = adrc_test::asymmetric_config({adrc::Switching::Tanh, 1e-4});
+  adrc::CompensationSchedule base = cfg.schedule;
+  base.gamma_on = std::numeric_limits<double>::infinity();  // the baseline: inverse always, no Γ̃
+  const adrc::PaperAdrc<double> baseline(cfg.nominal, cfg.gains, cfg.observer, cfg.filter, cfg.phi, base,
+                                         adrc::BacklashInverse{2e-4}, 1.0);
+  const auto z = state(0.0);
+  for (double x3 : {-0.004, 0.0003, 0.002}) {
+    const adrc::Measurement<double> y{0.0011, x3};
+    const auto a = c.evaluate(45.0, z, y, kRef);
+    const auto b = baseline.evaluate(45.0, z.head<8>(), y, kRef);
+    EXPECT_DOUBLE_EQ(a.u, b.u) << x3;
+    for (int i = 0; i < 8; ++i) EXPECT_DOUBLE_EQ(a.zdot(i), b.zdot(i)) << i;
+  }
+}
+
+TEST(PlayInverse, ScheduleInverseAtGammaTimeNeverGammaHat) {
+  adrc::CompensationSchedule sched;
+  sched.gamma_on = 12.0;
+  sched.psi_on = 31.0;
+  const auto c = make(0.0, 700.0, sched);
+  const auto z = state(0.0012);
+  const adrc::Measurement<double> y{0.0009, 0.0031};
+  const double x1r0 = unshifted(c, z, y);
+  EXPECT_DOUBLE_EQ(c.signals(11.9, z, y, kRef).x1r, x1r0);  // before: the cascade alone, no Γ̃
+  const double d = adrc_test::asymmetric_nominal().d;
+  const double shifted = x1r0 + d / 2 * std::tanh((x1r0 - y.y2 + z(8)) / (d / 10));
+  EXPECT_NEAR(c.signals(12.0, z, y, kRef).x1r, shifted, 1e-15);  // rule width d/10
+  EXPECT_NEAR(c.signals(50.0, z, y, kRef).x1r, shifted, 1e-15);  // Ψ̃ does not move x1r
+  const auto ev = c.events(0.0, 100.0);
+  EXPECT_EQ(ev.size(), 2u);
+  EXPECT_NE(std::find(ev.begin(), ev.end(), 12.0), ev.end());
+  EXPECT_NE(std::find(ev.begin(), ev.end(), 31.0), ev.end());
+}
+
+TEST(PlayInverse, ContinuousPlayModelRelaxesOnlyOutsideTheBand) {
+  const double kappa = 700.0;
+  const auto c = make(0.0, kappa);
+  const double h = adrc_test::asymmetric_nominal().d / 2, p = 0.0004, y1 = 0.0002;
+  for (double v : {-2.5, -1.0, -0.3, 0.0, 0.9, 1.7}) {  // (Δx − p)/h
+    const double x3 = y1 + p + v * h;
+    const auto e = c.evaluate(5.0, state(p), {y1, x3}, kRef);
+    const double expect = std::abs(v) <= 1.0 ? 0.0 : kappa * (v * h - std::copysign(h, v));
+    EXPECT_NEAR(e.zdot(8), expect, 1e-12 * kappa * h) << v;
+  }
+}
+
+TEST(PlayInverse, SampledFormAppliesTheExactOperatorThenEuler) {
+  const auto c = make();
+  const double ts = 1e-4, h = adrc_test::asymmetric_nominal().d / 2;
+  const auto disc = c.discretize(ts);
+  const auto z = state(0.0003);
+  for (double x3 : {0.0003 + 0.9 * h, 0.0003 + 3 * h, -0.01}) {
+    const adrc::Measurement<double> y{0.0, x3};
+    const auto s = disc.step(25.0, z, y, kRef);
+    adrc::PlayOperatord play(2 * h, z(8));
+    const double p = play.update(x3);
+    EXPECT_DOUBLE_EQ(s.next(8), p);
+    adrc::PlayInverseAdrc<double>::State zp = z;
+    zp(8) = p;
+    const auto e = c.evaluate(25.0, zp, y, kRef);  // the continuous form at the updated p̂
+    EXPECT_DOUBLE_EQ(s.u, e.u);
+    for (int i = 0; i < 8; ++i) EXPECT_DOUBLE_EQ(s.next(i), z(i) + ts * e.zdot(i)) << i;
+    EXPECT_DOUBLE_EQ(disc.signals(25.0, z, y, kRef).values[6], p);
+  }
+}
+
+TEST(PlayInverse, BadParametersAreNamed) {
+  EXPECT_THROW(make(-1e-4), adrc::invalid_argument);
+  EXPECT_THROW(make(0.0, 0.0), adrc::invalid_argument);
+  EXPECT_THROW(make(0.0, std::nan("")), adrc::invalid_argument);
+  try {
+    make(0.0, -3.0);
+    FAIL();
+  } catch (const adrc::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("kappa"), std::string::npos);
+  }
+  EXPECT_THROW(make().discretize(0.0), adrc::invalid_argument);
+}
+
+}  // namespace
