@@ -30,6 +30,8 @@ int paper_run_main(const char* name, int argc, char** argv) {
     std::string out = "build/reproduce";
     // The same scenario definition as `adrc-sim --print-scenario <run>`.
     adrc::sim::Scenario scenario = adrc::sim::paper_scenario(run);
+    for (int i = 1; i < argc; ++i)
+      if (std::string(argv[i]) == "--improved") scenario = adrc::sim::improved_scenario(run);
     adrc::sim::SolverSettings& solver = scenario.solver;
     adrc::sim::SimulationOptions& opt = scenario.simulation;
     for (int i = 1; i < argc; ++i) {
@@ -58,8 +60,10 @@ int paper_run_main(const char* name, int argc, char** argv) {
         solver.euler_ts = solver.sampled.ts = parse_number(a, next());
       } else if (a == "--t-final") {
         opt.t_final = parse_number(a, next());
+      } else if (a == "--improved") {
+        // handled above: the improved design (docs/improved.md), written as <run>_improved
       } else if (a == "--help" || a == "-h") {
-        std::printf("usage: %s [--out DIR] [--solver cvode|euler|sampled] [--epsilon E] [--rtol R] "
+        std::printf("usage: %s [--out DIR] [--improved] [--solver cvode|euler|sampled] [--epsilon E] [--rtol R] "
                     "[--ts TS] [--t-final T]\n", argv[0]);
         return 0;
       } else {
@@ -74,18 +78,19 @@ int paper_run_main(const char* name, int argc, char** argv) {
     }
     // The rows stream into the CSV file as they are produced (constant memory); the file
     // appears when the run has finished.
-    adrc::sim::CsvWriter csv((dir / "csv" / (run.name + ".csv")).string());
+    const std::string name = scenario.name;
+    adrc::sim::CsvWriter csv((dir / "csv" / (name + ".csv")).string(), adrc::sim::row_layout(scenario.controller));
     adrc::sim::RunOutput output;
     output.keep_rows = false;
     output.on_row = [&csv](const adrc::sim::Row& r) { csv.write(r); };
     const auto res = adrc::sim::run_scenario(scenario, output);
     csv.commit();
-    adrc::sim::write_file_atomically((dir / "summary" / (run.name + ".json")).string(),
+    adrc::sim::write_file_atomically((dir / "summary" / (name + ".json")).string(),
                                      adrc::sim::summary_json(res));
     const char* kind = solver.kind == adrc::sim::SolverKind::Cvode   ? "CVODE"
                        : solver.kind == adrc::sim::SolverKind::Euler ? "Euler"
                                                                      : "sampled-data emulation";
-    std::printf("%s (%s, d = %g m, %s): %.2f s wall", run.name.c_str(), run.figure.c_str(), run.d,
+    std::printf("%s (%s, d = %g m, %s): %.2f s wall", name.c_str(), run.figure.c_str(), run.d,
                 kind, res.wall_s);
     if (solver.kind == adrc::sim::SolverKind::Cvode)
       std::printf(", %ld steps, %ld rhs, %ld jac", res.stats.steps, res.stats.rhs_evals,

@@ -74,20 +74,78 @@ def figure(run, csv_path, png_path, summary):
     plt.close(fig)
 
 
-def table(summaries):
-    lines = [
-        "| run | paper | d [m] | paper: error after compensation | ours: max abs e1 none / Gamma / Gamma+Psi [m] | ours / paper (Gamma+Psi) | max abs u none / Gamma / Gamma+Psi [V] |",
-        "|---|---|---|---|---|---|---|",
-    ]
+def figure_improved(run, csv_path, png_path, summary):
+    """The improved design's runs (controller.kind = play_inverse, docs/improved.md): r and x3;
+    e1; u; x4 and its estimate; the deflection x3 - x1 and the controller's held deflection
+    p_hat (its play model); Psi_hat."""
+    d, _ = load_csv(csv_path)
+    t = d["t"]
+    fig, ax = plt.subplots(6, 1, figsize=(9, 13), sharex=True)
+    ax[0].plot(t, d["r"], "k", lw=1.0, label="r(t)")
+    ax[0].plot(t, d["x3"], "r", lw=0.8, label="x3")
+    ax[0].set_ylabel("[m]")
+    ax[1].plot(t, d["e1"], "b", lw=0.6)
+    ax[1].set_ylabel("e1 = x3 - r [m]")
+    ax[2].plot(t, d["u"], "g", lw=0.4)
+    ax[2].set_ylabel("u [V]")
+    ax[3].plot(t, d["x4"], "k", lw=0.8, label="x4")
+    ax[3].plot(t, d["x4_hat"], "r--", lw=0.6, label="x4 estimate")
+    ax[3].set_ylabel("[m/s]")
+    ax[4].plot(t, d["x3"] - d["x1"], "k", lw=0.6, label="x3 - x1 (measured)")
+    ax[4].plot(t, d["deflection_hat"], "r", lw=0.8, label="held deflection p_hat (play model)")
+    ax[4].set_ylabel("[m]")
+    ax[5].plot(t, d["Psi_hat"], "r", lw=0.6, label="Psi estimate")
+    ax[5].set_ylabel("[m/s^2]")
+    ax[5].set_xlabel("t [s]")
+    for a in ax:
+        for ts in (20.0, 40.0):
+            a.axvline(ts, color="0.6", lw=0.6, ls=":")
+        if a.get_legend_handles_labels()[0]:
+            a.legend(loc="upper right", fontsize=7, ncol=4)
+        a.grid(alpha=0.3)
+    c = summary["controller"]
+    fig.suptitle(f"{run} ({summary['figure']}, d = {summary['d']:g} m)\nimproved design: play-model backlash "
+                 f"inverse, w/d = {c['inverse_width_ratio']:.4g}, kp1 = {summary['gains']['kp1']:.4g}\n"
+                 "compensation: none | inverse from 20 s (instead of Gamma) | inverse+Psi from 40 s", fontsize=10)
+    fig.tight_layout(rect=(0, 0, 1, 0.96))
+    fig.savefig(png_path, dpi=110)
+    plt.close(fig)
+
+
+def bands(s):
+    ph = {p["name"]: p for p in s["phases"]}
+    return [ph[n]["max_abs_e1"] for n in ("none", "gamma", "gamma+psi") if n in ph]
+
+
+def table(summaries, improved=None):
+    improved = improved or {}
+    if improved:
+        lines = [
+            "| run | paper | d [m] | paper: error after compensation | ours: max abs e1 none / Gamma / Gamma+Psi [m] | ours / paper (Gamma+Psi) | max abs u none / Gamma / Gamma+Psi [V] | improved: none / inverse / inverse+Psi [m] | improved: max abs u in the band window [V] | improved / ours (last phase) |",
+            "|---|---|---|---|---|---|---|---|---|---|",
+        ]
+    else:
+        lines = [
+            "| run | paper | d [m] | paper: error after compensation | ours: max abs e1 none / Gamma / Gamma+Psi [m] | ours / paper (Gamma+Psi) | max abs u none / Gamma / Gamma+Psi [V] |",
+            "|---|---|---|---|---|---|---|",
+        ]
     for s in summaries:
         ph = {p["name"]: p for p in s["phases"]}
-        e = [ph[n]["max_abs_e1"] for n in ("none", "gamma", "gamma+psi") if n in ph]
+        e = bands(s)
         u = [ph[n]["max_abs_u"] for n in ("none", "gamma", "gamma+psi") if n in ph]
         paper = s["paper"]["error_after_compensation"]
         ratio = f"{e[-1] / paper:.2f}" if len(e) == 3 else "n/a"
-        lines.append(
-            f"| {s['run']} | {s['figure']} | {s['d']:g} | {paper:.2g} ({s['paper']['claim']}) | "
-            + " / ".join(f"{v:.3g}" for v in e) + f" | {ratio} | " + " / ".join(f"{v:.3g}" for v in u) + " |")
+        line = (f"| {s['run']} | {s['figure']} | {s['d']:g} | {paper:.2g} ({s['paper']['claim']}) | "
+                + " / ".join(f"{v:.3g}" for v in e) + f" | {ratio} | " + " / ".join(f"{v:.3g}" for v in u) + " |")
+        if improved:
+            i = improved.get(s["run"])
+            if i is None:
+                line += " – | – | – |"
+            else:
+                ie = bands(i)
+                line += (" " + " / ".join(f"{v:.3g}" for v in ie) + f" | {i['phases'][-1]['max_abs_u_band']:.3g} | "
+                         f"{ie[-1] / e[-1]:.2f} |")
+        lines.append(line)
     return "\n".join(lines) + "\n"
 
 
@@ -100,13 +158,17 @@ def main():
     runs = sorted(f[:-5] for f in os.listdir(sdir) if f.endswith(".json"))
     if not runs:
         sys.exit(f"report.py: no summary JSON in {sdir}")
-    summaries = []
+    summaries, improved = [], {}
     for run in runs:
         with open(os.path.join(sdir, run + ".json")) as f:
             s = json.load(f)
+        if run.endswith("_improved"):
+            improved[run[: -len("_improved")]] = s
+            figure_improved(run, os.path.join(cdir, run + ".csv"), os.path.join(fdir, run + ".png"), s)
+            continue
         summaries.append(s)
         figure(run, os.path.join(cdir, run + ".csv"), os.path.join(fdir, run + ".png"), s)
-    text = table(summaries)
+    text = table(summaries, improved)
     tmp = os.path.join(root, "table.md.tmp")
     with open(tmp, "w") as f:
         f.write(text)

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Sets up a fresh Debian 12 machine (missing packages), builds, and regenerates every paper run
-# under build/reproduce/: csv/<run>.csv, summary/<run>.json, figures/<run>.png, table.md,
+# under build/reproduce/: csv/<run>.csv, summary/<run>.json, figures/<run>.png, table.md (and
+# the improved design's <run>_improved of each, docs/improved.md),
 # the convergence evidence convergence.md, the inner-loop gain scan gain_scan.md and the
 # experiment-emulation ablation experiment_ablation.md; and the sample-rate sweep under
 # build/sample_rate/ (scripts/sample_rate.sh, docs/sample_rate.md); and the controller
@@ -19,6 +20,8 @@ for ex in fig08_tracking_d0001 fig09_tracking_d001 fig11_regulation_d0001 fig13_
           fig10_tracking_d0001_exp fig11_regulation_d0001_exp fig12_tracking_d001_exp \
           fig13_regulation_d001_exp; do
   "build/examples/$ex" --out "$out"
+  # The improved design at its one setting (docs/improved.md): <run>_improved.
+  "build/examples/$ex" --improved --out "$out"
 done
 echo
 echo "Convergence study (epsilon, tolerances, Euler):"
@@ -44,10 +47,14 @@ echo "Controller comparison (paper's ADRC, LADRC, PID, backlash inverse; rule de
 ./scripts/compare.sh --no-build
 # One fair tuning round of every controller (docs/tuning.md): build/tune_round/.
 ./scripts/tune_round.sh --no-build
+# The all-runs round (one setting for all 8 runs), which found the improved design's setting:
+# build/tune_round_all/ (docs/improved.md).
+./scripts/tune_round.sh --no-build --all-runs
 echo
 echo "Figures: $out/figures/   Table: $out/table.md"
 echo "Convergence: $out/convergence.md   Gain scan: $out/gain_scan.md"
 echo "Experiment ablation: $out/experiment_ablation.md"
 echo "Sample-rate sweep: build/sample_rate/table.md, build/sample_rate/sweep.png"
 echo "Controller comparison: build/compare/table.md, build/compare/figures/"
-echo "Tuning round: build/tune_round/table.md"
+echo "Tuning rounds: build/tune_round/table.md, build/tune_round_all/table.md"
+echo "Limit cycle: build/limit_cycle/limit_cycle.md"

@@ -1,25 +1,48 @@
 #!/usr/bin/env bash
-# One fair tuning round (docs/tuning.md): every controller of docs/comparison.md gets the same
-# objective (the worst last-phase band over fig09_tracking_d0.01 and fig13_regulation_d0.01,
-# subject to max|u| <= 3 V in the band windows: the d = 10 mm goals of the improved-design
-# issue), the same algorithm (COBYLA), the same budget (BUDGET, default 40 evaluations) and two
-# parameters each, starting from its rule's defaults:
+# Fair tuning rounds (docs/tuning.md, docs/improved.md): every controller gets the same
+# objective, the same algorithm (COBYLA), the same budget (BUDGET, default 40 evaluations) and
+# two parameters each, starting from its rule's defaults, with boxes fixed before the round:
 #   paper_adrc        gains.kp1 [50, 400] 1/s², filter.omega_c [5, 200] rad/s
 #   ladrc             ladrc.omega_c [8, 40], ladrc.omega_ci [40, 200] rad/s
 #   pid               pid.omega_c [8, 40], pid.omega_ci [40, 200] rad/s
-#   backlash_inverse  gains.kp1 [50, 400] 1/s², backlash_inverse.width [1e-4, 5e-3] m
-# and the first improved design of the limit-cycle study, the paper's controller with α·Γ̃:
-#   paper_alpha       filter.gamma_scale [0, 1], filter.omega_c [5, 200] rad/s (from α = 1)
-# Writes build/tune_round/<controller>/ (adrc-tune's outputs and history.png) and
-# build/tune_round/table.md. A few minutes on 2 cores.
+#   backlash_inverse  gains.kp1 [50, 400] 1/s², backlash_inverse.width_ratio [0.01, 0.5] (w/d)
+#   paper_alpha       the paper's controller with α·Γ̃: filter.gamma_scale [0, 1], filter.omega_c [5, 200]
+#   play_inverse      the improved design: gains.kp1 [50, 400], play_inverse.width_ratio [0.01, 0.5]
+# Two objectives (rounds):
+#   default     the worst last-phase band over fig09_tracking_d0.01 and fig13_regulation_d0.01,
+#               subject to max|u| <= 3 V in the band windows (the d = 10 mm simulation goals);
+#               writes build/tune_round/
+#   --all-runs  the worst last-phase band over all 8 runs (the 4 simulations and the 4
+#               experiment emulations: one setting must serve them all), subject to
+#               max|u| <= 10 V (the amplifier's limit); writes build/tune_round_all/
+# Each controller's adrc-tune outputs and history.png go to <out>/<controller>/, the round's
+# table to <out>/table.md. A few minutes on 2 cores (the all-runs round ≈ 15 min).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-if [ "${1:-}" != "--no-build" ]; then
+build=1
+all=0
+for a in "$@"; do
+  case "$a" in
+    --no-build) build=0 ;;
+    --all-runs) all=1 ;;
+    *) echo "tune_round.sh: unknown option $a (use --no-build, --all-runs)" >&2; exit 2 ;;
+  esac
+done
+if [ "$build" = 1 ]; then
   ./scripts/install-deps.sh
   cmake --workflow --preset build >/dev/null
 fi
 budget=${BUDGET:-40}
-out=build/tune_round
+if [ "$all" = 1 ]; then
+  out=build/tune_round_all
+  runs="fig08_tracking_d0.001 fig09_tracking_d0.01 fig11_regulation_d0.001 fig13_regulation_d0.01
+        fig10_tracking_d0.001_exp fig11_regulation_d0.001_exp fig12_tracking_d0.01_exp fig13_regulation_d0.01_exp"
+  u_max=10
+else
+  out=build/tune_round
+  runs="fig09_tracking_d0.01 fig13_regulation_d0.01"
+  u_max=3
+fi
 rm -rf "$out"
 mkdir -p "$out"
 sim=${ADRC_SIM:-build/src/adrc-sim}
@@ -28,37 +51,34 @@ declare -A params=(
   [paper_adrc]="--param gains.kp1=50:400 --param filter.omega_c=5:200"
   [ladrc]="--param ladrc.omega_c=8:40 --param ladrc.omega_ci=40:200"
   [pid]="--param pid.omega_c=8:40 --param pid.omega_ci=40:200"
-  [backlash_inverse]="--param gains.kp1=50:400 --param backlash_inverse.width=1e-4:5e-3"
+  [backlash_inverse]="--param gains.kp1=50:400 --param backlash_inverse.width_ratio=0.01:0.5"
   [paper_alpha]="--param filter.gamma_scale=0:1 --param filter.omega_c=5:200"
+  [play_inverse]="--param gains.kp1=50:400 --param play_inverse.width_ratio=0.01:0.5"
 )
 {
   echo "| controller | start: worst band [m] | start: max abs u band [V] | tuned: worst band [m] | tuned: max abs u band [V] | evaluations (failed) | tuned parameters |"
   echo "|---|---|---|---|---|---|---|"
 } >"$out/table.md"
-for c in paper_adrc ladrc pid backlash_inverse paper_alpha; do
+for c in paper_adrc ladrc pid backlash_inverse paper_alpha play_inverse; do
   d="$out/$c"
   mkdir -p "$d"
   kind=$c
   [ "$c" = paper_alpha ] && kind=paper_adrc
-  "$sim" --print-scenario fig09_tracking_d0.01 --controller "$kind" >"$d/fig09.json"
-  "$sim" --print-scenario fig13_regulation_d0.01 --controller "$kind" >"$d/fig13.json"
-  # The inverse's width starts from the rule d/10 = 1e-3 m, written out so that it can be tuned.
-  if [ "$c" = backlash_inverse ]; then
-    for f in "$d/fig09.json" "$d/fig13.json"; do
-      /usr/bin/python3 -c "import json,sys; j=json.load(open(sys.argv[1])); j.setdefault('backlash_inverse',{})['width']=1e-3; json.dump(j,open(sys.argv[1],'w'),indent=2)" "$f"
-    done
-  fi
+  files=()
+  for r in $runs; do
+    "$sim" --print-scenario "$r" --controller "$kind" >"$d/$r.json"
+    files+=("$d/$r.json")
+  done
   echo "tune_round: $c"
   rc=0
   # shellcheck disable=SC2086
-  "$tune" "$d/fig09.json" "$d/fig13.json" ${params[$c]} --u-max 3 --budget "$budget" --out "$d" >"$d/log.txt" || rc=$?
+  "$tune" "${files[@]}" ${params[$c]} --u-max "$u_max" --budget "$budget" --out "$d" >"$d/log.txt" || rc=$?
   [ "$rc" -eq 0 ] || [ "$rc" -eq 3 ] || { cat "$d/log.txt"; exit "$rc"; }
   /usr/bin/python3 scripts/tune_plot.py "$d" >/dev/null
-  /usr/bin/python3 - "$d" "$c" >>"$out/table.md" <<'PY'
+  /usr/bin/python3 - "$d" "$c" "$u_max" >>"$out/table.md" <<'PY'
 import json, sys
-d, c = sys.argv[1], sys.argv[2]
+d, c, u_max = sys.argv[1], sys.argv[2], float(sys.argv[3])
 s = json.load(open(f"{d}/summary.json"))
-u_max = 3.0
 ps = ", ".join(f"{p['key']} = {p['best']:.4g} {p['unit']}" for p in s["parameters"])
 st, b = s["start"], s["best"]
 print(f"| {c} | {st['objective']:.3g} | {st['constraint'] + u_max:.3g} | {b['objective']:.3g}{'' if b['feasible'] else ' (infeasible)'} | "

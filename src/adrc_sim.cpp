@@ -103,7 +103,8 @@ int main(int argc, char** argv) {
   app.add_option("--out", out, "output directory (must exist): DIR/<name>.csv and DIR/<name>.json")
       ->type_name("DIR");
   app.add_option("--print-scenario", print_name,
-                 "print a built-in paper scenario as an editable file; one of:" + run_names())
+                 "print a built-in paper scenario as an editable file; one of the names below, or one "
+                 "of them with the suffix _improved (the improved design, docs/improved.md):" + run_names())
       ->type_name("NAME");
   app.add_option("--controller", print_controller,
                  "with --print-scenario: the controller of the printed scenario (paper_adrc, ladrc, pid, backlash_inverse "
@@ -139,7 +140,7 @@ int main(int argc, char** argv) {
     if (!print_controller.empty() && print_name.empty())
       throw adrc::invalid_argument("--controller applies only with --print-scenario (in a scenario file, set controller.kind)");
     if (!print_name.empty()) {
-      adrc::sim::Scenario sc = adrc::sim::paper_scenario(print_name);
+      adrc::sim::Scenario sc = adrc::sim::named_scenario(print_name);
       if (!print_controller.empty()) {
         const adrc::sim::ScenarioKey* k = adrc::sim::find_scenario_key("controller.kind");
         if (std::find(k->choices.begin(), k->choices.end(), print_controller) == k->choices.end())

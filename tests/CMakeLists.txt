@@ -53,7 +53,7 @@ set_tests_properties(packaging.find_package_consumer PROPERTIES LABELS packaging
 # The CVODE harness and the paper runs.
 if(TARGET adrc_sim)
   set(ADRC_SIM_TESTS cvode_integrator simulate recorder regression sampled_simulation monte_carlo
-                     long_run oracle estimates)
+                     long_run oracle estimates improved)
   list(TRANSFORM ADRC_SIM_TESTS APPEND _test.cpp)
   adrc_test_binary(adrc_sim_tests ${ADRC_SIM_TESTS})
   target_link_libraries(adrc_sim_tests PRIVATE adrc_runs)

@@ -12,10 +12,10 @@
 
 namespace {
 
-adrc::PlayInverseAdrc<double> make(double width = 0.0, double kappa = 700.0, adrc::CompensationSchedule sched = {}) {
+adrc::PlayInverseAdrc<double> make(double width_ratio = 0.1, double kappa = 700.0, adrc::CompensationSchedule sched = {}) {
   const adrc::ClosedLoopConfig<double> c = adrc_test::asymmetric_config({adrc::Switching::Tanh, 1e-4});
   return adrc::PlayInverseAdrc<double>(c.nominal, c.gains, c.observer, c.filter, c.phi, sched,
-                                       adrc::PlayInverseParameters{width, kappa});
+                                       adrc::PlayInverseParameters{width_ratio, kappa});
 }
 
 adrc::PlayInverseAdrc<double>::State state(double p) {
@@ -63,7 +63,7 @@ TEST(PlayInverse, UndoesThePlayOperatorInBothDirectionsAndHoldsInsideTheBand) {
 }
 
 TEST(PlayInverse, WithZeroHeldDeflectionItIsTheDeadZoneBaseline) {
-  const auto c = make(2e-4);
+  const auto c = make(2e-4 / adrc_test::asymmetric_nominal().d);
   const adrc::ClosedLoopConfig<double> cfg = adrc_test::asymmetric_config({adrc::Switching::Tanh, 1e-4});
   adrc::CompensationSchedule base = cfg.schedule;
   base.gamma_on = std::numeric_limits<double>::infinity();  // the baseline: inverse always, no Γ̃
@@ -83,7 +83,7 @@ TEST(PlayInverse, ScheduleInverseAtGammaTimeNeverGammaHat) {
   adrc::CompensationSchedule sched;
   sched.gamma_on = 12.0;
   sched.psi_on = 31.0;
-  const auto c = make(0.0, 700.0, sched);
+  const auto c = make(0.1, 700.0, sched);
   const auto z = state(0.0012);
   const adrc::Measurement<double> y{0.0009, 0.0031};
   const double x1r0 = unshifted(c, z, y);
@@ -100,7 +100,7 @@ TEST(PlayInverse, ScheduleInverseAtGammaTimeNeverGammaHat) {
 
 TEST(PlayInverse, ContinuousPlayModelRelaxesOnlyOutsideTheBand) {
   const double kappa = 700.0;
-  const auto c = make(0.0, kappa);
+  const auto c = make(0.1, kappa);
   const double h = adrc_test::asymmetric_nominal().d / 2, p = 0.0004, y1 = 0.0002;
   for (double v : {-2.5, -1.0, -0.3, 0.0, 0.9, 1.7}) {  // (Δx − p)/h
     const double x3 = y1 + p + v * h;
@@ -131,11 +131,12 @@ TEST(PlayInverse, SampledFormAppliesTheExactOperatorThenEuler) {
 }
 
 TEST(PlayInverse, BadParametersAreNamed) {
-  EXPECT_THROW(make(-1e-4), adrc::invalid_argument);
-  EXPECT_THROW(make(0.0, 0.0), adrc::invalid_argument);
-  EXPECT_THROW(make(0.0, std::nan("")), adrc::invalid_argument);
+  EXPECT_THROW(make(-0.1), adrc::invalid_argument);
+  EXPECT_THROW(make(0.0), adrc::invalid_argument);
+  EXPECT_THROW(make(0.1, 0.0), adrc::invalid_argument);
+  EXPECT_THROW(make(0.1, std::nan("")), adrc::invalid_argument);
   try {
-    make(0.0, -3.0);
+    make(0.1, -3.0);
     FAIL();
   } catch (const adrc::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("kappa"), std::string::npos);

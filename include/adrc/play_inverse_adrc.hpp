@@ -27,7 +27,7 @@
 // Sampled form (discretize(ts)): the exact operator per sample, read → p̂_k = clamp(p̂_{k−1},
 // Δx_k − d/2, Δx_k + d/2) → u_k → observers and filters by explicit Euler (the paper's dSPACE
 // scheme, SampledDiscretization::Euler).
-// Tuning rule (stated before any run): w = d/10 as for the baseline inverse; κ = 1000 1/s,
+// Tuning rule (stated before any run): w = d/10 (width_ratio 0.1) as for the baseline inverse; κ = 1000 1/s,
 // ≈ 11× the inner loop's ωn2 = 89 rad/s, so that p̂'s lag is outside the loop's bandwidth.
 #pragma once
 
@@ -44,17 +44,18 @@
 
 namespace adrc {
 
-/// Parameters of the hysteresis-aware inverse (header comment).
+/// Parameters of the hysteresis-aware inverse (header comment). The width is relative to the
+/// nominal gap, so that one setting serves every d.
 struct PlayInverseParameters {
-  double width = 0.0;     ///< smoothing width w [m], >= 0; 0 = the rule d/10
-  double kappa = 1000.0;  ///< relaxation rate κ of the continuous play model [1/s], > 0
+  double width_ratio = 0.1;  ///< smoothing width w/d [–], > 0 (rule: 0.1)
+  double kappa = 1000.0;     ///< relaxation rate κ of the continuous play model [1/s], > 0
 
   void validate() const {
-    detail::require_nonnegative("PlayInverseParameters", "width", width, "inverse smoothing width w [m] (0 = d/10)");
+    detail::require_positive("PlayInverseParameters", "width_ratio", width_ratio, "inverse smoothing width w/d [-]");
     detail::require_positive("PlayInverseParameters", "kappa", kappa, "play-model relaxation rate kappa [1/s]");
   }
-  /// w for a nominal gap d [m]: width, or the rule d/10 when width is 0.
-  double effective_width(double d) const { return width > 0.0 ? width : BacklashInverse::from_rule(d).width; }
+  /// w [m] for a nominal gap d [m].
+  double width(double d) const { return width_ratio * d; }
 };
 
 template <typename Scalar_ = double>
@@ -78,7 +79,7 @@ class PlayInverseAdrc {
       : p_((p.validate(), p)),
         schedule_(schedule),
         adrc_(nominal, gains, observer, filter, phi, inner_schedule(schedule),
-              BacklashInverse{p.effective_width(detail::value_of(nominal.d))}, 1.0),
+              BacklashInverse{p.width(detail::value_of(nominal.d))}, 1.0),
         half_gap_(nominal.d / Scalar(2)) {}
 
   const PaperAdrc<Scalar>& paper() const { return adrc_; }

@@ -128,7 +128,7 @@ rm -f out/*
 check 2 "controller.kind = play_inverse: it applies only with controller.kind = paper_adrc or backlash_inverse" \
   -- play.json "${short[@]}" --set filter.gamma_scale=0.5 --out out
 check 2 "play_inverse.kappa = 0: relaxation rate" -- play.json "${short[@]}" --set play_inverse.kappa=0 --out out
-check 2 "play_inverse.width is set but has no effect" -- fig08.json "${short[@]}" --set play_inverse.width=1e-3 --out out
+check 2 "play_inverse.width_ratio is set but has no effect" -- fig08.json "${short[@]}" --set play_inverse.width_ratio=0.2 --out out
 check 2 "LadrcParameters.omega_o" -- ladrc.json "${short[@]}" --set ladrc.omega_o=1 --out out
 check 2 "ladrc.omega_ci is set but has no effect" -- fig08.json "${short[@]}" --set ladrc.omega_ci=50 --out out
 # The cascaded PID, on a sampled experiment emulation: its rule's parameters with the

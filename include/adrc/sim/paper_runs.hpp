@@ -132,14 +132,14 @@ struct ControllerSpec {
   ControllerKind kind = ControllerKind::PaperAdrc;
   LadrcParameters<double> ladrc{};  ///< ControllerKind::Ladrc
   PidParameters<double> pid{};      ///< ControllerKind::Pid
-  double inverse_width = 0.0;       ///< ControllerKind::BacklashInverse [m]; 0 = the rule d/10
+  double inverse_width_ratio = 0.1;  ///< ControllerKind::BacklashInverse: w/d [–], > 0 (rule 0.1)
   PlayInverseParameters play_inverse{};  ///< ControllerKind::PlayInverse
   void validate() const {
     if (kind == ControllerKind::PlayInverse) play_inverse.validate();
     if (kind == ControllerKind::Ladrc) ladrc.validate();
     if (kind == ControllerKind::Pid) pid.validate();
-    detail::require_nonnegative("ControllerSpec", "inverse_width", inverse_width,
-                                "backlash-inverse smoothing width [m] (0 = d/10)");
+    detail::require_positive("ControllerSpec", "inverse_width_ratio", inverse_width_ratio,
+                             "backlash-inverse smoothing width w/d [-]");
   }
 };
 
@@ -309,8 +309,7 @@ RunResult run_config(const PaperRun& meta, const ClosedLoopConfig<double>& cfg,
     } else if (controller.kind == ControllerKind::BacklashInverse) {
       // The paper's loop with the inverse and without Γ̃; the metrics keep the run's phases.
       ClosedLoopConfig<double> c = res.config;
-      c.inverse = controller.inverse_width > 0 ? BacklashInverse{controller.inverse_width}
-                                               : BacklashInverse::from_rule(c.nominal.d);
+      c.inverse = BacklashInverse{controller.inverse_width_ratio * c.nominal.d};
       c.schedule.gamma_on = std::numeric_limits<double>::infinity();
       if (s.kind == SolverKind::Sampled) {
         res.sampled = simulate_sampled(c, s.sampled, opt, [&](const SampledRow& r) { take(r.row); });
@@ -453,12 +452,13 @@ inline std::string summary_json(const RunResult& r) {
   w.field("kind", to_string(r.controller.kind));
   baseline_parameter_fields(w, r.controller, c.nominal);
   if (r.controller.kind == ControllerKind::PlayInverse) {
-    w.field("inverse_width", r.controller.play_inverse.effective_width(c.nominal.d));
+    w.field("inverse_width", r.controller.play_inverse.width(c.nominal.d));
+    w.field("inverse_width_ratio", r.controller.play_inverse.width_ratio);
     w.field("play_kappa", r.controller.play_inverse.kappa).field("gamma_compensation", false);
   }
   if (r.controller.kind == ControllerKind::BacklashInverse)
-    w.field("inverse_width", r.controller.inverse_width > 0 ? r.controller.inverse_width
-                                                            : BacklashInverse::from_rule(c.nominal.d).width)
+    w.field("inverse_width", r.controller.inverse_width_ratio * c.nominal.d)
+        .field("inverse_width_ratio", r.controller.inverse_width_ratio)
         .field("gamma_compensation", false);
   w.end_object();
   if (r.controller.kind != ControllerKind::Ladrc && r.controller.kind != ControllerKind::Pid) {

@@ -175,6 +175,35 @@ inline Scenario paper_scenario(const PaperRun& run) {
 
 inline Scenario paper_scenario(const std::string& name) { return paper_scenario(paper_run(name)); }
 
+/// The improved design's one setting for all 8 runs (docs/improved.md): the paper's cascade with
+/// the hysteresis-aware inverse (adrc/play_inverse_adrc.hpp, controller.kind = play_inverse),
+/// at the values found by the fair all-runs tuning round, `./scripts/tune_round.sh --all-runs`
+/// (its play_inverse row: COBYLA, 40 evaluations, the same objective and budget as every
+/// other controller's row). Every other parameter is the paper run's.
+struct ImprovedSetting {
+  double kp1;          ///< outer gain kp1 of (35) [1/s²]
+  double width_ratio;  ///< inverse smoothing width w/d [–]
+};
+inline constexpr ImprovedSetting kImprovedSetting{211.2880294231992, 0.055774574708295735};
+
+/// The paper run `run` with the improved controller, named "<run>_improved".
+inline Scenario improved_scenario(const PaperRun& run) {
+  Scenario s = paper_scenario(run);
+  s.name = run.name + "_improved";
+  s.controller.kind = ControllerKind::PlayInverse;
+  s.controller.play_inverse.width_ratio = kImprovedSetting.width_ratio;
+  s.gains.kp1 = kImprovedSetting.kp1;
+  return s;
+}
+
+/// A built-in scenario by name: a paper run, or "<paper run>_improved".
+inline Scenario named_scenario(const std::string& name) {
+  const std::string suffix = "_improved";
+  if (name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0)
+    return improved_scenario(paper_run(name.substr(0, name.size() - suffix.size())));
+  return paper_scenario(paper_run(name));
+}
+
 template <int = 0>  // instantiated only where called: a header-only cost otherwise paid by every includer
 RunResult run_scenario(const Scenario& s, const RunOutput& out) {
   s.validate();
@@ -518,8 +547,8 @@ inline const std::vector<ScenarioKey>& scenario_keys() {
                      C::NonNegative, [](Scenario& s) -> double& { return s.controller.pid.u_limit; }));
     }
     {
-      ScenarioKey k = number("backlash_inverse.width", "m", "smoothing width of the backlash inverse; 0 = the rule d/10",
-                             C::NonNegative, [](Scenario& s) -> double& { return s.controller.inverse_width; });
+      ScenarioKey k = number("backlash_inverse.width_ratio", "-", "smoothing width w/d of the backlash inverse (rule 0.1)",
+                             C::Positive, [](Scenario& s) -> double& { return s.controller.inverse_width_ratio; });
       k.applies = [](const Scenario& s) { return s.controller.kind == ControllerKind::BacklashInverse; };
       k.applies_to = "controller.kind = backlash_inverse";
       v.push_back(k);
@@ -530,8 +559,8 @@ inline const std::vector<ScenarioKey>& scenario_keys() {
         k.applies_to = "controller.kind = play_inverse";
         v.push_back(k);
       };
-      play_key(number("play_inverse.width", "m", "smoothing width w of the hysteresis-aware inverse; 0 = the rule d/10",
-                      C::NonNegative, [](Scenario& s) -> double& { return s.controller.play_inverse.width; }));
+      play_key(number("play_inverse.width_ratio", "-", "smoothing width w/d of the hysteresis-aware inverse (rule 0.1)",
+                      C::Positive, [](Scenario& s) -> double& { return s.controller.play_inverse.width_ratio; }));
       play_key(number("play_inverse.kappa", "1/s", "relaxation rate of the continuous play model of x3 - x1 (sampled: exact operator)",
                       C::Positive, [](Scenario& s) -> double& { return s.controller.play_inverse.kappa; }));
     }
