@@ -369,6 +369,13 @@ BENCHMARK_CAPTURE(BM_ControllerStep, pid, adrc::CascadedPid<double>{})->Name("Co
 BENCHMARK_CAPTURE(BM_LoopRhs, ladrc, loop_of(adrc::CascadedLadrc<double>{}))->Name("LoopRhs/ladrc");
 BENCHMARK_CAPTURE(BM_LoopRhs, pid, loop_of(adrc::CascadedPid<double>{}))->Name("LoopRhs/pid");
 BENCHMARK_CAPTURE(BM_LoopRhs, backlash_inverse, backlash_inverse_loop())->Name("LoopRhs/backlash_inverse");
+// The improved design (docs/improved.md): the paper's controller + the play-model inverse (9 states).
+adrc::PlayInverseAdrc<double> improved_controller() {
+  const adrc::ClosedLoopConfig<double> c = sim::paper_config(sim::paper_run(kRun), sim::SolverSettings{});
+  return adrc::PlayInverseAdrc<double>(c.nominal, c.gains, c.observer, c.filter, c.phi, c.schedule);
+}
+BENCHMARK_CAPTURE(BM_LoopRhs, play_inverse, loop_of(improved_controller()))->Name("LoopRhs/play_inverse");
+BENCHMARK_CAPTURE(BM_ControllerStep, play_inverse, improved_controller())->Name("ControllerStep/play_inverse");
 BENCHMARK(BM_ControllerUpdate<double>)->Name("ControllerUpdate/double");
 BENCHMARK(BM_ControllerUpdate<float>)->Name("ControllerUpdate/float");
 BENCHMARK(BM_Rhs)->Name("Rhs");

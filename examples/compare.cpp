@@ -1,6 +1,7 @@
 // compare — every controller on the 8 runs (docs/comparison.md): the paper's ADRC, cascaded
 // linear ADRC, cascaded PID and the backlash inverse, each with the defaults of the tuning rule
-// stated in its header before any run (no controller is tuned further here). The 4 simulations run on CVODE,
+// stated in its header before any run (no controller is tuned further here), and the improved
+// design (play_inverse) at its tuned setting (docs/improved.md). The 4 simulations run on CVODE,
 // the 4 experiment emulations on the sampled-data emulation, with the reproduction's metrics and
 // windows. Writes DIR/table.md, DIR/table.json (a list of rows) and DIR/csv/<run>_<controller>.csv
 // (for the overlay figures of scripts/compare_plot.py).
@@ -31,6 +32,7 @@ namespace {
 struct Case {
   std::string run;
   adrc::sim::ControllerSpec controller;
+  adrc::ControllerGains<double> gains{};  ///< of (35)/(36), for the paper's and the inverses' cascades
   adrc::sim::RunResult res{};
   std::string error;
   long mc_n = 0, mc_diverged = 0;  ///< Monte Carlo runs and how many diverged (0: not computed)
@@ -75,6 +77,21 @@ int main(int argc, char** argv) {
           k, adrc::PlantParameters<double>{}, run.experiment ? adrc::sim::SampledOptions::experiment().actuator.u_max : 0.0);
       cases.push_back(c);
     }
+  // The improved design (docs/improved.md) at its one setting, beside the rule defaults: it was
+  // tuned (all-runs round), the baselines here are not; docs/improved.md compares it with every
+  // controller tuned by the same round as well.
+  {
+    std::vector<Case> improved;
+    for (const auto& run : adrc::sim::paper_runs()) {
+      const adrc::sim::Scenario sc = adrc::sim::improved_scenario(run);
+      Case c;
+      c.run = run.name;
+      c.controller = sc.controller;
+      c.gains = sc.gains;
+      improved.push_back(c);
+    }
+    cases.insert(cases.end(), improved.begin(), improved.end());
+  }
   examples::parallel_for(cases.size(), [&](std::size_t i) {
     Case& c = cases[i];
     try {
@@ -85,7 +102,9 @@ int main(int argc, char** argv) {
       adrc::sim::RunOutput out;
       out.keep_rows = false;
       out.on_row = [&csv](const adrc::sim::Row& r) { csv.write(r); };
-      c.res = adrc::sim::run_config(run, adrc::sim::paper_config(run, s), c.controller, s, {}, out);
+      adrc::ClosedLoopConfig<double> cfg = adrc::sim::paper_config(run, s);
+      cfg.gains = c.gains;
+      c.res = adrc::sim::run_config(run, cfg, c.controller, s, {}, out);
       csv.commit();
     } catch (const std::exception& e) {
       c.error = e.what();
@@ -100,6 +119,7 @@ int main(int argc, char** argv) {
       spec.n = mc;
       spec.model = run.experiment ? adrc::sim::MonteCarloModel::Sampled : adrc::sim::MonteCarloModel::Continuous;
       spec.controller = c.controller;
+      spec.gains = c.gains;
       std::fprintf(stderr, "compare: Monte Carlo %s %s (%ld runs)\n", c.run.c_str(),
                    adrc::sim::to_string(c.controller.kind), mc);
       std::vector<double> bands;
@@ -127,13 +147,16 @@ int main(int argc, char** argv) {
     if (c.controller.kind == ControllerKind::Ladrc || c.controller.kind == ControllerKind::Pid) {
       adrc::sim::baseline_parameter_fields(w, c.controller, adrc::PlantParameters<double>{});
     } else {
-      const adrc::ControllerGains<double> g;
+      const adrc::ControllerGains<double>& g = c.gains;
       const adrc::ObserverGains<double> o;
       w.field("kp1", g.kp1).field("kd1", g.kd1).field("kp2", g.kp2).field("kd2", g.kd2);
       w.field("c1", o.c1).field("c2", o.c2).field("c3", o.c3).field("c4", o.c4).field("c5", o.c5).field("c6", o.c6);
       w.field("omega_c", adrc::ButterworthParameters<double>{}.omega_c);
+      const double d = adrc::sim::paper_run(c.run).d;
       if (c.controller.kind == ControllerKind::BacklashInverse)
-        w.field("inverse_width", adrc::BacklashInverse::from_rule(adrc::sim::paper_run(c.run).d).width)
+        w.field("inverse_width", c.controller.inverse_width_ratio * d).field("gamma_compensation", false);
+      if (c.controller.kind == ControllerKind::PlayInverse)
+        w.field("inverse_width", c.controller.play_inverse.width(d)).field("play_kappa", c.controller.play_inverse.kappa)
             .field("gamma_compensation", false);
     }
     w.end_object();

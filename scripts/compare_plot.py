@@ -18,7 +18,8 @@ import numpy as np  # noqa: E402
 
 CONTROLLERS = [("paper_adrc", "paper's ADRC", "r"), ("ladrc", "cascaded LADRC", "b"),
                ("pid", "cascaded PID", "m"),
-               ("backlash_inverse", "backlash inverse (no Gamma_hat)", "g")]
+               ("backlash_inverse", "backlash inverse (no Gamma_hat)", "g"),
+               ("play_inverse", "improved design: play-model inverse (tuned)", "orange")]
 
 
 def column(path, name):
@@ -48,7 +49,7 @@ def main(d):
         ax[1].set_ylabel("u [V]")
         ax[1].set_xlabel("t [s]")
         ax[0].legend(fontsize=8, loc="upper right")
-        ax[0].set_title(f"{run}: every controller with its rule's defaults", fontsize=10)
+        ax[0].set_title(f"{run}: every baseline with its rule's defaults, the improved design tuned", fontsize=10)
         for a in ax:
             a.grid(True, lw=0.3)
             for t in (20, 40):

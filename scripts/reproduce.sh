@@ -7,7 +7,8 @@
 # build/sample_rate/ (scripts/sample_rate.sh, docs/sample_rate.md); and the controller
 # comparison under build/compare/ (scripts/compare.sh, docs/comparison.md); and one fair tuning
 # round under build/tune_round/ (scripts/tune_round.sh, docs/tuning.md); and the limit-cycle
-# analysis under build/limit_cycle/ (docs/limit_cycle.md).
+# analysis under build/limit_cycle/ (docs/limit_cycle.md); and the all-runs tuning round and the
+# improved design's Monte Carlo under build/tune_round_all/, build/improved_mc/ (docs/improved.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
@@ -50,6 +51,8 @@ echo "Controller comparison (paper's ADRC, LADRC, PID, backlash inverse; rule de
 # The all-runs round (one setting for all 8 runs), which found the improved design's setting:
 # build/tune_round_all/ (docs/improved.md).
 ./scripts/tune_round.sh --no-build --all-runs
+# The improved design under ±10 % plant uncertainty (docs/improved.md): build/improved_mc/.
+./scripts/improved_mc.sh --no-build
 echo
 echo "Figures: $out/figures/   Table: $out/table.md"
 echo "Convergence: $out/convergence.md   Gain scan: $out/gain_scan.md"
@@ -58,3 +61,4 @@ echo "Sample-rate sweep: build/sample_rate/table.md, build/sample_rate/sweep.png
 echo "Controller comparison: build/compare/table.md, build/compare/figures/"
 echo "Tuning rounds: build/tune_round/table.md, build/tune_round_all/table.md"
 echo "Limit cycle: build/limit_cycle/limit_cycle.md"
+echo "Improved design: build/reproduce/table.md (column), build/improved_mc/table.md"

@@ -16,7 +16,8 @@
 #               experiment emulations: one setting must serve them all), subject to
 #               max|u| <= 10 V (the amplifier's limit); writes build/tune_round_all/
 # Each controller's adrc-tune outputs and history.png go to <out>/<controller>/, the round's
-# table to <out>/table.md. A few minutes on 2 cores (the all-runs round ≈ 15 min).
+# table to <out>/table.md, every tuned setting on every run of the round to <out>/per_run.md.
+# A few minutes on 2 cores (the all-runs round ≈ 8 min).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=1
@@ -86,3 +87,23 @@ print(f"| {c} | {st['objective']:.3g} | {st['constraint'] + u_max:.3g} | {b['obj
 PY
 done
 cat "$out/table.md"
+# Every tuned setting on every run of the round, one row per controller: the last phase's band
+# and max|u| in its band window (<out>/per_run.md).
+for c in paper_adrc ladrc pid backlash_inverse paper_alpha play_inverse; do
+  mkdir -p "$out/$c/runs"
+  for f in "$out/$c"/best/*.json; do "$sim" "$f" --out "$out/$c/runs" >/dev/null & done
+  wait
+done
+/usr/bin/python3 - "$out" $runs >"$out/per_run.md" <<'PY'
+import json, sys
+out, runs = sys.argv[1], sys.argv[2:]
+print("| controller (tuned) | " + " | ".join(runs) + " |")
+print("|---|" + "---|" * len(runs))
+for c in ["paper_adrc", "ladrc", "pid", "backlash_inverse", "paper_alpha", "play_inverse"]:
+    cells = []
+    for r in runs:
+        p = json.load(open(f"{out}/{c}/runs/{r}.json"))["phases"][-1]
+        cells.append(f"{p['max_abs_e1']:.3g} ({p['max_abs_u_band']:.2g} V)")
+    print(f"| {c} | " + " | ".join(cells) + " |")
+PY
+cat "$out/per_run.md"

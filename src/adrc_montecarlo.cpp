@@ -8,6 +8,7 @@
 // Exit codes: 0 success, 2 bad usage or input, 1 anything else (I/O). Output files are written
 // atomically at the end; their directory is checked for writability before any run starts.
 #include <adrc/sim/monte_carlo.hpp>
+#include <adrc/sim/scenario.hpp>
 
 #include <cerrno>
 #include <chrono>
@@ -34,9 +35,11 @@ run options (defaults in brackets):
   --model M         continuous (CVODE, the reproduction's loop) or sampled (the experiment
                     emulation: Ts = 1e-5 s, encoder, +-10 V, play backlash) [continuous]
   --t-final T       horizon [s], > 0 [60]
-  --controller K    paper_adrc, ladrc, pid or backlash_inverse, each at its tuning rule's
-                    defaults (LADRC and PID told the +-10 V limit with --model sampled)
-                    [paper_adrc]
+  --controller K    paper_adrc, ladrc, pid, backlash_inverse or play_inverse, each at its
+                    tuning rule's defaults (LADRC and PID told the +-10 V limit with
+                    --model sampled) [paper_adrc]
+  --improved        the improved design at its one setting (docs/improved.md): play_inverse
+                    with its tuned w/d and kp1 (not with --controller or the gain flags)
   --kp1 --kd1 --kp2 --kd2 G   controller gains of (35)-(36) [158.8, 3.76, 7533, 174.7]
                     (paper_adrc and backlash_inverse only)
   --threads K       worker threads, 0 = all cores [0]
@@ -94,6 +97,7 @@ void print_summary(const std::string& spec_line, const adrc::sim::MonteCarloSumm
 int run_command(const std::vector<std::string>& args) {
   adrc::sim::MonteCarloSpec spec;
   bool gains_set = false;  // --kp1 ... given
+  bool controller_set = false, improved = false;
   adrc::sim::Shard shard;
   unsigned threads = 0;
   std::string out, summary;
@@ -137,13 +141,16 @@ int run_command(const std::vector<std::string>& args) {
       using adrc::sim::ControllerKind;
       bool found = false;
       for (ControllerKind c : {ControllerKind::PaperAdrc, ControllerKind::Ladrc, ControllerKind::Pid,
-                               ControllerKind::BacklashInverse})
+                               ControllerKind::BacklashInverse, ControllerKind::PlayInverse})
         if (k == adrc::sim::to_string(c)) {
           spec.controller.kind = c;
           found = true;
         }
       if (!found)
-        throw adrc::invalid_argument("--controller must be paper_adrc, ladrc, pid or backlash_inverse, got '" + k + "'");
+        throw adrc::invalid_argument("--controller must be paper_adrc, ladrc, pid, backlash_inverse or play_inverse, got '" + k + "'");
+      controller_set = true;
+    } else if (a == "--improved") {
+      improved = true;
     } else if (a == "--kp1") {
       gains_set = true;
       spec.gains.kp1 = parse_double(a, value());
@@ -177,6 +184,13 @@ int run_command(const std::vector<std::string>& args) {
                                    adrc::sim::to_string(k));
     const double u_limit = spec.model == adrc::sim::MonteCarloModel::Sampled ? spec.u_limit : 0.0;
     spec.controller = adrc::sim::rule_controller(k, adrc::PlantParameters<double>{}, u_limit);
+    if (improved) {
+      if (controller_set || gains_set)
+        throw adrc::invalid_argument("--improved sets the controller and kp1 itself: drop --controller and --kp1/--kd1/--kp2/--kd2");
+      spec.controller.kind = ControllerKind::PlayInverse;
+      spec.controller.play_inverse.width_ratio = adrc::sim::kImprovedSetting.width_ratio;
+      spec.gains.kp1 = adrc::sim::kImprovedSetting.kp1;
+    }
   }
   if (summary.empty()) summary = default_summary(out);
   spec.validate();

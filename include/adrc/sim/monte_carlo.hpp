@@ -101,6 +101,11 @@ struct MonteCarloSpec {
                   gains.kd1, gains.kp2, gains.kd2);
     std::string line = buf;
     if (controller.kind != ControllerKind::PaperAdrc) line += std::string(" controller=") + to_string(controller.kind);
+    if (controller.kind == ControllerKind::PlayInverse) {
+      std::snprintf(buf, sizeof buf, " width_ratio=%.15g kappa=%.15g", controller.play_inverse.width_ratio,
+                    controller.play_inverse.kappa);
+      line += buf;
+    }
     return line;
   }
 };
