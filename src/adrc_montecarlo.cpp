@@ -41,7 +41,7 @@ run options (defaults in brackets):
   --improved        the improved design at its one setting (docs/improved.md): play_inverse
                     with its tuned w/d and kp1 (not with --controller or the gain flags)
   --kp1 --kd1 --kp2 --kd2 G   controller gains of (35)-(36) [158.8, 3.76, 7533, 174.7]
-                    (paper_adrc and backlash_inverse only)
+                    (paper_adrc, backlash_inverse and play_inverse only)
   --threads K       worker threads, 0 = all cores [0]
   --shard k/n       run only shard k of n (0 <= k < n), e.g. from SLURM_ARRAY_TASK_ID
   --out FILE.csv    one row per run: drawn parameters and each phase's error band
@@ -180,7 +180,7 @@ int run_command(const std::vector<std::string>& args) {
     using adrc::sim::ControllerKind;
     const ControllerKind k = spec.controller.kind;
     if (gains_set && (k == ControllerKind::Ladrc || k == ControllerKind::Pid))
-      throw adrc::invalid_argument(std::string("--kp1/--kd1/--kp2/--kd2 apply to paper_adrc and backlash_inverse, not to --controller ") +
+      throw adrc::invalid_argument(std::string("--kp1/--kd1/--kp2/--kd2 apply to paper_adrc, backlash_inverse and play_inverse, not to --controller ") +
                                    adrc::sim::to_string(k));
     const double u_limit = spec.model == adrc::sim::MonteCarloModel::Sampled ? spec.u_limit : 0.0;
     spec.controller = adrc::sim::rule_controller(k, adrc::PlantParameters<double>{}, u_limit);
