@@ -26,7 +26,8 @@ def load_csv(path):
     return {n: data[:, i] for i, n in enumerate(names)}, header
 
 
-def figure(run, csv_path, png_path, summary):
+def first_panels(csv_path):
+    """The panels every run's figure shares: r and x3; e1; u; x4 and its estimate."""
     d, _ = load_csv(csv_path)
     t = d["t"]
     fig, ax = plt.subplots(6, 1, figsize=(9, 13), sharex=True)
@@ -39,6 +40,21 @@ def figure(run, csv_path, png_path, summary):
     ax[2].set_ylabel("u [V]")
     ax[3].plot(t, d["x4"], "k", lw=0.8, label="x4")
     ax[3].plot(t, d["x4_hat"], "r--", lw=0.6, label="x4 estimate")
+    return d, t, fig, ax
+
+
+def decorate(ax):
+    """The compensation switch times, legends and grids of every panel."""
+    for a in ax:
+        for ts in (20.0, 40.0):
+            a.axvline(ts, color="0.6", lw=0.6, ls=":")
+        if a.get_legend_handles_labels()[0]:
+            a.legend(loc="upper right", fontsize=7, ncol=4)
+        a.grid(alpha=0.3)
+
+
+def figure(run, csv_path, png_path, summary):
+    d, t, fig, ax = first_panels(csv_path)
     ax[3].plot(t, d["e4"], "0.5", lw=0.8, label="e4")
     ax[3].plot(t, d["e4_hat"], "m--", lw=0.6, label="e4 estimate")
     ax[3].set_ylabel("[m/s]")
@@ -52,12 +68,7 @@ def figure(run, csv_path, png_path, summary):
     ax[5].set_ylim(lo - 0.2 * span, hi + 0.2 * span)
     ax[5].set_ylabel("[m/s^2]")
     ax[5].set_xlabel("t [s]")
-    for a in ax:
-        for ts in (20.0, 40.0):
-            a.axvline(ts, color="0.6", lw=0.6, ls=":")
-        if a.get_legend_handles_labels()[0]:
-            a.legend(loc="upper right", fontsize=7, ncol=4)
-        a.grid(alpha=0.3)
+    decorate(ax)
     s = summary["solver"]
     if s["kind"] == "cvode_bdf":
         solver = f"CVODE BDF rtol={s['rtol']:g}, {s['switching']} eps={s['epsilon']:g} m"
@@ -78,18 +89,7 @@ def figure_improved(run, csv_path, png_path, summary):
     """The improved design's runs (controller.kind = play_inverse, docs/improved.md): r and x3;
     e1; u; x4 and its estimate; the deflection x3 - x1 and the controller's held deflection
     p_hat (its play model); Psi_hat."""
-    d, _ = load_csv(csv_path)
-    t = d["t"]
-    fig, ax = plt.subplots(6, 1, figsize=(9, 13), sharex=True)
-    ax[0].plot(t, d["r"], "k", lw=1.0, label="r(t)")
-    ax[0].plot(t, d["x3"], "r", lw=0.8, label="x3")
-    ax[0].set_ylabel("[m]")
-    ax[1].plot(t, d["e1"], "b", lw=0.6)
-    ax[1].set_ylabel("e1 = x3 - r [m]")
-    ax[2].plot(t, d["u"], "g", lw=0.4)
-    ax[2].set_ylabel("u [V]")
-    ax[3].plot(t, d["x4"], "k", lw=0.8, label="x4")
-    ax[3].plot(t, d["x4_hat"], "r--", lw=0.6, label="x4 estimate")
+    d, t, fig, ax = first_panels(csv_path)
     ax[3].set_ylabel("[m/s]")
     ax[4].plot(t, d["x3"] - d["x1"], "k", lw=0.6, label="x3 - x1 (measured)")
     ax[4].plot(t, d["deflection_hat"], "r", lw=0.8, label="held deflection p_hat (play model)")
@@ -97,12 +97,7 @@ def figure_improved(run, csv_path, png_path, summary):
     ax[5].plot(t, d["Psi_hat"], "r", lw=0.6, label="Psi estimate")
     ax[5].set_ylabel("[m/s^2]")
     ax[5].set_xlabel("t [s]")
-    for a in ax:
-        for ts in (20.0, 40.0):
-            a.axvline(ts, color="0.6", lw=0.6, ls=":")
-        if a.get_legend_handles_labels()[0]:
-            a.legend(loc="upper right", fontsize=7, ncol=4)
-        a.grid(alpha=0.3)
+    decorate(ax)
     c = summary["controller"]
     fig.suptitle(f"{run} ({summary['figure']}, d = {summary['d']:g} m)\nimproved design: play-model backlash "
                  f"inverse, w/d = {c['inverse_width_ratio']:.4g}, kp1 = {summary['gains']['kp1']:.4g}\n"
