@@ -12,7 +12,7 @@
 // infinite band (p95 is then null when more than 5 % diverge).
 #include "run_paper.hpp"
 
-#include <adrc/sim/scenario.hpp>
+#include <adrc/sim/improved.hpp>
 
 #include <adrc/sim/monte_carlo.hpp>
 
@@ -83,11 +83,9 @@ int main(int argc, char** argv) {
   {
     std::vector<Case> improved;
     for (const auto& run : adrc::sim::paper_runs()) {
-      const adrc::sim::Scenario sc = adrc::sim::improved_scenario(run);
       Case c;
       c.run = run.name;
-      c.controller = sc.controller;
-      c.gains = sc.gains;
+      adrc::sim::apply_improved(c.controller, c.gains);
       improved.push_back(c);
     }
     cases.insert(cases.end(), improved.begin(), improved.end());

@@ -8,7 +8,7 @@
 // Exit codes: 0 success, 2 bad usage or input, 1 anything else (I/O). Output files are written
 // atomically at the end; their directory is checked for writability before any run starts.
 #include <adrc/sim/monte_carlo.hpp>
-#include <adrc/sim/scenario.hpp>
+#include <adrc/sim/improved.hpp>
 
 #include <cerrno>
 #include <chrono>
@@ -187,9 +187,7 @@ int run_command(const std::vector<std::string>& args) {
     if (improved) {
       if (controller_set || gains_set)
         throw adrc::invalid_argument("--improved sets the controller and kp1 itself: drop --controller and --kp1/--kd1/--kp2/--kd2");
-      spec.controller.kind = ControllerKind::PlayInverse;
-      spec.controller.play_inverse.width_ratio = adrc::sim::kImprovedSetting.width_ratio;
-      spec.gains.kp1 = adrc::sim::kImprovedSetting.kp1;
+      adrc::sim::apply_improved(spec.controller, spec.gains);
     }
   }
   if (summary.empty()) summary = default_summary(out);

@@ -1,6 +1,7 @@
 // The improved design (docs/improved.md): the paper's cascade with the hysteresis-aware
 // backlash inverse (adrc/play_inverse_adrc.hpp) at the one setting of all 8 runs
-// (adrc::sim::kImprovedSetting), full 60 s runs at the reproduction's solver settings.
+// (adrc::sim::kImprovedSetting), full 60 s runs at the reproduction's solver settings. Each run
+// is simulated once and checked for both of the following.
 //
 // Regression: every phase's max|e1| against the values stored below, produced by this code
 // (`build/examples/<run> --improved`). Tolerances from a measured sensitivity, not chosen to
@@ -10,17 +11,19 @@
 // compensated loop is sensitive at the rounding level). Hence 1 % (3 % for those two) on the
 // simulations, 1 % on the emulations' uncompensated phase and 35 % on their compensated ones.
 //
-// Properties (independent of the stored values): on the d = 0.01 m runs where the gap's
+// Properties on the d = 0.01 m runs (independent of the values stored below): where the gap's
 // hysteresis or the tracking motion matters (fig09, fig12_exp, fig13_exp) the inverse stage
-// lowers the band at least 5× from no compensation; and on every d = 0.01 m run the improved
-// design's compensated band is below the paper's Γ̃ stage band (the stage that raised the error,
-// docs/limit_cycle.md), run here beside it.
+// lowers the band at least 5× from no compensation; and on all four the improved design's
+// compensated bands are below half the paper's controller's in the same phases — the Γ̃ stage
+// that raised the error (docs/limit_cycle.md). The paper's bands are the reproduction's, as
+// stored by tests/regression_test.cpp (simulations) and measured by the same code for the
+// emulations (build/reproduce/summary/<run>.json); they are not recomputed here (CI time).
 #include <gtest/gtest.h>
 
 #include <cctype>
 #include <string>
 
-#include "adrc/sim/scenario.hpp"
+#include "adrc/sim/improved.hpp"
 
 namespace {
 
@@ -28,32 +31,29 @@ using adrc::sim::paper_run;
 
 struct Stored {
   const char* run;
-  double e1[3];
+  double e1[3];     ///< improved design, phases none / inverse / inverse+Ψ̃ [m]
+  double paper[3];  ///< the paper's controller, phases none / Γ̃ / Γ̃+Ψ̃ [m]; 0 = not used (d = 0.001)
 };
 
 const Stored kStored[] = {
-    {"fig08_tracking_d0.001", {2.79514e-04, 6.76309e-05, 5.93864e-05}},
-    {"fig09_tracking_d0.01", {2.18758e-03, 2.96166e-04, 2.99562e-04}},
-    {"fig11_regulation_d0.001", {3.46194e-05, 3.77599e-06, 4.43792e-06}},
-    {"fig13_regulation_d0.01", {2.64168e-04, 6.41120e-04, 5.36548e-04}},
-    {"fig10_tracking_d0.001_exp", {5.27349e-04, 6.16976e-05, 6.69281e-05}},
-    {"fig11_regulation_d0.001_exp", {5.14659e-04, 7.63892e-05, 8.37415e-05}},
-    {"fig12_tracking_d0.01_exp", {5.12256e-03, 5.26155e-04, 4.79145e-04}},
-    {"fig13_regulation_d0.01_exp", {5.10671e-03, 5.01057e-04, 4.11721e-04}},
+    {"fig08_tracking_d0.001", {2.79514e-04, 6.76309e-05, 5.93864e-05}, {0, 0, 0}},
+    {"fig09_tracking_d0.01", {2.18758e-03, 2.96166e-04, 2.99562e-04}, {2.54027e-3, 3.48720e-3, 2.90695e-3}},
+    {"fig11_regulation_d0.001", {3.46194e-05, 3.77599e-06, 4.43792e-06}, {0, 0, 0}},
+    {"fig13_regulation_d0.01", {2.64168e-04, 6.41120e-04, 5.36548e-04}, {1.02826e-3, 3.45353e-3, 2.86897e-3}},
+    {"fig10_tracking_d0.001_exp", {5.27349e-04, 6.16976e-05, 6.69281e-05}, {0, 0, 0}},
+    {"fig11_regulation_d0.001_exp", {5.14659e-04, 7.63892e-05, 8.37415e-05}, {0, 0, 0}},
+    {"fig12_tracking_d0.01_exp", {5.12256e-03, 5.26155e-04, 4.79145e-04}, {5.44243e-3, 2.90665e-3, 2.51150e-3}},
+    {"fig13_regulation_d0.01_exp", {5.10671e-03, 5.01057e-04, 4.11721e-04}, {5.42271e-3, 2.90929e-3, 2.50946e-3}},
 };
-
-adrc::sim::RunResult run(const adrc::sim::Scenario& s) {
-  adrc::sim::RunOutput out;
-  out.keep_rows = false;
-  return adrc::sim::run_scenario(s, out);
-}
 
 class Improved : public ::testing::TestWithParam<Stored> {};
 
-TEST_P(Improved, PhaseBands) {
+TEST_P(Improved, PhaseBandsAndTheCompensationStage) {
   const Stored& s = GetParam();
   const auto& meta = paper_run(s.run);
-  const auto res = run(adrc::sim::improved_scenario(meta));
+  adrc::sim::RunOutput out;
+  out.keep_rows = false;
+  const auto res = adrc::sim::run_improved(meta, out);
   EXPECT_EQ(res.run.name, std::string(s.run) + "_improved");
   EXPECT_EQ(res.controller.kind, adrc::sim::ControllerKind::PlayInverse);
   ASSERT_EQ(res.phases.size(), 3u);
@@ -64,6 +64,19 @@ TEST_P(Improved, PhaseBands) {
     if ((name == "fig11_regulation_d0.001" && k == 0) || (name == "fig13_regulation_d0.01" && k == 2)) tol = 0.03;
     EXPECT_NEAR(res.phases[k].max_abs_e1, s.e1[k], tol * s.e1[k]) << s.run << " " << res.phases[k].name;
   }
+  if (meta.d != 0.01) return;
+  // The paper's Γ̃ stage raised the band in the simulations (the limit cycle across the gap) ...
+  if (!meta.experiment) {
+    EXPECT_GT(s.paper[1], s.paper[0]) << name;
+  }
+  // ... the improved design's compensated phases are below half the paper's.
+  for (int k = 1; k < 3; ++k)
+    EXPECT_LT(res.phases[k].max_abs_e1, 0.5 * s.paper[k]) << name << " phase " << res.phases[k].name;
+  // Where the gap's hysteresis or the tracking motion matters, the stage lowers the band 5×
+  // (not on fig13's smooth-model regulation: docs/improved.md).
+  if (name != "fig13_regulation_d0.01") {
+    EXPECT_LT(res.phases[1].max_abs_e1, 0.2 * res.phases[0].max_abs_e1) << name;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(PaperRuns, Improved, ::testing::ValuesIn(kStored),
@@ -73,25 +86,5 @@ INSTANTIATE_TEST_SUITE_P(PaperRuns, Improved, ::testing::ValuesIn(kStored),
                              if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
                            return n;
                          });
-
-TEST(ImprovedProperty, TheCompensationStageNoLongerRaisesTheBandAtD001) {
-  for (const char* name : {"fig09_tracking_d0.01", "fig13_regulation_d0.01", "fig12_tracking_d0.01_exp",
-                           "fig13_regulation_d0.01_exp"}) {
-    const auto& meta = paper_run(name);
-    const auto imp = run(adrc::sim::improved_scenario(meta));
-    const auto paper = run(adrc::sim::paper_scenario(meta));
-    // The paper's Γ̃ stage raises the band here (the limit cycle across the gap) ...
-    if (!meta.experiment) {
-      EXPECT_GT(paper.phases[1].max_abs_e1, paper.phases[0].max_abs_e1) << name;
-    }
-    // ... the improved stage is below it, in both compensated phases.
-    for (int k = 1; k < 3; ++k)
-      EXPECT_LT(imp.phases[k].max_abs_e1, 0.5 * paper.phases[k].max_abs_e1) << name << " phase " << k;
-    // Where the gap's hysteresis or the tracking motion matters, the stage itself lowers the band 5×.
-    if (std::string(name) != "fig13_regulation_d0.01") {
-      EXPECT_LT(imp.phases[1].max_abs_e1, 0.2 * imp.phases[0].max_abs_e1) << name;
-    }
-  }
-}
 
 }  // namespace

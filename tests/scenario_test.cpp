@@ -30,6 +30,31 @@ TEST(Scenario, PaperScenariosAreThePaperRuns) {
   }
 }
 
+// The scenario path of the improved runs (examples --improved, adrc-sim <run>_improved) runs
+// what tests/improved_test.cpp's run_improved() runs: the same rows.
+TEST(Scenario, ImprovedScenariosAreTheImprovedRuns) {
+  for (const char* name : {"fig09_tracking_d0.01", "fig13_regulation_d0.01_exp"}) {
+    const PaperRun& run = paper_run(name);
+    Scenario s = named_scenario(std::string(name) + "_improved");
+    EXPECT_EQ(s.name, std::string(name) + "_improved");
+    EXPECT_EQ(s.controller.kind, ControllerKind::PlayInverse);
+    EXPECT_EQ(s.gains.kp1, kImprovedSetting.kp1);
+    EXPECT_EQ(s.controller.play_inverse.width_ratio, kImprovedSetting.width_ratio);
+    s.simulation.t_final = 0.3;
+    const RunResult a = run_scenario(s);
+    const SolverSettings st = default_settings(run);
+    adrc::ClosedLoopConfig<double> cfg = paper_config(run, st);
+    ControllerSpec c;
+    apply_improved(c, cfg.gains);
+    SimulationOptions opt;
+    opt.t_final = 0.3;
+    const RunResult b = run_config(run, cfg, c, st, opt, RunOutput{});
+    ASSERT_EQ(a.rows.size(), b.rows.size()) << name;
+    for (std::size_t k = 0; k < a.rows.size(); ++k) ASSERT_EQ(a.rows[k].x3, b.rows[k].x3) << name;
+  }
+  EXPECT_THROW(named_scenario("fig99_improved"), adrc::invalid_argument);
+}
+
 TEST(Scenario, PrintedScenarioReadsBackUnchanged) {
   for (const PaperRun& run : paper_runs()) {
     const Scenario s = paper_scenario(run);

@@ -21,6 +21,7 @@
 #include <variant>
 #include <vector>
 
+#include "adrc/sim/improved.hpp"
 #include "adrc/sim/paper_runs.hpp"
 
 namespace adrc::sim {
@@ -175,24 +176,12 @@ inline Scenario paper_scenario(const PaperRun& run) {
 
 inline Scenario paper_scenario(const std::string& name) { return paper_scenario(paper_run(name)); }
 
-/// The improved design's one setting for all 8 runs (docs/improved.md): the paper's cascade with
-/// the hysteresis-aware inverse (adrc/play_inverse_adrc.hpp, controller.kind = play_inverse),
-/// at the values found by the fair all-runs tuning round, `./scripts/tune_round.sh --all-runs`
-/// (its play_inverse row: COBYLA, 40 evaluations, the same objective and budget as every
-/// other controller's row). Every other parameter is the paper run's.
-struct ImprovedSetting {
-  double kp1;          ///< outer gain kp1 of (35) [1/s²]
-  double width_ratio;  ///< inverse smoothing width w/d [–]
-};
-inline constexpr ImprovedSetting kImprovedSetting{211.2880294231992, 0.055774574708295735};
-
-/// The paper run `run` with the improved controller, named "<run>_improved".
+/// The paper run `run` with the improved controller (adrc/sim/improved.hpp), named
+/// "<run>_improved".
 inline Scenario improved_scenario(const PaperRun& run) {
   Scenario s = paper_scenario(run);
   s.name = run.name + "_improved";
-  s.controller.kind = ControllerKind::PlayInverse;
-  s.controller.play_inverse.width_ratio = kImprovedSetting.width_ratio;
-  s.gains.kp1 = kImprovedSetting.kp1;
+  apply_improved(s.controller, s.gains);
   return s;
 }
 
