@@ -4,7 +4,7 @@
 # keeps the nominal model), MC_RUNS draws (default 100, seed 1), CVODE for the simulations and
 # the sampled-data emulation for the _exp runs. Writes build/improved_mc/<run>.csv and .json,
 # histograms.png and table.md (p50, p95 and p95 over the nominal band, against the goal
-# p95 <= 2x nominal). About 5 min on 2 cores at MC_RUNS=100.
+# p95 <= 2x nominal). About 8 min on 2 cores at MC_RUNS=100.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if [ "${1:-}" != "--no-build" ]; then
@@ -12,6 +12,10 @@ if [ "${1:-}" != "--no-build" ]; then
   cmake --workflow --preset build >/dev/null
 fi
 n=${MC_RUNS:-100}
+if [ "$n" = 0 ]; then
+  echo "improved_mc: MC_RUNS=0, the Monte Carlo is skipped"
+  exit 0
+fi
 mc=${ADRC_MONTECARLO:-build/src/adrc-montecarlo}
 sim=${ADRC_SIM:-build/src/adrc-sim}
 out=build/improved_mc
