@@ -142,21 +142,17 @@ int main(int argc, char** argv) {
     w.begin_object();
     w.field("controller", name).field("run", c.run);
     w.key("parameters").begin_object();
-    if (c.controller.kind == ControllerKind::Ladrc || c.controller.kind == ControllerKind::Pid) {
-      adrc::sim::baseline_parameter_fields(w, c.controller, adrc::PlantParameters<double>{});
-    } else {
+    if (c.controller.kind != ControllerKind::Ladrc && c.controller.kind != ControllerKind::Pid) {
       const adrc::ControllerGains<double>& g = c.gains;
       const adrc::ObserverGains<double> o;
       w.field("kp1", g.kp1).field("kd1", g.kd1).field("kp2", g.kp2).field("kd2", g.kd2);
       w.field("c1", o.c1).field("c2", o.c2).field("c3", o.c3).field("c4", o.c4).field("c5", o.c5).field("c6", o.c6);
       w.field("omega_c", adrc::ButterworthParameters<double>{}.omega_c);
-      const double d = adrc::sim::paper_run(c.run).d;
-      if (c.controller.kind == ControllerKind::BacklashInverse)
-        w.field("inverse_width", c.controller.inverse_width_ratio * d).field("gamma_compensation", false);
-      if (c.controller.kind == ControllerKind::PlayInverse)
-        w.field("inverse_width", c.controller.play_inverse.width(d)).field("play_kappa", c.controller.play_inverse.kappa)
-            .field("gamma_compensation", false);
     }
+    // The nominal plant of the run (the rules of LADRC and the PID do not use d; the inverses' w does).
+    adrc::PlantParameters<double> nominal;
+    nominal.d = adrc::sim::paper_run(c.run).d;
+    adrc::sim::baseline_parameter_fields(w, c.controller, nominal);
     w.end_object();
     if (!c.error.empty()) {
       ++failed;

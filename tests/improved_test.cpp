@@ -20,6 +20,8 @@
 // emulations (build/reproduce/summary/<run>.json); they are not recomputed here (CI time).
 #include <gtest/gtest.h>
 
+#include "run_param_name.hpp"
+
 #include <cctype>
 #include <string>
 
@@ -79,12 +81,6 @@ TEST_P(Improved, PhaseBandsAndTheCompensationStage) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(PaperRuns, Improved, ::testing::ValuesIn(kStored),
-                         [](const ::testing::TestParamInfo<Stored>& i) {
-                           std::string n = i.param.run;
-                           for (char& c : n)
-                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-                           return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(PaperRuns, Improved, ::testing::ValuesIn(kStored), adrc_test::RunParamName{});
 
 }  // namespace

@@ -16,6 +16,8 @@
 // convergence table shows −4 % from ε = 1e-6 to 1e-5 m for fig09's Γ̃+Ψ̃ phase).
 #include <gtest/gtest.h>
 
+#include "run_param_name.hpp"
+
 #include "temp_dir.hpp"
 
 #include <cctype>
@@ -96,12 +98,6 @@ TEST_P(Regression, PhaseBandsCsvColumnsAndNoNaN) {
   std::filesystem::remove(path);
 }
 
-INSTANTIATE_TEST_SUITE_P(PaperRuns, Regression, ::testing::ValuesIn(kStored),
-                         [](const ::testing::TestParamInfo<Stored>& i) {
-                           std::string n = i.param.run;
-                           for (char& c : n)
-                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-                           return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(PaperRuns, Regression, ::testing::ValuesIn(kStored), adrc_test::RunParamName{});
 
 }  // namespace

@@ -220,7 +220,8 @@ class CascadedPid {
       return s;
     }
     /// The recorded signals at sample k (as step() computes them).
-    RecordedSignals<4> signals(const State& z, const Measurement<Scalar>& y, const ReferenceSample<Scalar>& ref) const {
+    RecordedSignals<4> signals(const Scalar& /*t*/, const State& z, const Measurement<Scalar>& y,
+                               const ReferenceSample<Scalar>& ref) const {
       const Scalar v3 = a3_ * (y.y2 - z(kXi3)) / ts_, v1 = a1_ * (y.y1 - z(kXi1)) / ts_;
       return c_.record(z, c_.law(z, y, ref, v3, v1), v3, v1);
     }

@@ -41,6 +41,7 @@
 #include "adrc/controller_concept.hpp"
 #include "adrc/detail/validation.hpp"
 #include "adrc/paper_adrc.hpp"
+#include "adrc/saturation.hpp"
 
 namespace adrc {
 
@@ -80,6 +81,7 @@ class PlayInverseAdrc {
         schedule_(schedule),
         adrc_(nominal, gains, observer, filter, phi, inner_schedule(schedule),
               BacklashInverse{p.width(detail::value_of(nominal.d))}, 1.0),
+        gap_(nominal.d),
         half_gap_(nominal.d / Scalar(2)) {}
 
   const PaperAdrc<Scalar>& paper() const { return adrc_; }
@@ -92,11 +94,7 @@ class PlayInverseAdrc {
     ControllerEval<Scalar, 9> out;
     out.u = e.ctrl.u;
     out.zdot.template head<8>() = e.zdot;
-    const Scalar v = y.y2 - y.y1 - p;
-    Scalar dz(0);
-    if (v > half_gap_) dz = v - half_gap_;
-    if (v < -half_gap_) dz = v + half_gap_;
-    out.zdot(kDeflection) = Scalar(p_.kappa) * dz;
+    out.zdot(kDeflection) = Scalar(p_.kappa) * exact_dead_zone(Scalar(y.y2 - y.y1 - p), gap_);
     return out;
   }
 
@@ -177,7 +175,7 @@ class PlayInverseAdrc {
   PlayInverseParameters p_;
   CompensationSchedule schedule_;
   PaperAdrc<Scalar> adrc_;
-  Scalar half_gap_;
+  Scalar gap_, half_gap_;  // nominal d [m] and d/2
 };
 
 }  // namespace adrc

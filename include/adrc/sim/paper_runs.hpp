@@ -371,10 +371,20 @@ RunResult run_paper(const PaperRun& run, const SolverSettings& s,
   return run_config(run, paper_config(run, s), s, opt);
 }
 
-/// The parameters of a LADRC or PID controller c as fields of the open JSON object (the PID's
-/// also with the gains its rule gives for the nominal plant, as a "gains" object); nothing for
-/// the other kinds, whose parameters live in the ClosedLoopConfig.
+/// The parameters a ControllerSpec c holds, as fields of the open JSON object: LADRC's and the
+/// PID's (the PID's also with the gains its rule gives for the nominal plant, as a "gains"
+/// object), and the two inverses' width (w/d and w for the nominal gap) and their Γ̃ switch;
+/// nothing for the paper's controller, whose parameters live in the ClosedLoopConfig.
 inline void baseline_parameter_fields(JsonWriter& w, const ControllerSpec& c, const PlantParameters<double>& nominal) {
+  if (c.kind == ControllerKind::PlayInverse) {
+    w.field("inverse_width", c.play_inverse.width(nominal.d));
+    w.field("inverse_width_ratio", c.play_inverse.width_ratio);
+    w.field("play_kappa", c.play_inverse.kappa).field("gamma_compensation", false);
+  }
+  if (c.kind == ControllerKind::BacklashInverse)
+    w.field("inverse_width", c.inverse_width_ratio * nominal.d)
+        .field("inverse_width_ratio", c.inverse_width_ratio)
+        .field("gamma_compensation", false);
   if (c.kind == ControllerKind::Ladrc) {
     const auto& l = c.ladrc;
     w.field("omega_c", l.omega_c).field("omega_o", l.omega_o).field("omega_ci", l.omega_ci).field("omega_oi", l.omega_oi);
@@ -451,15 +461,6 @@ inline std::string summary_json(const RunResult& r) {
   w.key("controller").begin_object();
   w.field("kind", to_string(r.controller.kind));
   baseline_parameter_fields(w, r.controller, c.nominal);
-  if (r.controller.kind == ControllerKind::PlayInverse) {
-    w.field("inverse_width", r.controller.play_inverse.width(c.nominal.d));
-    w.field("inverse_width_ratio", r.controller.play_inverse.width_ratio);
-    w.field("play_kappa", r.controller.play_inverse.kappa).field("gamma_compensation", false);
-  }
-  if (r.controller.kind == ControllerKind::BacklashInverse)
-    w.field("inverse_width", r.controller.inverse_width_ratio * c.nominal.d)
-        .field("inverse_width_ratio", r.controller.inverse_width_ratio)
-        .field("gamma_compensation", false);
   w.end_object();
   if (r.controller.kind != ControllerKind::Ladrc && r.controller.kind != ControllerKind::Pid) {
     w.key("gains").begin_object();

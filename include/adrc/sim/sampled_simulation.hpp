@@ -298,19 +298,13 @@ class PaperAdapter {
   double k12_m1, b1_m1, k2_m1, ka_m1, k2_m2, b2_m2, m2_k2;
 };
 
+/// A sampled form's own signals(t, z_k, y_k, ref), the continuous form's signature.
 template <typename D, typename State, typename = void>
 struct has_discrete_signals : std::false_type {};
 template <typename D, typename State>
 struct has_discrete_signals<D, State, std::void_t<decltype(std::declval<const D&>().signals(
-                                          std::declval<const State&>(), Measurement<double>{},
+                                          0.0, std::declval<const State&>(), Measurement<double>{},
                                           ReferenceSample<double>{}))>> : std::true_type {};
-
-template <typename D, typename State, typename = void>
-struct has_discrete_signals_t : std::false_type {};
-template <typename D, typename State>
-struct has_discrete_signals_t<D, State, std::void_t<decltype(std::declval<const D&>().signals(
-                                            0.0, std::declval<const State&>(), Measurement<double>{},
-                                            ReferenceSample<double>{}))>> : std::true_type {};
 
 /// Any controller of adrc/controller_concept.hpp in the loop, by its sampled form; its rows
 /// carry the common columns and the controller's signals at z_k.
@@ -323,10 +317,8 @@ class ControllerAdapter {
     if (record) {
       // The sampled form's own signals when it has them (what step() computes from z_k), else
       // the continuous form's at z_k.
-      if constexpr (has_discrete_signals_t<decltype(disc_), typename Controller::State>::value)
+      if constexpr (has_discrete_signals<decltype(disc_), typename Controller::State>::value)
         sig_ = disc_.signals(t, z_, y, ref);
-      else if constexpr (has_discrete_signals<decltype(disc_), typename Controller::State>::value)
-        sig_ = disc_.signals(z_, y, ref);
       else
         sig_ = c_.signals(t, z_, y, ref);
     }
