@@ -10,8 +10,11 @@
 // 0.5 % on every band (tests/oracle_test.cpp), and CVODE agrees with that Euler path within
 // 0.5 % on every band (docs/reproduction.md, convergence table; PaperRuns/CvodeVsEuler asserts
 // it on fig08 and fig09). So 1 % on the bands leaves room for the two, and no more. Exception:
-// fig11's uncompensated band (1.5e-5 m, 1.5 % of d) moves by up to 3 % with rounding-level
-// changes of the right-hand side (CVODE takes another step sequence), so it keeps 5 %. max|u|
+// fig11's uncompensated band (1.4e-5 m, 1.4 % of d) depends on CVODE's step sequence, which
+// rounding-level changes move. Measured on five equally valid solver variants (the fixed-size
+// vectors of the default; NVECTOR_SERIAL with the Eigen LU; NVECTOR_SERIAL with SUNLinSol_Dense;
+// rtol 1e-9; atol halved) it spans 1.407e-5 … 1.543e-5 m, up to +9.7 % from the default's value,
+// so it keeps 10 %. max|u|
 // keeps 3 %: in the chattering phases it is the peak of a sample-level oscillation (the
 // convergence table shows −4 % from ε = 1e-6 to 1e-5 m for fig09's Γ̃+Ψ̃ phase).
 #include <gtest/gtest.h>
@@ -43,10 +46,12 @@ const Stored kStored[] = {
     // the chattering fig09 Γ̃+Ψ̃ phase by −4 %: docs/reproduction.md, convergence), after the
     // cancellation-free Sat inside the gap: that moved fig11's uncompensated band, 1.5e-5 m and
     // the most sensitive number here (CVODE's step sequence changes with rounding-level
-    // differences of the right-hand side), by +3.2 %; all others by < 0.2 %.
+    // differences of the right-hand side), by +3.2 %; all others by < 0.2 %. The fixed-size
+    // N_Vector moved that band again, by −6.2 % (1.50007e-5 → 1.40681e-5), and nothing else
+    // by more than 0.1 %.
     {"fig08_tracking_d0.001", {3.24109e-4, 1.06903e-4, 1.02818e-4}, {3.6262, 4.34782, 1.03068}},
     {"fig09_tracking_d0.01", {2.54027e-3, 3.48720e-3, 2.90695e-3}, {3.59874, 14.0993, 2.99301}},
-    {"fig11_regulation_d0.001", {1.50007e-5, 3.45566e-4, 2.87053e-4}, {65.3889, 65.2952, 65.2818}},
+    {"fig11_regulation_d0.001", {1.40681e-5, 3.45566e-4, 2.87053e-4}, {65.3889, 65.2952, 65.2818}},
     {"fig13_regulation_d0.01", {1.02826e-3, 3.45353e-3, 2.86897e-3}, {65.4776, 71.2972, 65.5126}},
 };
 
@@ -57,7 +62,7 @@ TEST_P(Regression, PhaseBandsCsvColumnsAndNoNaN) {
   const auto res = adrc::sim::run_paper(adrc::sim::paper_run(s.run), adrc::sim::SolverSettings{});
   ASSERT_EQ(res.phases.size(), 3u);
   for (int k = 0; k < 3; ++k) {
-    const double band_tol = (std::string(s.run) == "fig11_regulation_d0.001" && k == 0) ? 0.05 : 0.01;
+    const double band_tol = (std::string(s.run) == "fig11_regulation_d0.001" && k == 0) ? 0.10 : 0.01;
     EXPECT_NEAR(res.phases[k].max_abs_e1, s.e1[k], band_tol * s.e1[k]) << s.run << " " << res.phases[k].name;
     EXPECT_NEAR(res.phases[k].max_abs_u, s.u[k], 0.03 * s.u[k]) << s.run << " " << res.phases[k].name;
   }

@@ -3,7 +3,9 @@
 // Integrates ẏ = f(t, y), y ∈ Rⁿ, with the variable-order BDF method, Newton iteration and a
 // dense direct linear solver, using either a user Jacobian ∂f/∂y or CVODE's difference
 // quotients. It owns, and frees in reverse order of creation,
-//   SUNContext → N_Vector (serial) → SUNMatrix (dense) → SUNLinearSolver (dense) → CVODE memory.
+//   SUNContext → N_Vector → SUNMatrix (dense) → SUNLinearSolver (dense) → CVODE memory.
+// The N_Vector is of compile-time length (adrc/sim/fixed_nvector.hpp) for the closed loops'
+// sizes (kFixedSizes) with the Eigen solver, and NVECTOR_SERIAL otherwise.
 // Every SUNDIALS return code is checked; a failure throws adrc::solver_error carrying the
 // function name, CVodeGetReturnFlagName(flag) and t. CVODE's own error messages are captured
 // (never printed) and appended to the exception text. An exception thrown by f or the
@@ -30,6 +32,7 @@
 
 #include "adrc/detail/validation.hpp"
 #include "adrc/exceptions.hpp"
+#include "adrc/sim/fixed_nvector.hpp"
 
 namespace adrc::sim {
 
@@ -52,6 +55,9 @@ struct CvodeOptions {
   bool stability_limit_detection = true;  ///< CVodeSetStabLimDet (BDF orders 3–5)
   int max_err_test_fails = 7;  ///< error-test failures allowed in one step, >= 1 (CVODE's default)
   LinearSolver linear_solver = LinearSolver::Eigen;
+  /// With the Eigen solver and n in CvodeIntegrator::kFixedSizes: compile-time-length vectors
+  /// and LU (same results to rounding, fewer instructions per step); false = NVECTOR_SERIAL.
+  bool fixed_size_vectors = true;
 
   void validate() const {
     detail::require_positive("CvodeOptions", "rtol", rtol, "relative tolerance");
@@ -118,15 +124,17 @@ class CvodeIntegrator {
     m.n = n;
     m.t = t0;
     check(SUNContext_Create(nullptr, &m.ctx), "SUNContext_Create");
-    m.y = N_VNew_Serial(static_cast<sunindextype>(n), m.ctx);
-    if (!m.y) throw solver_error("N_VNew_Serial", "NULL", t0);
-    m.atol = N_VNew_Serial(static_cast<sunindextype>(n), m.ctx);
-    if (!m.atol) throw solver_error("N_VNew_Serial", "NULL", t0);
+    m.fixed = options.fixed_size_vectors && options.linear_solver == LinearSolver::Eigen &&
+              is_fixed_size(n);
+    m.y = new_vector(m.ctx, n, m.fixed);
+    if (!m.y) throw solver_error("N_VNew", "NULL", t0);
+    m.atol = new_vector(m.ctx, n, m.fixed);
+    if (!m.atol) throw solver_error("N_VNew", "NULL", t0);
     Eigen::Map<Vector>(N_VGetArrayPointer(m.y), n) = y0;
     Eigen::Map<Vector>(N_VGetArrayPointer(m.atol), n) = atol * options.atol_scale;
     m.A = SUNDenseMatrix(static_cast<sunindextype>(n), static_cast<sunindextype>(n), m.ctx);
     if (!m.A) throw solver_error("SUNDenseMatrix", "NULL", t0);
-    m.LS = options.linear_solver == LinearSolver::Eigen ? make_eigen_solver(m.ctx, n)
+    m.LS = options.linear_solver == LinearSolver::Eigen ? make_eigen_solver(m.ctx, n, m.fixed)
                                                         : SUNLinSol_Dense(m.y, m.A, m.ctx);
     if (!m.LS)
       throw solver_error(options.linear_solver == LinearSolver::Eigen ? "SUNLinSolNewEmpty"
@@ -168,8 +176,8 @@ class CvodeIntegrator {
   void interpolate(double t, Eigen::Ref<Vector> y) const {
     Impl& m = *impl_;
     if (y.size() != m.n) detail::fail("CvodeIntegrator", "y.size()", double(y.size()), "output size", "== n");
-    if (!m.dky) m.dky = N_VNew_Serial(static_cast<sunindextype>(m.n), m.ctx);
-    if (!m.dky) throw solver_error("N_VNew_Serial", "NULL", t);
+    if (!m.dky) m.dky = new_vector(m.ctx, m.n, m.fixed);
+    if (!m.dky) throw solver_error("N_VNew", "NULL", t);
     check(CVodeGetDky(m.mem, t, 0, m.dky), "CVodeGetDky");
     y = Eigen::Map<const Vector>(N_VGetArrayPointer(m.dky), m.n);
   }
@@ -194,6 +202,18 @@ class CvodeIntegrator {
     return Eigen::Map<const Vector>(N_VGetArrayPointer(impl_->y), impl_->n);
   }
   double time() const { return impl_->t; }
+
+  /// The state sizes with compile-time-length vectors and LU: the closed loops of
+  /// adrc/control_loop.hpp, 4 plant states + the controller's (PID 3, LADRC 6, paper 8,
+  /// play inverse 9).
+  static constexpr int kFixedSizes[] = {7, 10, 12, 13};
+  static constexpr bool is_fixed_size(Eigen::Index n) {
+    for (int k : kFixedSizes)
+      if (n == k) return true;
+    return false;
+  }
+  /// Whether this integrator runs on the fixed-size vectors (see CvodeOptions).
+  bool uses_fixed_size_vectors() const { return impl_->fixed; }
 
   /// Totals since construction, summed over every reinit().
   SolverStats stats() const {
@@ -224,6 +244,7 @@ class CvodeIntegrator {
     Rhs f;
     Jacobian jac;
     Eigen::Index n = 0;
+    bool fixed = false;
     double t = 0.0;
     long reinits = 0;
     SolverStats before_reinit{};
@@ -301,8 +322,32 @@ class CvodeIntegrator {
     };
     S->ops->solve = [](SUNLinearSolver L, SUNMatrix, N_Vector x, N_Vector b, realtype) -> int {
       auto* c = static_cast<C*>(L->content);
-      Eigen::Map<typename C::Vec>(N_VGetArrayPointer(x), c->n) =
-          c->lu.solve(Eigen::Map<const typename C::Vec>(N_VGetArrayPointer(b), c->n));
+      const Eigen::Map<const typename C::Vec> bb(N_VGetArrayPointer(b), c->n);
+      Eigen::Map<typename C::Vec> xx(N_VGetArrayPointer(x), c->n);
+      if constexpr (N == Eigen::Dynamic) {
+        xx = c->lu.solve(bb);
+      } else {
+        // P A = L U: x = U⁻¹ L⁻¹ P b by plain substitution. For a compile-time N this is a
+        // third of the instructions of Eigen's blocked triangular solves (callgrind, n = 12).
+        const auto& LU = c->lu.matrixLU();
+        typename C::Vec y = c->lu.permutationP() * bb;
+        const double* a = LU.data();  // column-major: LU(i, j) = a[i + N j]
+#pragma GCC unroll 16
+        for (int i = 1; i < N; ++i) {
+          double s = y(i);
+#pragma GCC unroll 16
+          for (int j = 0; j < i; ++j) s -= a[i + N * j] * y(j);
+          y(i) = s;
+        }
+#pragma GCC unroll 16
+        for (int i = N - 1; i >= 0; --i) {
+          double s = y(i);
+#pragma GCC unroll 16
+          for (int j = i + 1; j < N; ++j) s -= a[i + N * j] * y(j);
+          y(i) = s / a[i + N * i];
+        }
+        xx = y;
+      }
       return 0;
     };
     S->ops->free = [](SUNLinearSolver L) -> int {
@@ -313,8 +358,29 @@ class CvodeIntegrator {
     };
     return S;
   }
-  static SUNLinearSolver make_eigen_solver(SUNContext ctx, Eigen::Index n) {
-    return n == 12 ? make_eigen_solver_n<12>(ctx, n) : make_eigen_solver_n<Eigen::Dynamic>(ctx, n);
+  static SUNLinearSolver make_eigen_solver(SUNContext ctx, Eigen::Index n, bool fixed) {
+    if (fixed) {
+      switch (n) {
+        case 7: return make_eigen_solver_n<7>(ctx, n);
+        case 10: return make_eigen_solver_n<10>(ctx, n);
+        case 12: return make_eigen_solver_n<12>(ctx, n);
+        case 13: return make_eigen_solver_n<13>(ctx, n);
+        default: break;
+      }
+    }
+    return make_eigen_solver_n<Eigen::Dynamic>(ctx, n);
+  }
+  static N_Vector new_vector(SUNContext ctx, Eigen::Index n, bool fixed) {
+    if (fixed) {
+      switch (n) {
+        case 7: return make_fixed_nvector<7>(ctx);
+        case 10: return make_fixed_nvector<10>(ctx);
+        case 12: return make_fixed_nvector<12>(ctx);
+        case 13: return make_fixed_nvector<13>(ctx);
+        default: break;
+      }
+    }
+    return N_VNew_Serial(static_cast<sunindextype>(n), ctx);
   }
 
   /// CVode() with the pending exception of a callback rethrown, and failures as solver_error.
