@@ -4,6 +4,11 @@
 #include "adrc/sim/paper_runs.hpp"
 
 namespace adrc::sim {
+template class BasicRecorder<0>;
+template SolverStats simulate_cvode<ClosedLoop<double>, SampleFn12>(
+    const ClosedLoop<double>&, const State12&, const SimulationOptions&, const CvodeOptions&, SampleFn12&&);
+template void simulate_euler<ClosedLoop<double>, SampleFn12>(
+    const ClosedLoop<double>&, const State12&, const SimulationOptions&, double, SampleFn12&&);
 template RunResult run_config<0>(const PaperRun&, const ClosedLoopConfig<double>&, const ControllerSpec&,
                                  const SolverSettings&, const SimulationOptions&, const RunOutput&);
 }  // namespace adrc::sim

@@ -13,6 +13,7 @@
 #include "adrc/cascade_analysis.hpp"
 #include "adrc/ideal_controller.hpp"
 #include "asymmetric.hpp"
+#include "eigenvalues.hpp"
 
 namespace {
 
@@ -160,7 +161,7 @@ TEST(CascadedController, BacklashInverseLoopHasTheCascadePolesOnTheLinearPlant) 
     std::sort(r.begin(), r.end(), [](auto a, auto b) { return a.real() != b.real() ? a.real() < b.real() : a.imag() < b.imag(); });
     return r;
   };
-  const auto got = sorted(Eigen::EigenSolver<Eigen::Matrix4d>(J).eigenvalues());
+  const auto got = sorted(adrc_test::eigenvalues(J));
   const auto want = sorted(adrc::cascade_poles(p, g).closed_loop);
   for (int i = 0; i < 4; ++i) EXPECT_LT(std::abs(got[i] - want[i]), 1e-3 * std::abs(want[i])) << i;
   EXPECT_LT(want[3].real(), 0.0);

@@ -47,7 +47,7 @@ std::vector<Row> run_asymmetric(bool pulse) {
   opt.t_final = 12.0;
   opt.output_dt = kDt;
   adrc::sim::simulate_cvode(loop, adrc::sim::State12::Zero(), opt, adrc::sim::CvodeOptions{},
-                            [&](double t, const adrc::sim::State12& x) { rec.sample(t, x); });
+                            adrc::sim::SampleFn12([&](double t, const adrc::sim::State12& x) { rec.sample(t, x); }));
   return rec.rows();
 }
 

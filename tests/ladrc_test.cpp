@@ -6,7 +6,6 @@
 
 #include <gtest/gtest.h>
 
-#include <Eigen/Eigenvalues>
 #include <unsupported/Eigen/AutoDiff>
 #include <algorithm>
 #include <cmath>
@@ -18,6 +17,7 @@
 #include "adrc/control_loop.hpp"
 #include "asymmetric.hpp"
 #include "controller_checks.hpp"
+#include "eigenvalues.hpp"
 
 namespace {
 
@@ -75,7 +75,7 @@ TEST(DiscreteLinearEso, ErrorMatrixHasTheTripleEigenvalueExpOfMinusOmegaTs) {
     const adrc::DiscreteLinearEso<double> d(wo, 3.0, ts);
     const Eigen::RowVector3d C(1, 0, 0);
     const Eigen::Matrix3d E = (Eigen::Matrix3d::Identity() - d.gain() * C) * d.phi();
-    const Eigen::VectorXd got = poly_of_roots(Eigen::EigenSolver<Eigen::Matrix3d>(E).eigenvalues());
+    const Eigen::VectorXd got = poly_of_roots(adrc_test::eigenvalues(E));
     const Eigen::Vector4d want(1.0, -3 * beta, 3 * beta * beta, -beta * beta * beta);  // (z − β)³
     for (int i = 0; i < 4; ++i) EXPECT_NEAR(got(i), want(i), 1e-12) << "ts=" << ts << " i=" << i;
     // Φ, Γ are the exact ZOH of the chain: Φ = e^{A·Ts}, Γ = ∫ e^{A·s} ds · B.
@@ -106,7 +106,7 @@ TEST(CascadedLadrc, InnerStageOnADoubleIntegratorHasThePromisedPoles) {
   };
   Eigen::Matrix<double, 5, 5> A;
   for (int j = 0; j < 5; ++j) A.col(j) = f(Eigen::Matrix<double, 5, 1>::Unit(j));
-  const Eigen::VectorXd got = poly_of_roots(Eigen::EigenSolver<Eigen::Matrix<double, 5, 5>>(A).eigenvalues());
+  const Eigen::VectorXd got = poly_of_roots(adrc_test::eigenvalues(A));
   Eigen::VectorXcd roots(5);
   roots << -70.0, -70.0, -260.0, -260.0, -260.0;
   const Eigen::VectorXd want = poly_of_roots(roots);
@@ -155,7 +155,7 @@ TEST(CascadedLadrc, EngagedLoopMatchesTheHandBuiltStateMatrix) {
     for (int j = 0; j < 10; ++j)
       EXPECT_NEAR(J(i, j), A(i, j), 1e-9 * (1 + std::abs(A(i, j)))) << i << "," << j;
   // And the rule gives a stable loop on this plant.
-  const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::Matrix<double, 10, 10>>(A).eigenvalues();
+  const Eigen::VectorXcd ev = adrc_test::eigenvalues(A);
   EXPECT_LT(ev.real().maxCoeff(), 0.0);
 }
 

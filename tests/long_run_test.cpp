@@ -23,14 +23,14 @@ TEST(LongRun, OneHourWithoutDriftOrNaN) {
   opt.output_dt = 1e-2;
   double first = 0, last = 0, max_abs_x = 0;
   long samples = 0;
-  const SolverStats st = simulate_cvode(loop, State12::Zero(), opt, s.cvode, [&](double t, const State12& x) {
+  const SolverStats st = simulate_cvode(loop, State12::Zero(), opt, s.cvode, adrc::sim::SampleFn12([&](double t, const State12& x) {
     const double e1 = std::abs(loop.evaluate(t, x).ctrl.e1);
     if (t >= 60.0 && t < 600.0) first = std::max(first, e1);
     if (t >= 3000.0) last = std::max(last, e1);
     for (int i = 0; i < 12; ++i) ASSERT_TRUE(std::isfinite(x(i))) << "t=" << t;
     max_abs_x = std::max(max_abs_x, std::abs(x(2)));
     ++samples;
-  });
+  }));
   EXPECT_EQ(samples, 360001);
   EXPECT_GT(first, 1e-5);                // a real band, not an empty window
   EXPECT_NEAR(last / first, 1.0, 0.05);  // no drift over the hour

@@ -17,6 +17,7 @@
 #include "adrc/control_loop.hpp"
 #include "asymmetric.hpp"
 #include "controller_checks.hpp"
+#include "eigenvalues.hpp"
 
 namespace pid_test {
 
@@ -30,7 +31,7 @@ using adrc_test::poly_of_roots;
 
 template <int N>
 void expect_poles(const Eigen::Matrix<double, N, N>& A, const Eigen::VectorXcd& want_roots) {
-  const Eigen::VectorXd got = poly_of_roots(Eigen::EigenSolver<Eigen::Matrix<double, N, N>>(A).eigenvalues());
+  const Eigen::VectorXd got = poly_of_roots(adrc_test::eigenvalues(A));
   const Eigen::VectorXd want = poly_of_roots(want_roots);
   for (int i = 0; i <= N; ++i) EXPECT_NEAR(got(i), want(i), 1e-8 * std::abs(want(i))) << "coefficient " << i;
 }
@@ -120,7 +121,7 @@ TEST(CascadedPid, EngagedLoopMatchesTheHandBuiltStateMatrix) {
   A.row(6) = v1;
   for (int i = 0; i < 7; ++i)
     for (int j = 0; j < 7; ++j) EXPECT_NEAR(J(i, j), A(i, j), 1e-6 * (1 + std::abs(A(i, j)))) << i << "," << j;
-  const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::Matrix<double, 7, 7>>(A).eigenvalues();
+  const Eigen::VectorXcd ev = adrc_test::eigenvalues(A);
   EXPECT_LT(ev.real().maxCoeff(), 0.0);
 }
 

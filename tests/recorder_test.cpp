@@ -43,7 +43,7 @@ std::vector<Row> smooth_run(bool mismatch, double inverse_width = 0.0) {
   co.atol_scale = 1e-6;  // positions 1e-11 m for ε = 1e-3 m
   co.max_order = 5;
   adrc::sim::simulate_cvode(loop, adrc::sim::State12::Zero(), opt, co,
-                            [&](double t, const adrc::sim::State12& x) { rec.sample(t, x); });
+                            adrc::sim::SampleFn12([&](double t, const adrc::sim::State12& x) { rec.sample(t, x); }));
   return rec.rows();
 }
 

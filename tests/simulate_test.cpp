@@ -43,9 +43,9 @@ TEST(Simulate, CvodeAgreesWithFineEulerOnTheSameRegularizedOde) {
   co.atol_scale = 1e-3;  // positions 1e-9 m for ε = 1e-4 m
   co.max_order = 5;
   const auto stats = adrc::sim::simulate_cvode(loop, State12::Zero(), opt, co,
-                                               [&](double, const State12& x) { cv.push_back(x); });
+                                               adrc::sim::SampleFn12([&](double, const State12& x) { cv.push_back(x); }));
   EXPECT_EQ(stats.reinits, 3);  // 0.3, 0.5, 0.6
-  adrc::sim::simulate_euler(loop, State12::Zero(), opt, 1e-7, [&](double, const State12& x) { eu.push_back(x); });
+  adrc::sim::simulate_euler(loop, State12::Zero(), opt, 1e-7, adrc::sim::SampleFn12([&](double, const State12& x) { eu.push_back(x); }));
   ASSERT_EQ(cv.size(), 101u);
   ASSERT_EQ(eu.size(), 101u);
   // Euler's global error is O(h): compare the plant positions with a tolerance of 1e-6 m.
@@ -67,7 +67,7 @@ TEST(Simulate, UnstableGainsAreDetectedAndNamed) {
   SimulationOptions opt;
   opt.t_final = 20.0;
   try {
-    adrc::sim::simulate_euler(loop, State12::Zero(), opt, 1e-5, [](double, const State12&) {});
+    adrc::sim::simulate_euler(loop, State12::Zero(), opt, 1e-5, adrc::sim::SampleFn12([](double, const State12&) {}));
     FAIL() << "no exception";
   } catch (const adrc::solver_error& e) {
     EXPECT_EQ(e.flag_name(), "DIVERGED");
@@ -80,7 +80,7 @@ TEST(Simulate, CvodeRejectsTheExactSign) {
   adrc::ClosedLoopConfig<double> c;
   c.phi = {adrc::Switching::Sign, 0.0};
   EXPECT_THROW(adrc::sim::simulate_cvode(adrc::ClosedLoop<double>(c), State12::Zero(), {}, {},
-                                         [](double, const State12&) {}),
+                                         adrc::sim::SampleFn12([](double, const State12&) {})),
                adrc::invalid_argument);
 }
 
@@ -102,7 +102,7 @@ TEST(Simulate, RejectsBadOptions) {
     EXPECT_STREQ(e.what(), "SimulationOptions.output_dt = 100: output step [s] must be <= t_final");
   }
   const adrc::ClosedLoop<double> loop;
-  EXPECT_THROW(adrc::sim::simulate_euler(loop, State12::Zero(), {}, 3e-4, [](double, const State12&) {}),
+  EXPECT_THROW(adrc::sim::simulate_euler(loop, State12::Zero(), {}, 3e-4, adrc::sim::SampleFn12([](double, const State12&) {})),
                adrc::invalid_argument);  // 1 ms is not a multiple of 0.3 ms
 }
 

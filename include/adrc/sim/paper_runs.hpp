@@ -297,6 +297,21 @@ RunResult run_config(const PaperRun& meta, const ClosedLoopConfig<double>& cfg,
         simulate_euler(cl, X::Zero(), opt, s.euler_ts, on_sample);
     }
   };
+  // The paper's loop with configuration c (the paper's controller, or the inverse baseline).
+  auto run_paper_loop = [&](const ClosedLoopConfig<double>& c) {
+    if (s.kind == SolverKind::Sampled) {
+      res.sampled = simulate_sampled(c, s.sampled, opt, [&](const SampledRow& r) { take(r.row); });
+      return;
+    }
+    const ClosedLoop<double> pl(c);
+    const Recorder rec(pl);
+    if (s.kind == SolverKind::Cvode)
+      res.stats = simulate_cvode(pl, State12::Zero(), opt, s.cvode,
+                                 SampleFn12([&](double t, const State12& X) { take(rec.row(t, X)); }));
+    else
+      simulate_euler(pl, State12::Zero(), opt, s.euler_ts,
+                     SampleFn12([&](double t, const State12& X) { take(rec.row(t, X)); }));
+  };
   try {
     if (controller.kind == ControllerKind::Ladrc) {
       run_control_loop(CascadedLadrc<double>(res.config.nominal, controller.ladrc));
@@ -311,27 +326,9 @@ RunResult run_config(const PaperRun& meta, const ClosedLoopConfig<double>& cfg,
       ClosedLoopConfig<double> c = res.config;
       c.inverse = BacklashInverse{controller.inverse_width_ratio * c.nominal.d};
       c.schedule.gamma_on = std::numeric_limits<double>::infinity();
-      if (s.kind == SolverKind::Sampled) {
-        res.sampled = simulate_sampled(c, s.sampled, opt, [&](const SampledRow& r) { take(r.row); });
-      } else {
-        const ClosedLoop<double> bl(c);
-        const Recorder rec(bl);
-        auto on_sample = [&](double t, const State12& X) { take(rec.row(t, X)); };
-        if (s.kind == SolverKind::Cvode)
-          res.stats = simulate_cvode(bl, State12::Zero(), opt, s.cvode, on_sample);
-        else
-          simulate_euler(bl, State12::Zero(), opt, s.euler_ts, on_sample);
-      }
-    } else if (s.kind == SolverKind::Sampled) {
-      res.sampled = simulate_sampled(res.config, s.sampled, opt, [&](const SampledRow& r) { take(r.row); });
+      run_paper_loop(c);
     } else {
-      const Recorder rec(loop);
-      const State12 x0 = State12::Zero();
-      auto on_sample = [&](double t, const State12& X) { take(rec.row(t, X)); };
-      if (s.kind == SolverKind::Cvode)
-        res.stats = simulate_cvode(loop, x0, opt, s.cvode, on_sample);
-      else
-        simulate_euler(loop, x0, opt, s.euler_ts, on_sample);
+      run_paper_loop(res.config);
     }
   } catch (const solver_error& e) {
     if (!last_good) throw;

@@ -106,51 +106,21 @@ inline std::vector<std::string> csv_columns(const RowLayout& layout = paper_layo
   return c;
 }
 
-class Recorder {
+/// Records the signals of the paper's loop (Row). A class template only so that the project's
+/// build compiles it once (src/runs.cpp, ADRC_EXTERN_RUNS below); use the alias Recorder.
+template <int = 0>
+class BasicRecorder {
  public:
   /// One directional derivative: ẍ1r = ∇_(X,t) ẋ1r · (Ẋ, 1) needs a single forward-mode pass
   /// seeded with the direction (Ẋ, 1), not the 13-component gradient.
   using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, 1, 1>>;
 
-  explicit Recorder(const ClosedLoop<double>& loop)
-      : loop_(loop), ad_loop_(loop.template cast<AD>()) {}
+  explicit BasicRecorder(const ClosedLoop<double>& loop);
 
   void reserve(std::size_t n) { rows_.reserve(n); }
 
   /// The recorded signals at (t, X), without storing them.
-  Row row(double t, const Eigen::Matrix<double, 12, 1>& X) const {
-    using CL = ClosedLoop<double>;
-    const auto s = loop_.evaluate(t, X);
-    const auto& p = loop_.config().nominal;
-    // ẍ1r by one directional AutoDiff pass along the flow (Ẋ, ṫ = 1).
-    Eigen::Matrix<AD, 12, 1> Xa;
-    for (int i = 0; i < 12; ++i) Xa(i) = AD(X(i), Eigen::Matrix<double, 1, 1>(s.xdot(i)));
-    const AD ta(t, Eigen::Matrix<double, 1, 1>(1.0));
-    const double x1r_ddot = ad_loop_.evaluate(ta, Xa).x1r_dot.derivatives()(0);
-    const Eigen::Vector4d xp = X.head<4>();
-    Row r;
-    r.t = t;
-    r.r = s.ref.r;
-    r.rd = s.ref.rd;
-    r.x1 = X(CL::kX1);
-    r.x2 = X(CL::kX2);
-    r.x3 = X(CL::kX3);
-    r.x4 = X(CL::kX4);
-    r.x1r = s.ctrl.x1r;
-    r.e1 = s.ctrl.e1;
-    r.e3 = s.ctrl.e3;
-    r.u = s.ctrl.u;
-    r.x3_hat() = X(CL::kX3Hat);
-    r.x4_hat() = X(CL::kX4Hat);
-    r.e3_hat() = X(CL::kE3Hat);
-    r.e4_hat() = X(CL::kE4Hat);
-    r.gamma_hat() = X(CL::kGamma);
-    r.psi_hat() = X(CL::kPsi);
-    r.gamma() = loop_.plant().Gamma(xp, s.ctrl.u);
-    r.psi() = loop_.plant().PsiPlant(xp, s.ctrl.u) - p.b1 / p.m1 * s.x1r_dot - x1r_ddot;
-    r.e4() = X(CL::kX2) - s.x1r_dot;
-    return r;
-  }
+  Row row(double t, const Eigen::Matrix<double, 12, 1>& X) const;
 
   /// row(t, X), stored.
   void sample(double t, const Eigen::Matrix<double, 12, 1>& X) { rows_.push_back(row(t, X)); }
@@ -162,6 +132,52 @@ class Recorder {
   ClosedLoop<AD> ad_loop_;
   std::vector<Row> rows_;
 };
+using Recorder = BasicRecorder<>;
+
+// Defined outside the class (not implicitly inline), so that the explicit instantiation
+// declaration below keeps every includer of the project's build from compiling them again.
+template <int I>
+BasicRecorder<I>::BasicRecorder(const ClosedLoop<double>& loop)
+    : loop_(loop), ad_loop_(loop.template cast<AD>()) {}
+
+template <int I>
+Row BasicRecorder<I>::row(double t, const Eigen::Matrix<double, 12, 1>& X) const {
+  using CL = ClosedLoop<double>;
+  const auto s = loop_.evaluate(t, X);
+  const auto& p = loop_.config().nominal;
+  // ẍ1r by one directional AutoDiff pass along the flow (Ẋ, ṫ = 1).
+  Eigen::Matrix<AD, 12, 1> Xa;
+  for (int i = 0; i < 12; ++i) Xa(i) = AD(X(i), Eigen::Matrix<double, 1, 1>(s.xdot(i)));
+  const AD ta(t, Eigen::Matrix<double, 1, 1>(1.0));
+  const double x1r_ddot = ad_loop_.evaluate(ta, Xa).x1r_dot.derivatives()(0);
+  const Eigen::Vector4d xp = X.head<4>();
+  Row r;
+  r.t = t;
+  r.r = s.ref.r;
+  r.rd = s.ref.rd;
+  r.x1 = X(CL::kX1);
+  r.x2 = X(CL::kX2);
+  r.x3 = X(CL::kX3);
+  r.x4 = X(CL::kX4);
+  r.x1r = s.ctrl.x1r;
+  r.e1 = s.ctrl.e1;
+  r.e3 = s.ctrl.e3;
+  r.u = s.ctrl.u;
+  r.x3_hat() = X(CL::kX3Hat);
+  r.x4_hat() = X(CL::kX4Hat);
+  r.e3_hat() = X(CL::kE3Hat);
+  r.e4_hat() = X(CL::kE4Hat);
+  r.gamma_hat() = X(CL::kGamma);
+  r.psi_hat() = X(CL::kPsi);
+  r.gamma() = loop_.plant().Gamma(xp, s.ctrl.u);
+  r.psi() = loop_.plant().PsiPlant(xp, s.ctrl.u) - p.b1 / p.m1 * s.x1r_dot - x1r_ddot;
+  r.e4() = X(CL::kX2) - s.x1r_dot;
+  return r;
+}
+
+#ifdef ADRC_EXTERN_RUNS
+extern template class BasicRecorder<0>;
+#endif
 
 /// A Row with the common columns filled: t, the reference, the plant state x, x1r, e1 = x3 − r,
 /// e3 = x1 − x1r and u; the controller's signals zero.

@@ -20,6 +20,7 @@
 #include <Eigen/Core>
 #include <unsupported/Eigen/AutoDiff>
 #include <cmath>
+#include <functional>
 #include <string>
 
 #include "adrc/closed_loop.hpp"
@@ -44,6 +45,12 @@ struct SimulationOptions {
 };
 
 using State12 = Eigen::Matrix<double, 12, 1>;
+/// A sample callback of the paper's loop, type-erased. simulate_cvode and simulate_euler of
+/// ClosedLoop<double> with a SampleFn12 are compiled once in the project's own build
+/// (src/runs.cpp, ADRC_EXTERN_RUNS below); every test and tool that drives the paper's loop
+/// directly calls them instead of compiling the CVODE path and the loop's AutoDiff Jacobian
+/// again. One indirect call per recorded sample.
+using SampleFn12 = std::function<void(double t, const State12& X)>;
 
 namespace detail_sim {
 /// Throws solver_error(function, NON_FINITE_STATE | DIVERGED, t) naming the plant state that is
@@ -156,5 +163,12 @@ void simulate_euler(const Loop& loop, const typename Loop::State& x0, const Simu
     x += ts * loop.derivative(t, x);
   }
 }
+
+#ifdef ADRC_EXTERN_RUNS
+extern template SolverStats simulate_cvode<ClosedLoop<double>, SampleFn12>(
+    const ClosedLoop<double>&, const State12&, const SimulationOptions&, const CvodeOptions&, SampleFn12&&);
+extern template void simulate_euler<ClosedLoop<double>, SampleFn12>(
+    const ClosedLoop<double>&, const State12&, const SimulationOptions&, double, SampleFn12&&);
+#endif
 
 }  // namespace adrc::sim
