@@ -2,8 +2,10 @@
 // and tools (target adrc_runs; see ADRC_EXTERN_RUNS there). Compile time only: the code is the
 // header's.
 #include "adrc/sim/paper_runs.hpp"
+#include "adrc/sim/scenario.hpp"
 
 namespace adrc::sim {
+template const std::vector<ScenarioKey>& scenario_keys<0>();
 template class BasicRecorder<0>;
 template SolverStats simulate_cvode<ClosedLoop<double>, SampleFn12>(
     const ClosedLoop<double>&, const State12&, const SimulationOptions&, const CvodeOptions&, SampleFn12&&);

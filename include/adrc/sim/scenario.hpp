@@ -326,7 +326,11 @@ inline K only_for(K k, std::vector<SolverKind> kinds, std::string when) {
 
 }  // namespace detail_scenario
 
-inline const std::vector<ScenarioKey>& scenario_keys() {
+/// Every scenario key, in the order of docs/cli.md. A function template only so that the
+/// project's build compiles its several hundred accessor lambdas once (src/runs.cpp,
+/// ADRC_EXTERN_RUNS below) instead of in every tool and test that reads scenarios.
+template <int = 0>
+const std::vector<ScenarioKey>& scenario_keys() {
   using namespace detail_scenario;
   using C = ScenarioKey::Constraint;
   static const std::vector<ScenarioKey> keys = [] {
@@ -580,6 +584,9 @@ inline const std::vector<ScenarioKey>& scenario_keys() {
   }();
   return keys;
 }
+#ifdef ADRC_EXTERN_RUNS
+extern template const std::vector<ScenarioKey>& scenario_keys<0>();
+#endif
 
 inline const ScenarioKey* find_scenario_key(const std::string& key) {
   for (const auto& k : scenario_keys())
