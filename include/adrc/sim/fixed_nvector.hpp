@@ -134,15 +134,16 @@ struct FixedOps {
     for (int i = 0; i < N; ++i) m = std::fabs(X[i]) > m ? std::fabs(X[i]) : m;
     return m;
   }
-  static realtype wrms(N_Vector x, N_Vector w) {
+  static double weighted_square_sum(N_Vector x, N_Vector w) {  // Σ (xᵢwᵢ)², in index order
     const double *X = d(x), *W = d(w);
     double s = 0.0;
     for (int i = 0; i < N; ++i) {
       const double p = X[i] * W[i];
       s += p * p;
     }
-    return std::sqrt(s / N);
+    return s;
   }
+  static realtype wrms(N_Vector x, N_Vector w) { return std::sqrt(weighted_square_sum(x, w) / N); }
   static realtype wrms_mask(N_Vector x, N_Vector w, N_Vector id) {
     const double *X = d(x), *W = d(w), *I = d(id);
     double s = 0.0;
@@ -160,15 +161,7 @@ struct FixedOps {
     for (int i = 1; i < N; ++i) m = X[i] < m ? X[i] : m;
     return m;
   }
-  static realtype wl2(N_Vector x, N_Vector w) {
-    const double *X = d(x), *W = d(w);
-    double s = 0.0;
-    for (int i = 0; i < N; ++i) {
-      const double p = X[i] * W[i];
-      s += p * p;
-    }
-    return std::sqrt(s);
-  }
+  static realtype wl2(N_Vector x, N_Vector w) { return std::sqrt(weighted_square_sum(x, w)); }
   static realtype l1(N_Vector x) {
     const double* X = d(x);
     double s = 0.0;
