@@ -27,8 +27,11 @@
 #include <cstdlib>
 #include <exception>
 #include <functional>
+#include <iterator>
 #include <memory>
 #include <string>
+#include <type_traits>
+#include <utility>
 
 #include "adrc/detail/validation.hpp"
 #include "adrc/exceptions.hpp"
@@ -358,28 +361,25 @@ class CvodeIntegrator {
     };
     return S;
   }
+  /// Calls f(std::integral_constant<int, N>{}) for the N of kFixedSizes equal to n; false if
+  /// n is not one of them.
+  template <typename F, std::size_t... I>
+  static bool with_fixed_size(Eigen::Index n, F&& f, std::index_sequence<I...>) {
+    return ((n == kFixedSizes[I] && (f(std::integral_constant<int, kFixedSizes[I]>{}), true)) || ...);
+  }
+  template <typename F>
+  static bool with_fixed_size(Eigen::Index n, F&& f) {
+    return with_fixed_size(n, f, std::make_index_sequence<std::size(kFixedSizes)>{});
+  }
   static SUNLinearSolver make_eigen_solver(SUNContext ctx, Eigen::Index n, bool fixed) {
-    if (fixed) {
-      switch (n) {
-        case 7: return make_eigen_solver_n<7>(ctx, n);
-        case 10: return make_eigen_solver_n<10>(ctx, n);
-        case 12: return make_eigen_solver_n<12>(ctx, n);
-        case 13: return make_eigen_solver_n<13>(ctx, n);
-        default: break;
-      }
-    }
+    SUNLinearSolver S = nullptr;
+    if (fixed && with_fixed_size(n, [&](auto N) { S = make_eigen_solver_n<decltype(N)::value>(ctx, n); }))
+      return S;
     return make_eigen_solver_n<Eigen::Dynamic>(ctx, n);
   }
   static N_Vector new_vector(SUNContext ctx, Eigen::Index n, bool fixed) {
-    if (fixed) {
-      switch (n) {
-        case 7: return make_fixed_nvector<7>(ctx);
-        case 10: return make_fixed_nvector<10>(ctx);
-        case 12: return make_fixed_nvector<12>(ctx);
-        case 13: return make_fixed_nvector<13>(ctx);
-        default: break;
-      }
-    }
+    N_Vector v = nullptr;
+    if (fixed && with_fixed_size(n, [&](auto N) { v = make_fixed_nvector<decltype(N)::value>(ctx); })) return v;
     return N_VNew_Serial(static_cast<sunindextype>(n), ctx);
   }
 

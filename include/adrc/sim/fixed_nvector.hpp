@@ -47,7 +47,19 @@ struct FixedOps {
   static double* d(N_Vector v) { return static_cast<Content<N>*>(v->content)->data; }
 
   static N_Vector_ID id(N_Vector) { return SUNDIALS_NVEC_CUSTOM; }
-  static N_Vector clone_empty(N_Vector w) {
+  /// Gives v (its ops set) its content, the data pointing at its own buffer or at nothing
+  /// (N_VCloneEmpty); frees v and returns nullptr if the allocation fails.
+  static N_Vector attach_content(N_Vector v, bool own_data) {
+    auto* c = new (std::nothrow) Content<N>;
+    if (!c) {
+      N_VFreeEmpty(v);
+      return nullptr;
+    }
+    c->data = own_data ? c->buf : nullptr;
+    v->content = c;
+    return v;
+  }
+  static N_Vector clone_of(N_Vector w, bool own_data) {
     if (!w) return nullptr;
     N_Vector v = N_VNewEmpty(w->sunctx);
     if (!v) return nullptr;
@@ -55,20 +67,10 @@ struct FixedOps {
       N_VFreeEmpty(v);
       return nullptr;
     }
-    auto* c = new (std::nothrow) Content<N>;
-    if (!c) {
-      N_VFreeEmpty(v);
-      return nullptr;
-    }
-    c->data = nullptr;
-    v->content = c;
-    return v;
+    return attach_content(v, own_data);
   }
-  static N_Vector clone(N_Vector w) {
-    N_Vector v = clone_empty(w);
-    if (v) static_cast<Content<N>*>(v->content)->data = static_cast<Content<N>*>(v->content)->buf;
-    return v;
-  }
+  static N_Vector clone_empty(N_Vector w) { return clone_of(w, false); }
+  static N_Vector clone(N_Vector w) { return clone_of(w, true); }
   static void destroy(N_Vector v) {
     if (!v) return;
     delete static_cast<Content<N>*>(v->content);
@@ -275,14 +277,7 @@ N_Vector make_fixed_nvector(SUNContext ctx) {
   o->nvminquotient = &F::min_quotient;
   o->nvlinearcombination = &F::linear_combination;
   o->nvscaleaddmulti = &F::scale_add_multi;
-  auto* c = new (std::nothrow) detail_nvector::Content<N>;
-  if (!c) {
-    N_VFreeEmpty(v);
-    return nullptr;
-  }
-  c->data = c->buf;
-  v->content = c;
-  return v;
+  return F::attach_content(v, true);
 }
 
 }  // namespace adrc::sim
