@@ -327,9 +327,13 @@ TEST(Csv, StreamedNonFiniteValueFailsTheWriteAndLeavesNothing) {
   std::string what;
   try {
     adrc::sim::CsvWriter w((dir / "n.csv").string());
-    for (std::size_t i = 0; i < 3 * adrc::sim::CsvWriter::kBlock; ++i) {
+    // Two bad rows in different blocks: the earlier one is reported, whichever formatter
+    // thread meets its block first.
+    ASSERT_LT(2 * adrc::sim::CsvWriter::kBlock, 5000u);
+    for (std::size_t i = 0; i < 5000 + 2 * adrc::sim::CsvWriter::kBlock; ++i) {
       Row r = row_at(static_cast<double>(i) * 1e-3, 0, 0);
       if (i == 5000) r.x3 = INFINITY;
+      if (i == 5000 + adrc::sim::CsvWriter::kBlock) r.u = NAN;
       w.write(r);
     }
     w.commit();

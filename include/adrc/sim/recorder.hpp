@@ -11,15 +11,16 @@
 //
 // ẍ1r costs one directional AutoDiff pass (1 derivative component) per row.
 //
-// Output: CsvWriter streams rows (formatted on a second thread) to "<path>.tmp.<pid>", renames it onto
-// <path> at commit(): the file either appears complete or not at all, and memory does not grow
-// with the horizon. Numbers are std::to_chars' shortest round-trip form (a cell parses back to
-// the exact double). An existing <path> that is not a regular file (a device, a directory) is
-// never replaced. Failures throw adrc::io_error naming the path and the reason.
+// Output: CsvWriter streams rows (formatted in parallel with the run) to "<path>.tmp.<pid>" and
+// renames it onto <path> at commit(): the file either appears complete or not at all, and memory
+// does not grow with the horizon. Numbers are std::to_chars' shortest round-trip form (a cell
+// parses back to the exact double). An existing <path> that is not a regular file (a device, a directory)
+// is never replaced. Failures throw adrc::io_error naming the path and the reason.
 #pragma once
 
 #include <Eigen/Core>
 #include <unsupported/Eigen/AutoDiff>
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
@@ -28,6 +29,7 @@
 #include <deque>
 #include <exception>
 #include <mutex>
+#include <optional>
 #include <thread>
 #include <cstdio>
 #include <cstring>
@@ -364,25 +366,39 @@ inline void append_csv_row(std::string& out, const Row& r, const RowLayout& layo
 /// A CSV file written row by row as a run produces them, so that memory does not grow with the
 /// horizon; atomic like AtomicFile (commit() at the end, nothing left behind otherwise).
 ///
-/// Formatting the numbers costs about as much as the CVODE run itself (≈ 35 ns per number,
-/// 20 per row), so it runs on a second thread: write() appends the row to a block of kBlock
-/// rows; a full block goes to the writer thread, which formats it and writes it to the
-/// temporary file while the simulation goes on. At most kBlocksInFlight blocks wait, so memory
-/// stays bounded. An error of the writer thread (a non-finite value, a failed write) is
-/// rethrown by the next write() or by commit(), with the message it would have had inline.
+/// Formatting the numbers costs more than the CVODE run itself (≈ 45 ns per number, 20 per
+/// row), so it runs in parallel with the simulation and on more than one thread:
+/// - write() appends the row to a block of kBlock rows; a full block is queued with its
+///   sequence number.
+/// - `formatters` threads take blocks from the queue, format each into their own buffer, and
+///   write the buffers to the temporary file strictly in sequence order.
+/// - The producing thread helps instead of waiting: when kBlocksInFlight blocks are queued it
+///   formats the oldest one itself, and commit() formats what is left on it too. Memory stays
+///   bounded by the blocks in flight.
+/// An error of any formatter (a non-finite value, a failed write) is rethrown by the next
+/// write() that hands over a block, or by commit(), with the message it would have had inline;
+/// of several, the one of the earliest row wins, so the message does not depend on scheduling.
 class CsvWriter {
  public:
-  static constexpr std::size_t kBlock = 4096;        ///< rows per block handed to the writer
+  static constexpr std::size_t kBlock = 1024;        ///< rows per block (160 KiB of rows)
   static constexpr std::size_t kBlocksInFlight = 4;  ///< blocks queued at most
 
-  explicit CsvWriter(const std::string& path, RowLayout layout = paper_layout())
+  /// `formatters`: threads besides the producer; 0 picks hardware_concurrency() − 1, clamped
+  /// to 1…3 (the producer is busy with the simulation, and 1 ms rows rarely need more).
+  explicit CsvWriter(const std::string& path, RowLayout layout = paper_layout(), unsigned formatters = 0)
       : file_(path), layout_(std::move(layout)) {
     if (layout_.signals.size() > static_cast<std::size_t>(Row::kSignals))
       throw invalid_argument("CsvWriter: " + std::to_string(layout_.signals.size()) + " signal columns, at most " +
                              std::to_string(Row::kSignals));
+    if (formatters == 0)
+      formatters = std::clamp(std::thread::hardware_concurrency(), 2u, 4u) - 1;
     file_.write(csv_header(layout_));
     block_.reserve(kBlock);
-    thread_ = std::thread([this] { drain(); });
+    for (unsigned i = 0; i < formatters; ++i)
+      threads_.emplace_back([this] {
+        std::string text;
+        while (auto job = next_job()) process(std::move(*job), text);
+      });
   }
   CsvWriter(const CsvWriter&) = delete;
   CsvWriter& operator=(const CsvWriter&) = delete;
@@ -395,27 +411,59 @@ class CsvWriter {
   }
   std::size_t rows() const { return rows_; }
   const std::string& path() const { return file_.path(); }
+  std::size_t formatters() const { return threads_.size(); }
 
-  /// Writes the remaining rows, waits for the writer thread, and renames the file into place.
+  /// Writes the remaining rows (helping the formatters), waits for them, and renames the file
+  /// into place.
   void commit() {
     hand_over();
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (!queue_.empty() && !error_) {
+      Job job = pop_locked();
+      lock.unlock();
+      process(std::move(job), help_text_);
+      lock.lock();
+    }
+    turn_.wait(lock, [this] { return written_ == queued_ || error_; });
+    lock.unlock();
     stop();
     if (error_) std::rethrow_exception(error_);
     file_.commit();
   }
 
  private:
+  struct Job {
+    std::size_t seq;
+    std::vector<Row> rows;
+  };
+
+  Job pop_locked() {
+    Job job = std::move(queue_.front());
+    queue_.pop_front();
+    return job;
+  }
+  std::optional<Job> next_job() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    work_.wait(lock, [this] { return !queue_.empty() || done_ || error_; });
+    if (queue_.empty() || error_) return std::nullopt;
+    return pop_locked();
+  }
   void hand_over() {
     std::unique_lock<std::mutex> lock(mutex_);
-    room_.wait(lock, [this] { return queue_.size() < kBlocksInFlight || error_; });
+    // Full queue: format the oldest block here rather than wait for a formatter.
+    while (queue_.size() >= kBlocksInFlight && !error_) {
+      Job job = pop_locked();
+      lock.unlock();
+      process(std::move(job), help_text_);
+      lock.lock();
+    }
     if (error_) {
       lock.unlock();
-      stop();
+      stop();  // the formatters finish their blocks, so error_ is the earliest row's
       std::rethrow_exception(error_);
     }
-    if (!block_.empty()) queue_.push_back(std::move(block_));
-    // Reuse a block the writer has finished with: a fresh 0.6 MB allocation per block would be
-    // a new mmap and a page fault per 4 KiB every time.
+    if (!block_.empty()) queue_.push_back({queued_++, std::move(block_)});
+    // Reuse a block a formatter has finished with (no fresh allocation, no new page faults).
     if (!free_.empty()) {
       block_ = std::move(free_.back());
       free_.pop_back();
@@ -423,7 +471,50 @@ class CsvWriter {
       block_ = {};
       block_.reserve(kBlock);
     }
+    lock.unlock();
     work_.notify_one();
+  }
+  /// Formats `job` into `text`, waits for its turn, and appends it to the file.
+  void process(Job job, std::string& text) {
+    try {
+      text.clear();
+      text.reserve(kBlock * static_cast<std::size_t>(kCsvRowMaxBytes));
+      for (const Row& r : job.rows) append_csv_row(text, r, layout_);
+    } catch (...) {
+      fail(job.seq, std::current_exception());
+      return;
+    }
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      turn_.wait(lock, [&] { return written_ == job.seq || error_; });
+      if (error_) return;
+    }
+    // Only the job whose turn it is writes, so the file needs no lock of its own.
+    try {
+      file_.write(text.data(), text.size());
+    } catch (...) {
+      fail(job.seq, std::current_exception());
+      return;
+    }
+    job.rows.clear();  // keeps its capacity for the next block
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ++written_;
+      free_.push_back(std::move(job.rows));
+    }
+    turn_.notify_all();
+  }
+  void fail(std::size_t seq, std::exception_ptr e) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!error_ || seq < error_seq_) {
+        error_ = std::move(e);
+        error_seq_ = seq;
+      }
+      queue_.clear();  // only later blocks are still queued
+    }
+    turn_.notify_all();
+    work_.notify_all();
   }
   void stop(bool discard = false) {
     {
@@ -431,49 +522,27 @@ class CsvWriter {
       done_ = true;
       if (discard) queue_.clear();
     }
-    work_.notify_one();
-    if (thread_.joinable()) thread_.join();
-  }
-  void drain() {
-    std::string text;
-    for (;;) {
-      std::vector<Row> rows;
-      {
-        std::unique_lock<std::mutex> lock(mutex_);
-        work_.wait(lock, [this] { return !queue_.empty() || done_; });
-        if (queue_.empty()) return;  // done_ and nothing left
-        rows = std::move(queue_.front());
-        queue_.pop_front();
-      }
-      room_.notify_one();
-      try {
-        text.clear();
-        for (const Row& r : rows) append_csv_row(text, r, layout_);
-        file_.write(text);
-        rows.clear();  // keeps its capacity for the next block
-        std::lock_guard<std::mutex> lock(mutex_);
-        free_.push_back(std::move(rows));
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mutex_);
-        error_ = std::current_exception();
-        queue_.clear();
-        room_.notify_one();
-        return;
-      }
-    }
+    work_.notify_all();
+    turn_.notify_all();
+    for (std::thread& t : threads_)
+      if (t.joinable()) t.join();
   }
 
   AtomicFile file_;
   RowLayout layout_;
   std::vector<Row> block_;
   std::size_t rows_ = 0;
+  std::string help_text_;  ///< the producer's buffer when it formats a block itself
   std::mutex mutex_;
-  std::condition_variable work_, room_;
-  std::deque<std::vector<Row>> queue_;
-  std::vector<std::vector<Row>> free_;  ///< formatted blocks, returned for reuse
+  std::condition_variable work_, turn_;
+  std::deque<Job> queue_;
+  std::size_t queued_ = 0;   ///< blocks queued so far (the next block's sequence number)
+  std::size_t written_ = 0;  ///< blocks written so far (the sequence number whose turn it is)
+  std::vector<std::vector<Row>> free_;  ///< written blocks, returned for reuse
   bool done_ = false;
   std::exception_ptr error_;
-  std::thread thread_;
+  std::size_t error_seq_ = 0;
+  std::vector<std::thread> threads_;
 };
 
 inline void write_csv(const std::string& path, const std::vector<Row>& rows, const RowLayout& layout = paper_layout()) {
