@@ -14,7 +14,8 @@
 // Output: CsvWriter streams rows (formatted in parallel with the run) to "<path>.tmp.<pid>" and
 // renames it onto <path> at commit(): the file either appears complete or not at all, and memory
 // does not grow with the horizon. Numbers are std::to_chars' shortest round-trip form (a cell
-// parses back to the exact double). An existing <path> that is not a regular file (a device, a directory)
+// parses back to the exact double), written by the identical but faster to_chars_shortest
+// (shortest_double.hpp). An existing <path> that is not a regular file (a device, a directory)
 // is never replaced. Failures throw adrc::io_error naming the path and the reason.
 #pragma once
 
@@ -43,6 +44,7 @@
 
 #include "adrc/closed_loop.hpp"
 #include "adrc/exceptions.hpp"
+#include "adrc/sim/shortest_double.hpp"
 
 namespace adrc::sim {
 
@@ -357,7 +359,7 @@ inline void append_csv_row(std::string& out, const Row& r, const RowLayout& layo
     if (!std::isfinite(v[i]))
       throw io_error("refusing to write a non-finite value in column '" + csv_columns(layout)[i] +
                      "' at t = " + adrc::detail::format_value(r.t) + " s");
-    p = std::to_chars(p, buf + sizeof buf, v[i]).ptr;  // at most 24 characters per double
+    p = to_chars_shortest(p, buf + sizeof buf, v[i]).ptr;  // = std::to_chars; ≤ 24 characters
     *p++ = i + 1 < n ? ',' : '\n';
   }
   out.append(buf, static_cast<std::size_t>(p - buf));
