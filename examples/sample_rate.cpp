@@ -19,6 +19,7 @@
 #include "run_paper.hpp"
 
 #include <adrc/cascade_analysis.hpp>
+#include <adrc/sim/scenario.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -34,6 +35,7 @@ struct Case {
   std::string run;
   adrc::sim::ControllerSpec controller{};
   bool nominal_loop = false;  ///< the ideal sampled fig08 loop instead of the experiment emulation
+  bool improved = false;      ///< the improved design at its one setting (docs/improved.md)
   adrc::SampledDiscretization scheme = adrc::SampledDiscretization::Euler;
   double ts = 0;
   bool diverged = false;
@@ -42,7 +44,7 @@ struct Case {
 };
 
 const char* scheme_name(const Case& c) {
-  if (c.controller.kind != adrc::sim::ControllerKind::PaperAdrc) return "zoh";
+  if (c.controller.kind != adrc::sim::ControllerKind::PaperAdrc && !c.improved) return "zoh";
   return c.scheme == adrc::SampledDiscretization::Implicit ? "implicit" : "explicit";
 }
 
@@ -89,6 +91,20 @@ int main(int argc, char** argv) {
         c.ts = ts;
         cases.push_back(c);
       }
+  // The improved design (play inverse at adrc::sim::kImprovedSetting), with the paper's two
+  // observer schemes: its observers and filters are the paper's.
+  for (const char* run : {"fig10_tracking_d0.001_exp", "fig12_tracking_d0.01_exp", "fig08_tracking_d0.001"})
+    for (auto scheme : {adrc::SampledDiscretization::Euler, adrc::SampledDiscretization::Implicit})
+      for (double ts : rates) {
+        Case c;
+        c.run = run;
+        c.nominal_loop = std::string(run).find("_exp") == std::string::npos;
+        c.improved = true;
+        c.controller = adrc::sim::improved_scenario(adrc::sim::paper_run(run)).controller;
+        c.scheme = scheme;
+        c.ts = ts;
+        cases.push_back(c);
+      }
   using adrc::sim::ControllerKind;
   for (const char* run : {"fig10_tracking_d0.001_exp", "fig12_tracking_d0.01_exp", "fig08_tracking_d0.001"})
     for (ControllerKind k : {ControllerKind::Ladrc, ControllerKind::Pid})
@@ -117,7 +133,14 @@ int main(int argc, char** argv) {
       const adrc::sim::SolverSettings s = adrc::sim::experiment_settings(so);
       adrc::sim::RunOutput out;
       out.keep_rows = false;
-      c.res = adrc::sim::run_config(run, adrc::sim::paper_config(run, s), c.controller, s, opt, out);
+      if (c.improved) {
+        adrc::sim::Scenario sc = adrc::sim::improved_scenario(run);
+        sc.solver = s;
+        sc.simulation = opt;
+        c.res = adrc::sim::run_scenario(sc, out);
+      } else {
+        c.res = adrc::sim::run_config(run, adrc::sim::paper_config(run, s), c.controller, s, opt, out);
+      }
     } catch (const adrc::solver_error& e) {
       c.diverged = true;
       c.error = e.what();
@@ -142,7 +165,7 @@ int main(int argc, char** argv) {
   for (const Case& c : cases) {
     const std::string run = c.nominal_loop ? c.run + "_sampled" : c.run;
     w.begin_object();
-    const char* ctrl = adrc::sim::to_string(c.controller.kind);
+    const char* ctrl = c.improved ? "improved" : adrc::sim::to_string(c.controller.kind);
     const bool paper = c.controller.kind == adrc::sim::ControllerKind::PaperAdrc;
     w.field("run", run).field("controller", ctrl).field("scheme", scheme_name(c));
     w.field("ts_s", c.ts);

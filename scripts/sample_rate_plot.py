@@ -4,8 +4,8 @@
 usage: sample_rate_plot.py SWEEP_DIR
 
 Writes SWEEP_DIR/sweep.png: for each run, the last-phase band max|e1| and TV(u) per second
-against Ts: the paper's controller with explicit Euler and with the implicit discretization,
-and the LADRC and PID baselines with their own ZOH forms; diverged points are marked on the
+against Ts: the paper's controller and the improved design (docs/improved.md), each with
+explicit Euler and with the implicit discretization, and the LADRC and PID baselines with their own ZOH forms; diverged points are marked on the
 axis. Runs with Debian's /usr/bin/python3 and python3-matplotlib.
 """
 import json
@@ -25,6 +25,8 @@ def main(d):
     fig, ax = plt.subplots(2, len(runs), figsize=(4.5 * len(runs), 7), squeeze=False)
     style = {("paper_adrc", "explicit"): ("r", "o", "paper's ADRC, explicit Euler"),
              ("paper_adrc", "implicit"): ("b", "s", "paper's ADRC, implicit (set-valued sign)"),
+             ("improved", "explicit"): ("orange", "D", "improved, explicit Euler"),
+             ("improved", "implicit"): ("g", "P", "improved, implicit (set-valued sign)"),
              ("ladrc", "zoh"): ("c", "^", "LADRC (ZOH ESO)"),
              ("pid", "zoh"): ("m", "v", "PID (ZOH filters)")}
     for j, run in enumerate(runs):

@@ -130,6 +130,38 @@ TEST(PlayInverse, SampledFormAppliesTheExactOperatorThenEuler) {
   }
 }
 
+TEST(PlayInverse, ImplicitSampledFormIsConsistentWithEulerAndKeepsTheOperator) {
+  // The implicit observers (the paper's, adrc/sampled_controller.hpp) with the exact sign: u_k and
+  // p̂ do not depend on the scheme (both come from z_k and y_k), and away from the sliding
+  // surfaces one implicit step differs from one Euler step by O(ts²) — a consistency check
+  // that does not re-derive the scheme.
+  const adrc::ClosedLoopConfig<double> cfg = adrc_test::asymmetric_config({adrc::Switching::Sign, 0.0});
+  const adrc::PlayInverseAdrc<double> c(cfg.nominal, cfg.gains, cfg.observer, cfg.filter, cfg.phi, {},
+                                        adrc::PlayInverseParameters{0.1, 700.0});
+  const auto z = state(0.0003);
+  const adrc::Measurement<double> y{0.0, 0.0003 + 3 * adrc_test::asymmetric_nominal().d / 2};
+  double previous = 0;
+  for (double ts : {1e-5, 1e-6}) {
+    const auto ex = c.discretize(ts, adrc::SampledDiscretization::Euler).step(25.0, z, y, kRef);
+    const auto im = c.discretize(ts, adrc::SampledDiscretization::Implicit).step(25.0, z, y, kRef);
+    EXPECT_DOUBLE_EQ(im.u, ex.u);
+    EXPECT_DOUBLE_EQ(im.next(8), ex.next(8));
+    const double gap = (im.next - ex.next).cwiseAbs().maxCoeff();
+    EXPECT_GT(gap, 0.0);  // the schemes differ
+    if (previous > 0) {
+      EXPECT_NEAR(gap / previous, 0.01, 0.003) << "not O(ts^2)";  // ts / 10 → gap / 100
+    }
+    previous = gap;
+  }
+  // Neither the smoothed sign nor super-twisting gains have an implicit form: named, not ignored.
+  try {
+    make().discretize(1e-3, adrc::SampledDiscretization::Implicit);
+    FAIL();
+  } catch (const adrc::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("phi.kind"), std::string::npos) << e.what();
+  }
+}
+
 TEST(PlayInverse, BadParametersAreNamed) {
   EXPECT_THROW(make(-0.1), adrc::invalid_argument);
   EXPECT_THROW(make(0.0), adrc::invalid_argument);

@@ -24,9 +24,11 @@
 // Continuous form: p̂ follows the play operator as a relaxation,
 //   dp̂/dt = κ·DZ(Δx − p̂),  DZ(v) = v − clamp(v, −d/2, d/2),  κ [1/s] > 0,
 // continuous in the state (what CVODE needs) and equal to P_d up to a lag of |Δẋ|/κ in Δx.
-// Sampled form (discretize(ts)): the exact operator per sample, read → p̂_k = clamp(p̂_{k−1},
-// Δx_k − d/2, Δx_k + d/2) → u_k → observers and filters by explicit Euler (the paper's dSPACE
-// scheme, SampledDiscretization::Euler).
+// Sampled form (discretize(ts, method)): the exact operator per sample, read → p̂_k =
+// clamp(p̂_{k−1}, Δx_k − d/2, Δx_k + d/2) → u_k → the paper's observers and filters by `method`
+// of adrc/sampled_controller.hpp: explicit Euler (the paper's dSPACE scheme, the default), ZOH
+// filters, or the implicit set-valued-sign scheme that keeps the observers working at the ECP's
+// millisecond sample times (docs/sample_rate.md).
 // Tuning rule (stated before any run): w = d/10 (width_ratio 0.1) as for the baseline inverse; κ = 1000 1/s,
 // ≈ 11× the inner loop's ωn2 = 89 rad/s, so that p̂'s lag is outside the loop's bandwidth.
 #pragma once
@@ -41,6 +43,7 @@
 #include "adrc/controller_concept.hpp"
 #include "adrc/detail/validation.hpp"
 #include "adrc/paper_adrc.hpp"
+#include "adrc/sampled_controller.hpp"
 #include "adrc/saturation.hpp"
 
 namespace adrc {
@@ -119,19 +122,28 @@ class PlayInverseAdrc {
                               schedule_, p_);
   }
 
-  /// The sampled form at sample time ts [s] > 0 (header comment).
+  /// The sampled form at sample time ts [s] > 0 (header comment): the exact play operator, then
+  /// the paper's observers and filters by `method` (adrc/sampled_controller.hpp; Implicit needs
+  /// the exact sign and λ = 0 and throws otherwise).
   class Discrete {
    public:
-    Discrete(const PlayInverseAdrc& c, Scalar ts) : c_(c), ts_(ts) {
-      detail::require_positive("PlayInverseAdrc::discretize", "ts", detail::value_of(ts), "sample time [s]");
+    Discrete(const PlayInverseAdrc& c, Scalar ts, SampledDiscretization method)
+        : c_(c),
+          ts_(ts),
+          method_(method),
+          zoh_(c.adrc_.filter_parameters(),
+               (detail::require_positive("PlayInverseAdrc::discretize", "ts", detail::value_of(ts), "sample time [s]"),
+                ts)) {
+      require_discretizable("PlayInverseAdrc::discretize", method, c.adrc_.phi(), c.adrc_.observer_gains());
     }
     SampledEval<Scalar, 9> step(const Scalar& t, const State& z, const Measurement<Scalar>& y,
                                 const ReferenceSample<Scalar>& ref) const {
       const Scalar p = c_.play_update(z(kDeflection), y);
-      const PaperAdrcEval<Scalar> e = c_.adrc_.evaluate_all(t, z.template head<8>(), y, ref, p);
+      Eigen::Matrix<Scalar, 8, 1> z8 = z.template head<8>();
+      const SampledStep<Scalar> e = sampled_update(c_.adrc_, zoh_, method_, ts_, t, z8, y, ref, p);
       SampledEval<Scalar, 9> s;
       s.u = e.ctrl.u;
-      s.next.template head<8>() = z.template head<8>() + ts_ * e.zdot;
+      s.next.template head<8>() = z8;
       s.next(kDeflection) = p;
       return s;
     }
@@ -141,12 +153,17 @@ class PlayInverseAdrc {
       const Scalar p = c_.play_update(z(kDeflection), y);
       return c_.record(c_.adrc_.law(t, z.template head<8>(), y, ref, p), z, p);
     }
+    SampledDiscretization discretization() const { return method_; }
 
    private:
     PlayInverseAdrc c_;
     Scalar ts_;
+    SampledDiscretization method_;
+    DiscreteButterworthLowPass2<Scalar> zoh_;
   };
-  Discrete discretize(Scalar ts) const { return Discrete(*this, ts); }
+  Discrete discretize(Scalar ts, SampledDiscretization method = SampledDiscretization::Euler) const {
+    return Discrete(*this, ts, method);
+  }
 
   /// The exact play operator of width d on Δx = y2 − y1, from the held value p [m].
   Scalar play_update(const Scalar& p, const Measurement<Scalar>& y) const {

@@ -63,6 +63,71 @@ struct SampledStep {
   Eigen::Matrix<Scalar, 8, 1> zdot;
 };
 
+/// Throws adrc::invalid_argument, naming the key, unless `method` can discretize observers with
+/// switching function `phi` and super-twisting gains `observer`: Implicit needs the exact sign
+/// and λ = 0.
+template <typename Scalar>
+void require_discretizable(const char* who, SampledDiscretization method, const SwitchingFunction<Scalar>& phi,
+                           const ObserverGains<Scalar>& observer) {
+  if (method != SampledDiscretization::Implicit) return;
+  if (phi.kind != Switching::Sign)
+    detail::fail(who, "phi.kind", 0.0, "switching function (discretization implicit)",
+                 "the exact sign: the implicit scheme discretizes the set-valued Sgn itself");
+  if (observer.lambda_e != Scalar(0) || observer.lambda_x != Scalar(0))
+    detail::fail(who, "observer.lambda",
+                 detail::value_of(observer.lambda_e != Scalar(0) ? observer.lambda_e : observer.lambda_x),
+                 "super-twisting gain [m^0.5/s] (discretization implicit)",
+                 "0: no implicit super-twisting discretization is provided");
+}
+
+/// One sample of the paper's controller (steps 2 and 3 of the header comment): the signals at
+/// t_k from z_k, and z advanced to z_{k+1} by `method`. `zoh` is the filters' ZOH form at the
+/// same ts. `deflection_hat` is the play model's p̂ of adrc/play_inverse_adrc.hpp, which shares
+/// these observers and filters (0 for the paper's controller).
+template <typename Scalar>
+SampledStep<Scalar> sampled_update(const PaperAdrc<Scalar>& adrc, const DiscreteButterworthLowPass2<Scalar>& zoh,
+                                   SampledDiscretization method, const Scalar& ts, const Scalar& t,
+                                   Eigen::Matrix<Scalar, 8, 1>& z, const Measurement<Scalar>& y,
+                                   const ReferenceSample<Scalar>& ref, const Scalar& deflection_hat = Scalar(0)) {
+  using A = PaperAdrc<Scalar>;
+  SampledStep<Scalar> s;
+  const auto& filter = adrc.filter();
+  if (method == SampledDiscretization::Implicit) {
+    // The laws of the continuous controller, then the observers' implicit step.
+    const PaperAdrcLaw<Scalar> l = adrc.law(t, z, y, ref, deflection_hat);
+    s.ctrl = l.ctrl;
+    const typename SlidingModeObserver<Scalar>::State se(z(A::kE3Hat), z(A::kE4Hat));
+    const typename SlidingModeObserver<Scalar>::State sx(z(A::kX3Hat), z(A::kX4Hat));
+    const auto ie = adrc.error_observer().implicit_step(se, l.ctrl.e3, l.drift_e, ts);
+    const auto ix = adrc.position_observer().implicit_step(sx, y.y2, l.drift_x, ts);
+    s.psi_injection = ie.injection;
+    s.gamma_injection = Scalar(adrc.gamma_scale()) * ix.injection;  // α·Γ̃ (adrc/paper_adrc.hpp)
+    s.zdot.template segment<2>(A::kE3Hat) = (ie.next - se) / ts;
+    s.zdot.template segment<2>(A::kX3Hat) = (ix.next - sx) / ts;
+    s.zdot.template segment<2>(A::kPsi) = filter.derivative(z.template segment<2>(A::kPsi), s.psi_injection);
+    s.zdot.template segment<2>(A::kGamma) = filter.derivative(z.template segment<2>(A::kGamma), s.gamma_injection);
+    z.template segment<2>(A::kE3Hat) = ie.next;
+    z.template segment<2>(A::kX3Hat) = ix.next;
+    z.template segment<2>(A::kPsi) = zoh.next(z.template segment<2>(A::kPsi), s.psi_injection);
+    z.template segment<2>(A::kGamma) = zoh.next(z.template segment<2>(A::kGamma), s.gamma_injection);
+    return s;
+  }
+  // Explicit observers: the continuous controller's rates at z_k, times Ts (or ZOH filters).
+  const PaperAdrcEval<Scalar> e = adrc.evaluate_all(t, z, y, ref, deflection_hat);
+  s.ctrl = e.ctrl;
+  s.psi_injection = e.psi_injection;
+  s.gamma_injection = e.gamma_injection;
+  s.zdot = e.zdot;
+  if (method == SampledDiscretization::Euler) {
+    z += ts * s.zdot;
+  } else {
+    z.template head<4>() += ts * s.zdot.template head<4>();
+    z.template segment<2>(A::kPsi) = zoh.next(z.template segment<2>(A::kPsi), s.psi_injection);
+    z.template segment<2>(A::kGamma) = zoh.next(z.template segment<2>(A::kGamma), s.gamma_injection);
+  }
+  return s;
+}
+
 template <typename Scalar = double>
 class SampledController {
  public:
@@ -80,17 +145,7 @@ class SampledController {
         adrc_(cfg.nominal, cfg.gains, cfg.observer, cfg.filter, cfg.phi, cfg.schedule, cfg.inverse, cfg.gamma_scale),
         zoh_(cfg.filter,
              (detail::require_positive("SampledController", "ts", ts, "sample time [s]"), ts)) {
-    if (method == SampledDiscretization::Implicit) {
-      if (cfg.phi.kind != Switching::Sign)
-        detail::fail("SampledController", "phi.kind", 0.0, "switching function (discretization implicit)",
-                     "the exact sign: the implicit scheme discretizes the set-valued Sgn itself");
-      if (cfg.observer.lambda_e != Scalar(0) || cfg.observer.lambda_x != Scalar(0))
-        detail::fail("SampledController", "observer.lambda",
-                     detail::value_of(cfg.observer.lambda_e != Scalar(0) ? cfg.observer.lambda_e
-                                                                         : cfg.observer.lambda_x),
-                     "super-twisting gain [m^0.5/s] (discretization implicit)",
-                     "0: no implicit super-twisting discretization is provided");
-    }
+    require_discretizable("SampledController", method, cfg.phi, cfg.observer);
   }
 
   const State& state() const { return z_; }
@@ -112,43 +167,7 @@ class SampledController {
   /// As above with the reference sample given (r, ṙ, r̈ at t_k).
   SampledStep<Scalar> step(const Scalar& t, const Scalar& y1, const Scalar& y2,
                            const ReferenceSample<Scalar>& ref) {
-    SampledStep<Scalar> s;
-    const Measurement<Scalar> y{y1, y2};
-    const auto& filter = adrc_.filter();
-    if (method_ == SampledDiscretization::Implicit) {
-      // The laws of the continuous controller, then the observers' implicit step.
-      const PaperAdrcLaw<Scalar> l = adrc_.law(t, z_, y, ref);
-      s.ctrl = l.ctrl;
-      const typename SlidingModeObserver<Scalar>::State se(z_(kE3Hat), z_(kE4Hat));
-      const typename SlidingModeObserver<Scalar>::State sx(z_(kX3Hat), z_(kX4Hat));
-      const auto ie = adrc_.error_observer().implicit_step(se, l.ctrl.e3, l.drift_e, ts_);
-      const auto ix = adrc_.position_observer().implicit_step(sx, y2, l.drift_x, ts_);
-      s.psi_injection = ie.injection;
-      s.gamma_injection = Scalar(adrc_.gamma_scale()) * ix.injection;  // α·Γ̃ (adrc/paper_adrc.hpp)
-      s.zdot.template segment<2>(kE3Hat) = (ie.next - se) / ts_;
-      s.zdot.template segment<2>(kX3Hat) = (ix.next - sx) / ts_;
-      s.zdot.template segment<2>(kPsi) = filter.derivative(z_.template segment<2>(kPsi), s.psi_injection);
-      s.zdot.template segment<2>(kGamma) = filter.derivative(z_.template segment<2>(kGamma), s.gamma_injection);
-      z_.template segment<2>(kE3Hat) = ie.next;
-      z_.template segment<2>(kX3Hat) = ix.next;
-      z_.template segment<2>(kPsi) = zoh_.next(z_.template segment<2>(kPsi), s.psi_injection);
-      z_.template segment<2>(kGamma) = zoh_.next(z_.template segment<2>(kGamma), s.gamma_injection);
-      return s;
-    }
-    // Explicit observers: the continuous controller's rates at z_k, times Ts (or ZOH filters).
-    const PaperAdrcEval<Scalar> e = adrc_.evaluate_all(t, z_, y, ref);
-    s.ctrl = e.ctrl;
-    s.psi_injection = e.psi_injection;
-    s.gamma_injection = e.gamma_injection;
-    s.zdot = e.zdot;
-    if (method_ == SampledDiscretization::Euler) {
-      z_ += ts_ * s.zdot;
-    } else {
-      z_.template head<4>() += ts_ * s.zdot.template head<4>();
-      z_.template segment<2>(kPsi) = zoh_.next(z_.template segment<2>(kPsi), s.psi_injection);
-      z_.template segment<2>(kGamma) = zoh_.next(z_.template segment<2>(kGamma), s.gamma_injection);
-    }
-    return s;
+    return sampled_update(adrc_, zoh_, method_, ts_, t, z_, Measurement<Scalar>{y1, y2}, ref);
   }
 
  private:

@@ -125,6 +125,11 @@ check 0 "wrote out/fig12_tracking_d0.01_exp.csv" -- play.json "${short[@]}" --ou
 head -1 out/fig12_tracking_d0.01_exp.csv | grep -q 'Psi_hat \[m/s^2\],deflection_hat \[m\]' || { echo "FAIL: play_inverse CSV header"; fails=$((fails + 1)); }
 grep -q '"kind": "play_inverse"' out/fig12_tracking_d0.01_exp.json || { echo "FAIL: play_inverse summary lacks its kind"; fails=$((fails + 1)); }
 rm -f out/*
+# Its sampled form takes the paper's observer schemes: the implicit one runs (it needs the exact
+# sign, which the printed experiment scenario has).
+grep -q '"discretization": "euler"' play.json || { echo "FAIL: play_inverse scenario lacks sampled.discretization"; fails=$((fails + 1)); }
+check 0 "wrote out/fig12_tracking_d0.01_exp.csv" -- play.json "${short[@]}" --set sampled.discretization=implicit --out out
+rm -f out/*
 check 2 "controller.kind = play_inverse: it applies only with controller.kind = paper_adrc or backlash_inverse" \
   -- play.json "${short[@]}" --set filter.gamma_scale=0.5 --out out
 check 2 "play_inverse.kappa = 0: relaxation rate" -- play.json "${short[@]}" --set play_inverse.kappa=0 --out out

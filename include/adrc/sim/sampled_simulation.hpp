@@ -306,12 +306,22 @@ struct has_discrete_signals<D, State, std::void_t<decltype(std::declval<const D&
                                           0.0, std::declval<const State&>(), Measurement<double>{},
                                           ReferenceSample<double>{}))>> : std::true_type {};
 
+/// A controller whose sampled form takes a SampledDiscretization: discretize(ts, method).
+template <typename C, typename = void>
+struct has_discretization_choice : std::false_type {};
+template <typename C>
+struct has_discretization_choice<
+    C, std::void_t<decltype(std::declval<const C&>().discretize(1.0, SampledDiscretization::Euler))>>
+    : std::true_type {};
+
 /// Any controller of adrc/controller_concept.hpp in the loop, by its sampled form; its rows
 /// carry the common columns and the controller's signals at z_k.
 template <typename Controller>
 class ControllerAdapter {
  public:
-  ControllerAdapter(const Controller& c, double ts) : c_(c), disc_(c.discretize(ts)) {}
+  /// so.discretization goes to a controller that offers the choice; one that does not has its
+  /// own fixed form and is refused anything but the default (Euler), by name.
+  ControllerAdapter(const Controller& c, const SampledOptions& so) : c_(c), disc_(discretize(c, so)) {}
   double step(double t, double y1, double y2, const ReferenceSample<double>& ref, bool record) {
     const Measurement<double> y{y1, y2};
     if (record) {
@@ -335,6 +345,17 @@ class ControllerAdapter {
   }
 
  private:
+  static auto discretize(const Controller& c, const SampledOptions& so) {
+    if constexpr (has_discretization_choice<Controller>::value) {
+      return c.discretize(so.ts, so.discretization);
+    } else {
+      if (so.discretization != SampledDiscretization::Euler)
+        throw invalid_argument(std::string("sampled.discretization = ") + to_string(so.discretization) +
+                               " does not apply to this controller: its sampled form is its own (use euler)");
+      return c.discretize(so.ts);
+    }
+  }
+
   Controller c_;
   decltype(std::declval<const Controller&>().discretize(1.0)) disc_;
   typename Controller::State z_ = Controller::State::Zero();
@@ -358,13 +379,14 @@ SampledStats simulate_sampled(const ClosedLoopConfig<double>& cfg, const Sampled
 }
 
 /// The same loop with any controller of adrc/controller_concept.hpp (its sampled form at
-/// so.ts); cfg gives the true plant, forces and reference only. so.discretization applies to the
-/// paper's controller and is ignored here (the controller's discretize() defines its form).
+/// so.ts); cfg gives the true plant, forces and reference only. so.discretization goes to a
+/// controller whose discretize() takes one (the play inverse); for any other controller a value
+/// other than Euler throws adrc::invalid_argument naming the key.
 template <typename Controller, typename OnRow>
 SampledStats simulate_sampled(const ClosedLoopConfig<double>& cfg, const Controller& controller,
                               const SampledOptions& so, const SimulationOptions& opt, OnRow&& on_row) {
   so.validate();
-  detail_sampled::ControllerAdapter<Controller> a(controller, so.ts);
+  detail_sampled::ControllerAdapter<Controller> a(controller, so);
   return detail_sampled::sampled_loop(cfg, so, opt, a, on_row);
 }
 

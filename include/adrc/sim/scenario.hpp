@@ -558,13 +558,13 @@ const std::vector<ScenarioKey>& scenario_keys() {
                       C::Positive, [](Scenario& s) -> double& { return s.controller.play_inverse.kappa; }));
     }
     // The paper controller's own parameters (which the backlash inverses share) have no effect
-    // on LADRC or the PID; the play inverse never feeds Γ̃ forward and samples by Euler only.
+    // on LADRC or the PID; the play inverse never feeds Γ̃ forward.
     for (ScenarioKey& k : v) {
       const bool paper_only = k.key.rfind("gains.", 0) == 0 || k.key.rfind("observer.", 0) == 0 ||
                               k.key.rfind("filter.", 0) == 0 || k.key == "solver.switching" ||
                               k.key == "solver.epsilon" || k.key == "sampled.discretization";
       if (!paper_only) continue;
-      const bool not_play = k.key == "filter.gamma_scale" || k.key == "sampled.discretization";
+      const bool not_play = k.key == "filter.gamma_scale";
       auto before = k.applies;
       k.applies = [before, not_play](const Scenario& s) {
         return s.controller.kind != ControllerKind::Ladrc && s.controller.kind != ControllerKind::Pid &&
