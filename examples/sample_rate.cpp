@@ -81,30 +81,22 @@ int main(int argc, char** argv) {
   }
   const std::vector<double> rates = {1e-5, 1e-4, 4.42e-4, 8.84e-4, 1.768e-3, 4.42e-3};
   std::vector<Case> cases;
-  for (const char* run : {"fig10_tracking_d0.001_exp", "fig12_tracking_d0.01_exp", "fig08_tracking_d0.001"})
-    for (auto scheme : {adrc::SampledDiscretization::Euler, adrc::SampledDiscretization::Implicit})
-      for (double ts : rates) {
-        Case c;
-        c.run = run;
-        c.nominal_loop = std::string(run).find("_exp") == std::string::npos;
-        c.scheme = scheme;
-        c.ts = ts;
-        cases.push_back(c);
-      }
-  // The improved design (play inverse at adrc::sim::kImprovedSetting), with the paper's two
-  // observer schemes: its observers and filters are the paper's.
-  for (const char* run : {"fig10_tracking_d0.001_exp", "fig12_tracking_d0.01_exp", "fig08_tracking_d0.001"})
-    for (auto scheme : {adrc::SampledDiscretization::Euler, adrc::SampledDiscretization::Implicit})
-      for (double ts : rates) {
-        Case c;
-        c.run = run;
-        c.nominal_loop = std::string(run).find("_exp") == std::string::npos;
-        c.improved = true;
-        c.controller = adrc::sim::improved_scenario(adrc::sim::paper_run(run)).controller;
-        c.scheme = scheme;
-        c.ts = ts;
-        cases.push_back(c);
-      }
+  // The paper's controller, then the improved design (play inverse at
+  // adrc::sim::kImprovedSetting), each with the paper's two observer schemes: the improved
+  // design's observers and filters are the paper's.
+  for (bool improved : {false, true})
+    for (const char* run : {"fig10_tracking_d0.001_exp", "fig12_tracking_d0.01_exp", "fig08_tracking_d0.001"})
+      for (auto scheme : {adrc::SampledDiscretization::Euler, adrc::SampledDiscretization::Implicit})
+        for (double ts : rates) {
+          Case c;
+          c.run = run;
+          c.nominal_loop = std::string(run).find("_exp") == std::string::npos;
+          c.improved = improved;
+          if (improved) c.controller = adrc::sim::improved_scenario(adrc::sim::paper_run(run)).controller;
+          c.scheme = scheme;
+          c.ts = ts;
+          cases.push_back(c);
+        }
   using adrc::sim::ControllerKind;
   for (const char* run : {"fig10_tracking_d0.001_exp", "fig12_tracking_d0.01_exp", "fig08_tracking_d0.001"})
     for (ControllerKind k : {ControllerKind::Ladrc, ControllerKind::Pid})
