@@ -15,6 +15,9 @@
 #   --all-runs  the worst last-phase band over all 8 runs (the 4 simulations and the 4
 #               experiment emulations: one setting must serve them all), subject to
 #               max|u| <= 10 V (the amplifier's limit); writes build/tune_round_all/
+#   --u-max V   either round with the constraint max|u| <= V instead (the same for every
+#               controller); writes <out>_u<V>/. `--all-runs --u-max 3` asks whether one setting
+#               can serve all 8 runs within the 3 V of the fig09 and fig12_exp goals.
 # Each controller's adrc-tune outputs and history.png go to <out>/<controller>/, the round's
 # table to <out>/table.md, every tuned setting on every run of the round to <out>/per_run.md.
 # A few minutes on 2 cores (the all-runs round ≈ 8 min).
@@ -22,12 +25,21 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build=1
 all=0
-for a in "$@"; do
-  case "$a" in
+u_override=
+while [ $# -gt 0 ]; do
+  case "$1" in
     --no-build) build=0 ;;
     --all-runs) all=1 ;;
-    *) echo "tune_round.sh: unknown option $a (use --no-build, --all-runs)" >&2; exit 2 ;;
+    --u-max)
+      [ $# -ge 2 ] || { echo "tune_round.sh: --u-max needs a voltage" >&2; exit 2; }
+      u_override=$2
+      shift
+      /usr/bin/python3 -c 'import math,sys; v=float(sys.argv[1]); sys.exit(0 if math.isfinite(v) and v > 0 else 1)' \
+        "$u_override" 2>/dev/null || { echo "tune_round.sh: --u-max must be a positive voltage, not '$u_override'" >&2; exit 2; }
+      ;;
+    *) echo "tune_round.sh: unknown option $1 (use --no-build, --all-runs, --u-max V)" >&2; exit 2 ;;
   esac
+  shift
 done
 if [ "$build" = 1 ]; then
   ./scripts/install-deps.sh
@@ -43,6 +55,10 @@ else
   out=build/tune_round
   runs="fig09_tracking_d0.01 fig13_regulation_d0.01"
   u_max=3
+fi
+if [ -n "$u_override" ]; then
+  u_max=$u_override
+  out=${out}_u${u_max}
 fi
 rm -rf "$out"
 mkdir -p "$out"

@@ -29,6 +29,7 @@
 #include <condition_variable>
 #include <deque>
 #include <exception>
+#include <limits>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -123,8 +124,11 @@ class BasicRecorder {
 
   void reserve(std::size_t n) { rows_.reserve(n); }
 
-  /// The recorded signals at (t, X), without storing them.
-  Row row(double t, const Eigen::Matrix<double, 12, 1>& X) const;
+  /// The recorded signals at (t, X), without storing them. With `true_psi` false the true Ψ is
+  /// skipped: that is the AutoDiff pass, about half of a row's cost, which a run that keeps
+  /// only the metrics (e1, u) does not need. The row's psi() is then NaN, which the CSV writer
+  /// refuses, so such a row cannot be written by mistake.
+  Row row(double t, const Eigen::Matrix<double, 12, 1>& X, bool true_psi = true) const;
 
   /// row(t, X), stored.
   void sample(double t, const Eigen::Matrix<double, 12, 1>& X) { rows_.push_back(row(t, X)); }
@@ -145,15 +149,18 @@ BasicRecorder<I>::BasicRecorder(const ClosedLoop<double>& loop)
     : loop_(loop), ad_loop_(loop.template cast<AD>()) {}
 
 template <int I>
-Row BasicRecorder<I>::row(double t, const Eigen::Matrix<double, 12, 1>& X) const {
+Row BasicRecorder<I>::row(double t, const Eigen::Matrix<double, 12, 1>& X, bool true_psi) const {
   using CL = ClosedLoop<double>;
   const auto s = loop_.evaluate(t, X);
   const auto& p = loop_.config().nominal;
   // ẍ1r by one directional AutoDiff pass along the flow (Ẋ, ṫ = 1).
-  Eigen::Matrix<AD, 12, 1> Xa;
-  for (int i = 0; i < 12; ++i) Xa(i) = AD(X(i), Eigen::Matrix<double, 1, 1>(s.xdot(i)));
-  const AD ta(t, Eigen::Matrix<double, 1, 1>(1.0));
-  const double x1r_ddot = ad_loop_.evaluate(ta, Xa).x1r_dot.derivatives()(0);
+  double x1r_ddot = std::numeric_limits<double>::quiet_NaN();
+  if (true_psi) {
+    Eigen::Matrix<AD, 12, 1> Xa;
+    for (int i = 0; i < 12; ++i) Xa(i) = AD(X(i), Eigen::Matrix<double, 1, 1>(s.xdot(i)));
+    const AD ta(t, Eigen::Matrix<double, 1, 1>(1.0));
+    x1r_ddot = ad_loop_.evaluate(ta, Xa).x1r_dot.derivatives()(0);
+  }
   const Eigen::Vector4d xp = X.head<4>();
   Row r;
   r.t = t;
