@@ -427,12 +427,7 @@ class CsvWriter {
   void commit() {
     hand_over();
     std::unique_lock<std::mutex> lock(mutex_);
-    while (!queue_.empty() && !error_) {
-      Job job = pop_locked();
-      lock.unlock();
-      process(std::move(job), help_text_);
-      lock.lock();
-    }
+    help(lock, 0);
     turn_.wait(lock, [this] { return written_ == queued_ || error_; });
     lock.unlock();
     stop();
@@ -457,15 +452,19 @@ class CsvWriter {
     if (queue_.empty() || error_) return std::nullopt;
     return pop_locked();
   }
-  void hand_over() {
-    std::unique_lock<std::mutex> lock(mutex_);
-    // Full queue: format the oldest block here rather than wait for a formatter.
-    while (queue_.size() >= kBlocksInFlight && !error_) {
+  /// On the producing thread, with `lock` held: formats the oldest queued blocks until at most
+  /// `keep` are queued (or a formatter has failed).
+  void help(std::unique_lock<std::mutex>& lock, std::size_t keep) {
+    while (queue_.size() > keep && !error_) {
       Job job = pop_locked();
       lock.unlock();
       process(std::move(job), help_text_);
       lock.lock();
     }
+  }
+  void hand_over() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    help(lock, kBlocksInFlight - 1);  // a full queue: format here rather than wait for a formatter
     if (error_) {
       lock.unlock();
       stop();  // the formatters finish their blocks, so error_ is the earliest row's
