@@ -1,5 +1,6 @@
 // Every core header instantiated with Eigen::AutoDiffScalar; AutoDiff derivatives checked
-// against the analytic derivative of eq. (4) and against finite differences of the closed loop.
+// against the analytic derivative of eq. (4) and against finite differences of the closed loop;
+// AutoDiff as the oracle of the analytic ẍ1r (ClosedLoop::x1r_ddot) the recorder uses.
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
@@ -8,6 +9,7 @@
 #include <random>
 
 #include "adrc/adrc.hpp"
+#include "asymmetric.hpp"
 #include "eigen_gtest.hpp"
 
 namespace {
@@ -105,6 +107,62 @@ TEST(AutoDiff, ClosedLoopJacobianMatchesFiniteDifferences) {
     EXPECT_EIGEN_NEAR(fa.unaryExpr([](const AD12& v) { return v.value(); }),
                       loop.derivative(t, X), 1e-12);
   }
+}
+
+// ẍ1r = d/dt ẋ1r along the flow by one directional forward-mode pass (seed (Ẋ, ṫ = 1)), the
+// oracle of the hand-derived ClosedLoop::x1r_ddot. Asymmetric parameters with a model mismatch
+// and forces; every switching kind, λ > 0, Γ̃ off and on, the backlash inverse off and on, the
+// sine and the smooth pulse reference.
+double x1r_ddot_by_autodiff(const adrc::ClosedLoop<double>& loop, double t, const Eigen::Matrix<double, 12, 1>& X) {
+  const adrc::ClosedLoop<AD1> ad = loop.cast<AD1>();
+  const auto xdot = loop.derivative(t, X);
+  Eigen::Matrix<AD1, 12, 1> Xa;
+  for (int i = 0; i < 12; ++i) Xa(i) = AD1(X(i), Eigen::Matrix<double, 1, 1>(xdot(i)));
+  return ad.evaluate(AD1(t, Eigen::Matrix<double, 1, 1>(1.0)), Xa).x1r_dot.derivatives()(0);
+}
+
+TEST(AutoDiff, AnalyticX1rAccelerationMatchesForwardModeAlongTheFlow) {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> N(0.0, 1.0);
+  int checked = 0;
+  for (const adrc::Switching kind : {adrc::Switching::Tanh, adrc::Switching::BoundaryLayer, adrc::Switching::Sign})
+    for (const double lambda : {0.0, 0.7})
+      for (const double width : {0.0, 3e-4})
+        for (const bool pulse : {false, true}) {
+          adrc::ClosedLoopConfig<double> c = adrc_test::asymmetric_config({kind, 2e-4});
+          c.observer.lambda_x = lambda;
+          c.observer.lambda_e = 1.3 * lambda;
+          c.inverse.width = width;
+          c.forces = {0.03, -0.02};
+          c.gamma_scale = 0.8;
+          if (pulse) c.reference = adrc::SmoothPulseReference<double>(0.006, 4.0, 0.9);
+          const adrc::ClosedLoop<double> loop(c);
+          adrc::ClosedLoopConfig<double> c0 = c;
+          c0.inverse.width = 0.0;
+          const adrc::ClosedLoop<double> unshifted(c0);
+          for (const double t : {10.3, 25.2, 41.7}) {  // before Γ̃, Γ̃ on, both on; pulse mid-edge at 41.7
+            using CL = adrc::ClosedLoopd;
+            Eigen::Matrix<double, 12, 1> X;
+            for (int i = 0; i < 12; ++i) X(i) = (i >= 8 ? 0.3 : 1e-3) * N(rng);
+            // x3 such that x1r0 − x3 (affine in x3) is about the inverse's width, where the
+            // shift is curved: otherwise its tanh saturates and k, k̇ vanish.
+            auto gap = [&](double x3) {
+              Eigen::Matrix<double, 12, 1> Y = X;
+              Y(CL::kX3) = x3;
+              return unshifted.evaluate(t, Y).ctrl.x1r - x3;
+            };
+            const double g0 = gap(0.0), g1 = gap(1e-3), target = 3e-4 * N(rng);
+            X(CL::kX3) = (target - g0) / ((g1 - g0) / 1e-3);
+            X(CL::kX3Hat) = X(CL::kX3) + 1e-4 * N(rng);  // |e| ~ ε: curved φ
+            const double oracle = x1r_ddot_by_autodiff(loop, t, X);
+            const double analytic = loop.x1r_ddot(X, loop.evaluate(t, X));
+            EXPECT_NEAR(analytic, oracle, 1e-9 * std::abs(oracle) + 1e-12)
+                << adrc::to_string(kind) << " lambda " << lambda << " width " << width << " pulse " << pulse
+                << " t " << t;
+            ++checked;
+          }
+        }
+  EXPECT_EQ(checked, 72);
 }
 
 }  // namespace

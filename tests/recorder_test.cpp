@@ -381,39 +381,3 @@ TEST(Json, WritesNestedStructureAndRejectsNonFinite) {
 }
 
 }  // namespace
-
-TEST(Recorder, RowWithoutTruePsiDiffersOnlyInPsiAndRunMetricsDoNotNeedIt) {
-  // The row without the AutoDiff pass: every column equal except the true Ψ, which is NaN so
-  // that such a row cannot be written (the CSV writer refuses non-finite values).
-  const adrc::ClosedLoopConfig<double> cfg = adrc_test::asymmetric_config({adrc::Switching::Tanh, 1e-4});
-  const adrc::ClosedLoop<double> loop(cfg);
-  const adrc::sim::Recorder rec(loop);
-  adrc::sim::State12 X;
-  X << 1e-4, -2e-3, 3e-4, 5e-3, 2e-4, 1e-3, 0.07, -0.4, 3e-4, 4e-3, 0.3, 2.0;
-  const Row full = rec.row(25.0, X), lean = rec.row(25.0, X, /*true_psi=*/false);
-  const auto a = full.values(), b = lean.values();
-  for (int i = 0; i < Row::kColumns; ++i) {
-    if (i == Row::kCommon + 7) continue;  // Psi [m/s^2], PaperSignal order
-    EXPECT_EQ(a[static_cast<std::size_t>(i)], b[static_cast<std::size_t>(i)]) << i;
-  }
-  EXPECT_TRUE(std::isfinite(full.s[7]));
-  EXPECT_TRUE(std::isnan(lean.s[7]));
-  std::string line;
-  EXPECT_THROW(adrc::sim::append_csv_row(line, lean), adrc::io_error);
-  // A run that keeps only its metrics (no rows, no sink) skips the pass and gets the same phases.
-  const adrc::sim::PaperRun& run = adrc::sim::paper_run("fig09_tracking_d0.01");
-  adrc::sim::SimulationOptions opt;
-  opt.t_final = 3.0;
-  adrc::sim::SolverSettings s;
-  adrc::sim::RunOutput with_rows, metrics_only;
-  metrics_only.keep_rows = false;
-  const auto r1 = adrc::sim::run_config(run, adrc::sim::paper_config(run, s), {}, s, opt, with_rows);
-  const auto r2 = adrc::sim::run_config(run, adrc::sim::paper_config(run, s), {}, s, opt, metrics_only);
-  ASSERT_EQ(r1.phases.size(), r2.phases.size());
-  for (std::size_t i = 0; i < r1.phases.size(); ++i) {
-    EXPECT_EQ(r1.phases[i].max_abs_e1, r2.phases[i].max_abs_e1);
-    EXPECT_EQ(r1.phases[i].max_abs_u, r2.phases[i].max_abs_u);
-  }
-  EXPECT_TRUE(r2.rows.empty());
-  EXPECT_TRUE(std::isfinite(r1.rows.back().s[7]));
-}

@@ -1,7 +1,7 @@
 // adrc/closed_loop.hpp — the paper's closed loop: the plant with the paper's controller part
 // (adrc/paper_adrc.hpp: both observers, both filters, the cascade) as one ODE, i.e.
 // ControlLoop<PaperAdrc> (adrc/control_loop.hpp) configured by one struct, plus the signals
-// the recorder needs (ẋ1r along the flow, the injections).
+// the recorder needs (ẋ1r and ẍ1r along the flow, the injections).
 //
 // State X (12), units in brackets:
 //   X0..X3   plant x1 [m], x2 [m/s], x3 [m], x4 [m/s]                         eqs. (5)–(8)
@@ -17,7 +17,9 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <limits>
 #include <optional>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -98,33 +100,23 @@ class ClosedLoop {
   std::vector<double> events(double t0, double t1) const { return loop_.events(t0, t1); }
 
   ClosedLoopSignals<Scalar> evaluate(const Scalar& t, const State& X) const {
-    ClosedLoopSignals<Scalar> s;
-    s.ref = reference(t);
-    const PaperAdrcEval<Scalar> e = loop_.controller().evaluate_all(
-        t, X.template tail<8>(), Measurement<Scalar>{X(kX1), X(kX3)}, s.ref);
-    s.ctrl = e.ctrl;
-    s.comp = e.comp;
-    s.psi_injection = e.psi_injection;
-    s.gamma_injection = e.gamma_injection;
-    const PlantState xp = X.template head<4>();
-    s.xdot.template head<4>() = loop_.plant().derivative(xp, s.ctrl.u);
-    s.xdot.template tail<8>() = e.zdot;
-
-    // d/dt of (35): ė1 = x4 − ṙ, dẽ2/dt = dx̃4/dt − r̈, dΓ̃/dt = X11.
-    const Scalar gamma_rate = s.comp.gamma ? X(kGammaDot) : Scalar(0);
-    const auto& g = controller().gains();
-    s.x1r_dot = m2_k2_ * (k2_m2_ * s.ref.rd + b2_m2_ * s.ref.rdd + s.ref.rddd - gamma_rate -
-                          g.kp1 * (X(kX4) - s.ref.rd) - g.kd1 * (s.xdot(kX4Hat) - s.ref.rdd));
-    if (cfg_.inverse.enabled()) {  // the shift's rate: ẋ1r = ẋ1r0·(1 + k) − k·ẋ3
-      const Scalar x1r0 = controller().virtual_reference(s.ref, s.ctrl.e1, s.ctrl.e2_hat,
-                                                         s.comp.gamma ? X(kGamma) : Scalar(0));
-      const Scalar k = controller().inverse_slope(x1r0, X(kX3));
-      s.x1r_dot = s.x1r_dot * (Scalar(1) + k) - k * X(kX4);
-    }
+    ClosedLoopSignals<Scalar> s = evaluate_dynamics(t, X);
+    s.x1r_dot = x1r_rates(X, s, false).first;
     return s;
   }
 
-  State derivative(const Scalar& t, const State& X) const { return evaluate(t, X).xdot; }
+  /// ẍ1r [m/s²] = d/dt ẋ1r along the flow at the point s = evaluate(t, X) describes, analytic:
+  /// differentiating (35) once more, with e1 → x4 − ṙ, ẽ2 → dx̃4/dt − r̈ and Γ̃ → dΓ̃/dt = X11,
+  ///   ẍ1r0 = m2/k2·(k2/m2·r̈ + b2/m2·r⃛ + r⁗ − dX11/dt − kp1·(ẋ4 − r̈) − kd1·(d²x̃4/dt² − r⃛)),
+  /// d²x̃4/dt² from observer (28) (SlidingModeObserver::velocity_acceleration, drift rate
+  /// k2/m2·(x2 − x4)), and, with the backlash inverse on, the shift's second derivative
+  ///   ẍ1r = ẍ1r0·(1 + k) + k̇·(ẋ1r0 − x4) − k·ẋ4,   k̇ = −2·tanh(·)/w·k·(ẋ1r0 − x4).
+  /// With φ = sign the impulses at the observer's switching are not included (as in docs/model.md).
+  /// Checked against forward-mode AutoDiff of ẋ1r in tests/autodiff_test.cpp.
+  Scalar x1r_ddot(const State& X, const ClosedLoopSignals<Scalar>& s) const { return x1r_rates(X, s, true).second; }
+
+  /// Ẋ alone (evaluate() without ẋ1r, which the dynamics do not use).
+  State derivative(const Scalar& t, const State& X) const { return evaluate_dynamics(t, X).xdot; }
 
   template <typename T>
   ClosedLoop<T> cast() const {
@@ -144,6 +136,56 @@ class ClosedLoop {
   }
 
  private:
+  /// Every signal but ẋ1r.
+  ClosedLoopSignals<Scalar> evaluate_dynamics(const Scalar& t, const State& X) const {
+    ClosedLoopSignals<Scalar> s;
+    s.ref = reference(t);
+    const PaperAdrcEval<Scalar> e = loop_.controller().evaluate_all(
+        t, X.template tail<8>(), Measurement<Scalar>{X(kX1), X(kX3)}, s.ref);
+    s.ctrl = e.ctrl;
+    s.comp = e.comp;
+    s.psi_injection = e.psi_injection;
+    s.gamma_injection = e.gamma_injection;
+    const PlantState xp = X.template head<4>();
+    s.xdot.template head<4>() = loop_.plant().derivative(xp, s.ctrl.u);
+    s.xdot.template tail<8>() = e.zdot;
+    return s;
+  }
+
+  /// (ẋ1r, ẍ1r) at the point s describes (s.xdot, s.ref, s.ctrl and s.comp filled); ẍ1r only
+  /// when `acceleration` (NaN otherwise).
+  std::pair<Scalar, Scalar> x1r_rates(const State& X, const ClosedLoopSignals<Scalar>& s, bool acceleration) const {
+    const auto& g = controller().gains();
+    const auto& ref = s.ref;
+    // d/dt of (35): ė1 = x4 − ṙ, dẽ2/dt = dx̃4/dt − r̈, dΓ̃/dt = X11.
+    const Scalar gamma_rate = s.comp.gamma ? X(kGammaDot) : Scalar(0);
+    const Scalar v0 = m2_k2_ * (k2_m2_ * ref.rd + b2_m2_ * ref.rdd + ref.rddd - gamma_rate -
+                                g.kp1 * (X(kX4) - ref.rd) - g.kd1 * (s.xdot(kX4Hat) - ref.rdd));
+    Scalar a0 = Scalar(std::numeric_limits<double>::quiet_NaN());
+    if (acceleration) {
+      // Observer (28): y = x3, ẏ = x4, drift k2/m2·(x1 − x3) with rate k2/m2·(x2 − x4).
+      const typename SlidingModeObserver<Scalar>::State sx(X(kX3Hat), X(kX4Hat));
+      const typename SlidingModeObserver<Scalar>::State dsx(s.xdot(kX3Hat), s.xdot(kX4Hat));
+      const Scalar x4hat_acc = loop_.controller().position_observer().velocity_acceleration(
+          sx, dsx, X(kX3), X(kX4), k2_m2_ * (X(kX2) - X(kX4)));
+      const Scalar gamma_acc = s.comp.gamma ? s.xdot(kGammaDot) : Scalar(0);
+      a0 = m2_k2_ * (k2_m2_ * ref.rdd + b2_m2_ * ref.rddd + ref.rdddd - gamma_acc -
+                     g.kp1 * (s.xdot(kX4) - ref.rdd) - g.kd1 * (x4hat_acc - ref.rddd));
+    }
+    if (!(cfg_.inverse.enabled() && s.comp.inverse)) return {v0, a0};
+    // The shift d/2·tanh((x1r0 − x3)/w) of the backlash inverse: its slope k (and k's rate).
+    const Scalar x1r0 = controller().virtual_reference(ref, s.ctrl.e1, s.ctrl.e2_hat,
+                                                       s.comp.gamma ? X(kGamma) : Scalar(0));
+    const Scalar k = controller().inverse_slope(x1r0, X(kX3));
+    const Scalar v = v0 * (Scalar(1) + k) - k * X(kX4);
+    if (!acceleration) return {v, a0};
+    using std::tanh;
+    const Scalar w = Scalar(cfg_.inverse.width);
+    const Scalar rel_rate = v0 - X(kX4);
+    const Scalar k_rate = Scalar(-2) * tanh((x1r0 - X(kX3)) / w) / w * k * rel_rate;
+    return {v, a0 * (Scalar(1) + k) + k_rate * rel_rate - k * s.xdot(kX4)};
+  }
+
   ClosedLoopConfig<Scalar> cfg_;
   ControlLoop<PaperAdrc<Scalar>> loop_;
   Scalar k2_m2_, b2_m2_, m2_k2_;  // nominal coefficients of ẋ1r, computed once

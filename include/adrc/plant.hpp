@@ -114,17 +114,22 @@ class TwoMassPlant {
 
   /// Γ [m/s²], eq. (13) with the sign of (8): everything in ẋ4 that observer (28) does not model,
   /// Γ = ẋ4 − (k2/m2·(x1 − x3) − b2/m2·x4) = −k2/m2·Sat(Δx,d) + γ2 (nominal k2, m2, b2).
-  Scalar Gamma(const State& x, const Scalar& u) const {
-    const auto& p = nominal_;
-    return derivative(x, u)(3) - (p.k2 / p.m2 * (x(0) - x(2)) - p.b2 / p.m2 * x(3));
-  }
+  Scalar Gamma(const State& x, const Scalar& u) const { return lumped(x, u, derivative(x, u)).gamma; }
 
   /// The plant part of Ψ [m/s²], eq. (22) without the −b1/m1·ẋ1r − ẍ1r terms:
   /// ẋ2 − (−(k1+k2)/m1·x1 − b1/m1·x2 + k2/m1·x3 + ka/m1·u) = +k2/m1·Sat(Δx,d) + γ1.
-  Scalar PsiPlant(const State& x, const Scalar& u) const {
+  Scalar PsiPlant(const State& x, const Scalar& u) const { return lumped(x, u, derivative(x, u)).psi_plant; }
+
+  struct Lumped {
+    Scalar gamma;      ///< Γ [m/s²]
+    Scalar psi_plant;  ///< the plant part of Ψ [m/s²]
+  };
+  /// Γ and the plant part of Ψ together, from xdot = derivative(x, u) when the caller already
+  /// has it (one evaluation of the saturation instead of two more).
+  Lumped lumped(const State& x, const Scalar& u, const State& xdot) const {
     const auto& p = nominal_;
-    return derivative(x, u)(1) -
-           (-(p.k1 + p.k2) / p.m1 * x(0) - p.b1 / p.m1 * x(1) + p.k2 / p.m1 * x(2) + p.ka / p.m1 * u);
+    return {xdot(3) - (p.k2 / p.m2 * (x(0) - x(2)) - p.b2 / p.m2 * x(3)),
+            xdot(1) - (-(p.k1 + p.k2) / p.m1 * x(0) - p.b1 / p.m1 * x(1) + p.k2 / p.m1 * x(2) + p.ka / p.m1 * u)};
   }
 
   /// Outputs (9)–(10): y1 = x1, y2 = x3 [m].

@@ -97,6 +97,16 @@ class SlidingModeObserver {
     return ds;
   }
 
+  /// d²v̂/dt² [m/s³] along a trajectory: the time derivative of derivative(s, y, f_known)(1),
+  ///     d/dt (dv̂/dt) = ḟ − a·(dv̂/dt) + (l2 + c·φ′(e))·(ẏ − dŷ/dt),   e = y − ŷ,
+  /// given ds = derivative(s, y, f_known), the measurement's rate ẏ [m/s] and the drift's rate
+  /// ḟ [m/s³]. λ does not enter (it acts on dŷ/dt, which ds carries). With φ = sign the
+  /// impulsive part at e = 0 is not included (φ′ = 0 almost everywhere).
+  Scalar velocity_acceleration(const State& s, const State& ds, const Scalar& y, const Scalar& y_rate,
+                               const Scalar& f_rate) const {
+    return f_rate - p_.damping * ds(1) + (p_.l2 + p_.c * p_.phi.derivative(y - s(0))) * (y_rate - ds(0));
+  }
+
   struct ImplicitStep {
     State next;        ///< (ŷ_{k+1} [m], v̂_{k+1} [m/s])
     Scalar injection;  ///< c·s, s ∈ [−1, 1] the multiplier of Sgn [m/s²]

@@ -48,6 +48,25 @@ struct SwitchingFunction {
     return detail::sign(e);
   }
 
+  /// φ′(e) [1/m]: (1 − tanh²(e/ε))/ε for Tanh, ε/(|e| + ε)² for BoundaryLayer, and 0 for Sign
+  /// (its derivative almost everywhere; the impulse at e = 0 is not representable).
+  Scalar derivative(const Scalar& e) const {
+    using std::abs;
+    using std::tanh;
+    switch (kind) {
+      case Switching::Sign: return Scalar(0);
+      case Switching::BoundaryLayer: {
+        const Scalar q = abs(e) + epsilon;
+        return epsilon / (q * q);
+      }
+      case Switching::Tanh: {
+        const Scalar th = tanh(e / epsilon);
+        return (Scalar(1) - th * th) / epsilon;
+      }
+    }
+    return Scalar(0);
+  }
+
   template <typename T>
   SwitchingFunction<T> cast() const {
     return SwitchingFunction<T>{kind, T(detail::value_of(epsilon))};

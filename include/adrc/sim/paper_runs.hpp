@@ -305,9 +305,7 @@ RunResult run_config(const PaperRun& meta, const ClosedLoopConfig<double>& cfg,
     }
     const ClosedLoop<double> pl(c);
     const Recorder rec(pl);
-    // Only a run whose rows leave it needs the true Ψ; the metrics read e1 and u.
-    const bool true_psi = out.keep_rows || static_cast<bool>(out.on_row);
-    auto sample = [&] { return SampleFn12([&](double t, const State12& X) { take(rec.row(t, X, true_psi)); }); };
+    auto sample = [&] { return SampleFn12([&](double t, const State12& X) { take(rec.row(t, X)); }); };
     if (s.kind == SolverKind::Cvode)
       res.stats = simulate_cvode(pl, State12::Zero(), opt, s.cvode, sample());
     else

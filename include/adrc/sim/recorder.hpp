@@ -5,11 +5,10 @@
 //   the estimates x̃3 [m], x̃4 [m/s], ẽ3 [m], ẽ4 [m/s], Γ̃, Ψ̃ [m/s²];
 //   the true Γ, Ψ [m/s²] and e4 = x2 − ẋ1r [m/s], so that estimation errors are visible.
 // True Γ is TwoMassPlant::Gamma. True Ψ = PsiPlant − b1/m1·ẋ1r − ẍ1r (docs/model.md) needs
-// ẍ1r = d/dt ẋ1r along the flow, computed exactly for the regularized loop by forward-mode
-// AutoDiff over (X, t): ẍ1r = ∇_X ẋ1r · Ẋ + ∂ẋ1r/∂t. With the exact sign, the impulsive part of
-// ẍ1r (from the switching of x̃4) has zero derivative almost everywhere and is not included.
-//
-// ẍ1r costs one directional AutoDiff pass (1 derivative component) per row.
+// ẍ1r = d/dt ẋ1r along the flow: ClosedLoop::x1r_ddot, the analytic derivative (exact for the
+// regularized loop; tests/closed_loop_test.cpp checks it against forward-mode AutoDiff). With
+// the exact sign, the impulsive part of ẍ1r (from the switching of x̃4) is not included.
+// A row is one closed-loop evaluation (the plant's saturation once) plus a few dozen flops.
 //
 // Output: CsvWriter streams rows (formatted in parallel with the run) to "<path>.tmp.<pid>" and
 // renames it onto <path> at commit(): the file either appears complete or not at all, and memory
@@ -20,7 +19,6 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <unsupported/Eigen/AutoDiff>
 #include <algorithm>
 #include <array>
 #include <charconv>
@@ -116,19 +114,12 @@ inline std::vector<std::string> csv_columns(const RowLayout& layout = paper_layo
 template <int = 0>
 class BasicRecorder {
  public:
-  /// One directional derivative: ẍ1r = ∇_(X,t) ẋ1r · (Ẋ, 1) needs a single forward-mode pass
-  /// seeded with the direction (Ẋ, 1), not the 13-component gradient.
-  using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, 1, 1>>;
-
   explicit BasicRecorder(const ClosedLoop<double>& loop);
 
   void reserve(std::size_t n) { rows_.reserve(n); }
 
-  /// The recorded signals at (t, X), without storing them. With `true_psi` false the true Ψ is
-  /// skipped: that is the AutoDiff pass, about half of a row's cost, which a run that keeps
-  /// only the metrics (e1, u) does not need. The row's psi() is then NaN, which the CSV writer
-  /// refuses, so such a row cannot be written by mistake.
-  Row row(double t, const Eigen::Matrix<double, 12, 1>& X, bool true_psi = true) const;
+  /// The recorded signals at (t, X), without storing them.
+  Row row(double t, const Eigen::Matrix<double, 12, 1>& X) const;
 
   /// row(t, X), stored.
   void sample(double t, const Eigen::Matrix<double, 12, 1>& X) { rows_.push_back(row(t, X)); }
@@ -137,7 +128,6 @@ class BasicRecorder {
 
  private:
   ClosedLoop<double> loop_;
-  ClosedLoop<AD> ad_loop_;
   std::vector<Row> rows_;
 };
 using Recorder = BasicRecorder<>;
@@ -145,22 +135,13 @@ using Recorder = BasicRecorder<>;
 // Defined outside the class (not implicitly inline), so that the explicit instantiation
 // declaration below keeps every includer of the project's build from compiling them again.
 template <int I>
-BasicRecorder<I>::BasicRecorder(const ClosedLoop<double>& loop)
-    : loop_(loop), ad_loop_(loop.template cast<AD>()) {}
+BasicRecorder<I>::BasicRecorder(const ClosedLoop<double>& loop) : loop_(loop) {}
 
 template <int I>
-Row BasicRecorder<I>::row(double t, const Eigen::Matrix<double, 12, 1>& X, bool true_psi) const {
+Row BasicRecorder<I>::row(double t, const Eigen::Matrix<double, 12, 1>& X) const {
   using CL = ClosedLoop<double>;
   const auto s = loop_.evaluate(t, X);
   const auto& p = loop_.config().nominal;
-  // ẍ1r by one directional AutoDiff pass along the flow (Ẋ, ṫ = 1).
-  double x1r_ddot = std::numeric_limits<double>::quiet_NaN();
-  if (true_psi) {
-    Eigen::Matrix<AD, 12, 1> Xa;
-    for (int i = 0; i < 12; ++i) Xa(i) = AD(X(i), Eigen::Matrix<double, 1, 1>(s.xdot(i)));
-    const AD ta(t, Eigen::Matrix<double, 1, 1>(1.0));
-    x1r_ddot = ad_loop_.evaluate(ta, Xa).x1r_dot.derivatives()(0);
-  }
   const Eigen::Vector4d xp = X.head<4>();
   Row r;
   r.t = t;
@@ -180,8 +161,9 @@ Row BasicRecorder<I>::row(double t, const Eigen::Matrix<double, 12, 1>& X, bool 
   r.e4_hat() = X(CL::kE4Hat);
   r.gamma_hat() = X(CL::kGamma);
   r.psi_hat() = X(CL::kPsi);
-  r.gamma() = loop_.plant().Gamma(xp, s.ctrl.u);
-  r.psi() = loop_.plant().PsiPlant(xp, s.ctrl.u) - p.b1 / p.m1 * s.x1r_dot - x1r_ddot;
+  const auto lumped = loop_.plant().lumped(xp, s.ctrl.u, s.xdot.head<4>());
+  r.gamma() = lumped.gamma;
+  r.psi() = lumped.psi_plant - p.b1 / p.m1 * s.x1r_dot - loop_.x1r_ddot(X, s);
   r.e4() = X(CL::kX2) - s.x1r_dot;
   return r;
 }
