@@ -86,7 +86,7 @@ def main():
          fmt(out["example_fig08_wall_s"], "s")),
         ("example_fig08_euler_wall_s (whole process, Euler 1e-5 s, CSV written)",
          fmt(out["example_fig08_euler_wall_s"], "s")),
-        ("cvode_vs_euler_ratio (target >= 10)", fmt(out["cvode_vs_euler_ratio"], "x")),
+        ("cvode_vs_euler_ratio (target >= 20)", fmt(out["cvode_vs_euler_ratio"], "x")),
         ("error bands CVODE vs Euler, max rel. diff (must be <= 1 %)", f"{100 * acc['cvode_vs_euler_max_rel_diff']:.3f} %"),
         ("the same CVODE run with the former eps = 1e-6 m", fmt(get("PaperRun/cvode_eps1e-6"), "s")),
         ("odeint_wall_s (dopri5)", fmt(od, "s")),
