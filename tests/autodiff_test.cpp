@@ -109,6 +109,33 @@ TEST(AutoDiff, ClosedLoopJacobianMatchesFiniteDifferences) {
   }
 }
 
+// λ·|e|^{1/2}·tanh(e/ε) has slope 0 at e = 0 (it is O(|e|^{3/2})): the observer's Jacobian there
+// is the linear part's, −l1 in dŷ/dt, not the NaN of ∞·0. Away from 0 it matches central
+// differences.
+TEST(AutoDiff, SuperTwistingObserverSlopeIsFiniteAtZeroError) {
+  adrc::SlidingModeObserverParameters<AD1> p;
+  p.l1 = 37.0;
+  p.l2 = 2.0;
+  p.c = 5.0;
+  p.lambda = 3.2;
+  p.phi = {adrc::Switching::Tanh, AD1(1e-4)};
+  const adrc::SlidingModeObserver<AD1> obs(p);
+  const adrc::SlidingModeObserver<double> obs_d(p.cast<double>());
+  for (const double e : {0.0, 3e-5, -2e-4}) {
+    const double y = 1e-3;
+    adrc::SlidingModeObserver<AD1>::State s(AD1(y - e, Eigen::Matrix<double, 1, 1>(1.0)), AD1(0.01));
+    const double slope = obs.derivative(s, AD1(y), AD1(0.3))(0).derivatives()(0);
+    ASSERT_TRUE(std::isfinite(slope)) << e;
+    if (e == 0.0) {
+      EXPECT_DOUBLE_EQ(slope, -37.0);
+      continue;
+    }
+    const double h = 1e-9;
+    auto f = [&](double yhat) { return obs_d.derivative({yhat, 0.01}, y, 0.3)(0); };
+    EXPECT_NEAR(slope, (f(y - e + h) - f(y - e - h)) / (2 * h), 1e-5 * std::abs(slope)) << e;
+  }
+}
+
 // ẍ1r = d/dt ẋ1r along the flow by one directional forward-mode pass (seed (Ẋ, ṫ = 1)), the
 // oracle of the hand-derived ClosedLoop::x1r_ddot. Asymmetric parameters with a model mismatch
 // and forces; every switching kind, λ > 0, Γ̃ off and on, the backlash inverse off and on, the

@@ -58,6 +58,34 @@ TEST(Simulate, CvodeAgreesWithFineEulerOnTheSameRegularizedOde) {
   EXPECT_GT(travel, 3e-3);  // non-trivial motion
 }
 
+// The super-twisting term λ·|e|^{1/2}·φ(e) of (27)/(28) (λ > 0) is differentiable at e = 0 for a
+// regularized φ, but as a product its AutoDiff slope there is ∞·0; the loop starts at e = 0, so
+// CVODE failed at t = 0 before the observer skipped the term at e = 0. Oracle: fine Euler.
+TEST(Simulate, CvodeRunsTheSuperTwistingObserversFromZeroErrorAndAgreesWithEuler) {
+  adrc::ClosedLoopConfig<double> c = adrc_test::asymmetric_config({adrc::Switching::Tanh, 1e-4});
+  c.observer.lambda_e = 4.5;
+  c.observer.lambda_x = 3.2;
+  c.schedule = {0.1, 0.2};
+  const adrc::ClosedLoop<double> loop(c);
+  SimulationOptions opt;
+  opt.t_final = 0.3;
+  opt.output_dt = 0.01;
+  std::vector<State12> cv, eu;
+  adrc::sim::CvodeOptions co;
+  co.rtol = 1e-10;
+  co.atol_scale = 1e-3;
+  adrc::sim::simulate_cvode(loop, State12::Zero(), opt, co,
+                            adrc::sim::SampleFn12([&](double, const State12& x) { cv.push_back(x); }));
+  adrc::sim::simulate_euler(loop, State12::Zero(), opt, 1e-7, adrc::sim::SampleFn12([&](double, const State12& x) { eu.push_back(x); }));
+  ASSERT_EQ(cv.size(), 31u);
+  ASSERT_EQ(eu.size(), 31u);
+  for (std::size_t k = 0; k < cv.size(); ++k) {
+    EXPECT_NEAR(cv[k](0), eu[k](0), 1e-6) << "k=" << k;
+    EXPECT_NEAR(cv[k](2), eu[k](2), 1e-6) << "k=" << k;
+    EXPECT_NEAR(cv[k](6), eu[k](6), 1e-6) << "k=" << k;  // x̃3, where λ acts
+  }
+}
+
 TEST(Simulate, UnstableGainsAreDetectedAndNamed) {
   adrc::ClosedLoopConfig<double> c;
   c.gains.kp2 = 0;

@@ -92,7 +92,9 @@ class SlidingModeObserver {
     const Scalar ph = p_.phi(e);
     State ds;
     ds(0) = s(1) + p_.l1 * e;
-    if (p_.lambda != Scalar(0)) ds(0) += p_.lambda * sqrt(abs(e)) * ph;
+    // |e|^{1/2}·φ(e) is 0 at e = 0 and, for a regularized φ, differentiable there with slope 0;
+    // evaluated as a product its derivative would be ∞·0 there (NaN in a Jacobian).
+    if (p_.lambda != Scalar(0) && e != Scalar(0)) ds(0) += p_.lambda * sqrt(abs(e)) * ph;
     ds(1) = f_known - p_.damping * s(1) + p_.l2 * e + p_.c * ph;
     return ds;
   }
