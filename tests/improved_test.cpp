@@ -5,12 +5,11 @@
 //
 // Regression: every phase's max|e1| against the values stored below, produced by this code
 // (`build/examples/<run> --improved`). Tolerances from a measured sensitivity, not chosen to
-// pass: perturbing kp1 by ±1e-9, ±2e-9 (relative) at this setting (2026-12-16) moves the CVODE
-// bands by < 0.5 %, except fig13's Γ̃+Ψ̃ band (−15.8 %, +3.5 %), but the compensated bands of
-// the experiment emulations by up to +24 % (exact sign, play-operator truth, 6e6 samples: the
-// compensated loop is sensitive at the rounding level). Hence 1 % on the simulations (20 % for
-// fig13's last phase), 1 % on the emulations' uncompensated phase and 35 % on their
-// compensated ones.
+// pass: perturbing kp1 by ±1e-9, ±2e-9 (relative) moves the CVODE bands by < 0.1 % (fig11's
+// uncompensated 3.5e-6 m band by 2.6 %, fig13's Γ̃+Ψ̃ band by 0.6 %) but the compensated bands of
+// the experiment emulations by up to ±18 % (exact sign, play-operator truth, 6e6 samples: the
+// compensated loop is sensitive at the rounding level). Hence 1 % (3 % for those two) on the
+// simulations, 1 % on the emulations' uncompensated phase and 35 % on their compensated ones.
 //
 // Properties on the d = 0.01 m runs (independent of the values stored below): where the gap's
 // hysteresis or the tracking motion matters (fig09, fig12_exp, fig13_exp) the inverse stage
@@ -39,14 +38,14 @@ struct Stored {
 };
 
 const Stored kStored[] = {
-    {"fig08_tracking_d0.001", {2.26669e-04, 5.53759e-05, 4.89139e-05}, {0, 0, 0}},
-    {"fig09_tracking_d0.01", {1.77236e-03, 2.11503e-04, 2.18368e-04}, {2.54027e-3, 3.48720e-3, 2.90695e-3}},
-    {"fig11_regulation_d0.001", {6.07300e-05, 3.80423e-06, 4.46146e-06}, {0, 0, 0}},
-    {"fig13_regulation_d0.01", {5.92111e-04, 5.76468e-04, 3.96466e-04}, {1.02826e-3, 3.45353e-3, 2.86897e-3}},
-    {"fig10_tracking_d0.001_exp", {4.86826e-04, 5.82217e-05, 7.58011e-05}, {0, 0, 0}},
-    {"fig11_regulation_d0.001_exp", {4.75205e-04, 7.26728e-05, 9.22953e-05}, {0, 0, 0}},
-    {"fig12_tracking_d0.01_exp", {4.74259e-03, 4.82094e-04, 4.19562e-04}, {5.44243e-3, 2.90665e-3, 2.51150e-3}},
-    {"fig13_regulation_d0.01_exp", {4.72848e-03, 4.19076e-04, 3.69098e-04}, {5.42271e-3, 2.90929e-3, 2.50946e-3}},
+    {"fig08_tracking_d0.001", {2.79514e-04, 6.76309e-05, 5.93864e-05}, {0, 0, 0}},
+    {"fig09_tracking_d0.01", {2.18758e-03, 2.96166e-04, 2.99562e-04}, {2.54027e-3, 3.48720e-3, 2.90695e-3}},
+    {"fig11_regulation_d0.001", {3.34457e-05, 3.77599e-06, 4.43792e-06}, {0, 0, 0}},
+    {"fig13_regulation_d0.01", {2.64168e-04, 6.41120e-04, 5.36548e-04}, {1.02826e-3, 3.45353e-3, 2.86897e-3}},
+    {"fig10_tracking_d0.001_exp", {5.27349e-04, 6.16976e-05, 6.69281e-05}, {0, 0, 0}},
+    {"fig11_regulation_d0.001_exp", {5.14659e-04, 7.63892e-05, 8.37415e-05}, {0, 0, 0}},
+    {"fig12_tracking_d0.01_exp", {5.12256e-03, 5.26155e-04, 4.79145e-04}, {5.44243e-3, 2.90665e-3, 2.51150e-3}},
+    {"fig13_regulation_d0.01_exp", {5.10671e-03, 5.01057e-04, 4.11721e-04}, {5.42271e-3, 2.90929e-3, 2.50946e-3}},
 };
 
 class Improved : public ::testing::TestWithParam<Stored> {};
@@ -64,9 +63,10 @@ TEST_P(Improved, PhaseBandsAndTheCompensationStage) {
   for (int k = 0; k < 3; ++k) {
     double tol = 0.01;
     if (meta.experiment && k > 0) tol = 0.35;
-    if (name == "fig13_regulation_d0.01" && k == 2) tol = 0.20;
+    if (name == "fig13_regulation_d0.01" && k == 2) tol = 0.03;
     // fig11's uncompensated band depends on CVODE's step sequence (tests/regression_test.cpp):
-    // at the previous setting (kp1 = 211.3) five equally valid solver variants spanned 4.0 %.
+    // over the same five solver variants it spans 3.342e-5 … 3.479e-5 m, +4.0 % from the
+    // default's value.
     if (name == "fig11_regulation_d0.001" && k == 0) tol = 0.05;
     EXPECT_NEAR(res.phases[k].max_abs_e1, s.e1[k], tol * s.e1[k]) << s.run << " " << res.phases[k].name;
   }

@@ -44,8 +44,8 @@ cmp -s pid.csv whole.csv && { echo "FAIL: the PID study equals the paper control
 check 2 "apply to paper_adrc, backlash_inverse and play_inverse, not to --controller ladrc" bad.csv -- run --controller ladrc --kp1 100 --out bad.csv
 check 2 "--controller must be paper_adrc, ladrc, pid, backlash_inverse or play_inverse, got 'lqr'" bad.csv -- run --controller lqr --out bad.csv
 # The improved design: its setting in the spec line, and no second controller or gain with it.
-check 0 "controller=play_inverse width_ratio=0.0595921549104938" "" -- run "${common[@]}" --improved --out imp.csv
-head -1 imp.csv | grep -q 'kp1=299.787047858566 .*controller=play_inverse width_ratio=0.0595921549104938 kappa=1000' || { echo "FAIL: imp.csv spec line"; fails=$((fails + 1)); }
+check 0 "controller=play_inverse width_ratio=0.0557745747082957" "" -- run "${common[@]}" --improved --out imp.csv
+head -1 imp.csv | grep -q 'kp1=211.288029423199 .*controller=play_inverse width_ratio=0.0557745747082957 kappa=1000' || { echo "FAIL: imp.csv spec line"; fails=$((fails + 1)); }
 check 2 "--improved sets the controller and kp1 itself" bad.csv -- run --improved --controller pid --out bad.csv
 check 2 "--improved sets the controller and kp1 itself" bad.csv -- run --improved --kp1 100 --out bad.csv
 if [[ $fails != 0 ]]; then echo "$fails failure(s)"; exit 1; fi

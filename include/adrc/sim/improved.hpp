@@ -15,7 +15,7 @@ struct ImprovedSetting {
   double kp1;          ///< outer gain kp1 of (35) [1/s²]
   double width_ratio;  ///< inverse smoothing width w/d [–]
 };
-inline constexpr ImprovedSetting kImprovedSetting{299.787047858566, 0.059592154910493765};
+inline constexpr ImprovedSetting kImprovedSetting{211.2880294231992, 0.055774574708295735};
 
 /// The improved controller (its kind and width) and gains: the paper's `gains` with kp1 set.
 inline void apply_improved(ControllerSpec& controller, ControllerGains<double>& gains) {
