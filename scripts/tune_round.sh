@@ -8,6 +8,9 @@
 #   backlash_inverse  gains.kp1 [50, 400] 1/s², backlash_inverse.width_ratio [0.01, 0.5] (w/d)
 #   paper_alpha       the paper's controller with α·Γ̃: filter.gamma_scale [0, 1], filter.omega_c [5, 200]
 #   play_inverse      the improved design: gains.kp1 [50, 400], play_inverse.width_ratio [0.01, 0.5]
+#   play_inverse_st   the same with super-twisting observers (design 4), λ by the classic rule
+#                     λ = 1.5·sqrt(L), c = 1.1·L (Levant) from each observer's c: λe = 4.523
+#                     (c3 = 10), λx = 3.198 m^0.5/s (c6 = 5); the same two keys and boxes
 # Two objectives (rounds):
 #   default     the worst last-phase band over fig09_tracking_d0.01 and fig13_regulation_d0.01,
 #               subject to max|u| <= 3 V in the band windows (the d = 10 mm simulation goals);
@@ -71,19 +74,27 @@ declare -A params=(
   [backlash_inverse]="--param gains.kp1=50:400 --param backlash_inverse.width_ratio=0.01:0.5"
   [paper_alpha]="--param filter.gamma_scale=0:1 --param filter.omega_c=5:200"
   [play_inverse]="--param gains.kp1=50:400 --param play_inverse.width_ratio=0.01:0.5"
+  [play_inverse_st]="--param gains.kp1=50:400 --param play_inverse.width_ratio=0.01:0.5"
+)
+# Scenario edits of a row beyond its controller's rule (printed into its scenario files).
+declare -A edits=(
+  [play_inverse_st]="--set observer.lambda_e=4.523 --set observer.lambda_x=3.198"
 )
 {
   echo "| controller | start: worst band [m] | start: max abs u band [V] | tuned: worst band [m] | tuned: max abs u band [V] | evaluations (failed) | tuned parameters |"
   echo "|---|---|---|---|---|---|---|"
 } >"$out/table.md"
-for c in paper_adrc ladrc pid backlash_inverse paper_alpha play_inverse; do
+controllers="paper_adrc ladrc pid backlash_inverse paper_alpha play_inverse play_inverse_st"
+for c in $controllers; do
   d="$out/$c"
   mkdir -p "$d"
   kind=$c
   [ "$c" = paper_alpha ] && kind=paper_adrc
+  [ "$c" = play_inverse_st ] && kind=play_inverse
   files=()
   for r in $runs; do
-    "$sim" --print-scenario "$r" --controller "$kind" >"$d/$r.json"
+    # shellcheck disable=SC2086
+    "$sim" --print-scenario "$r" --controller "$kind" ${edits[$c]:-} >"$d/$r.json"
     files+=("$d/$r.json")
   done
   echo "tune_round: $c"
@@ -105,17 +116,17 @@ done
 cat "$out/table.md"
 # Every tuned setting on every run of the round, one row per controller: the last phase's band
 # and max|u| in its band window (<out>/per_run.md).
-for c in paper_adrc ladrc pid backlash_inverse paper_alpha play_inverse; do
+for c in $controllers; do
   mkdir -p "$out/$c/runs"
   for f in "$out/$c"/best/*.json; do "$sim" "$f" --out "$out/$c/runs" >/dev/null & done
   wait
 done
-/usr/bin/python3 - "$out" $runs >"$out/per_run.md" <<'PY'
+/usr/bin/python3 - "$out" "$controllers" $runs >"$out/per_run.md" <<'PY'
 import json, sys
-out, runs = sys.argv[1], sys.argv[2:]
+out, controllers, runs = sys.argv[1], sys.argv[2].split(), sys.argv[3:]
 print("| controller (tuned) | " + " | ".join(runs) + " |")
 print("|---|" + "---|" * len(runs))
-for c in ["paper_adrc", "ladrc", "pid", "backlash_inverse", "paper_alpha", "play_inverse"]:
+for c in controllers:
     cells = []
     for r in runs:
         p = json.load(open(f"{out}/{c}/runs/{r}.json"))["phases"][-1]

@@ -2,6 +2,7 @@
 //
 //   adrc-sim SCENARIO.json [--set key=value ...] --out DIR
 //   adrc-sim --print-scenario NAME         a built-in paper scenario as an editable file
+//                                          (with --controller KIND and --set KEY=VALUE edits)
 //   adrc-sim --list-keys [--markdown]      every key with type, unit, default and constraint
 // Writes DIR/<name>.csv and DIR/<name>.json (the examples' CSV and summary JSON) atomically and
 // prints a one-screen summary. DIR must exist and be writable; it is checked before the run.
@@ -149,6 +150,18 @@ int main(int argc, char** argv) {
         // The controller's rule for this scenario's plant, told the actuator limit of a sampled run.
         const double u_limit = sc.solver.kind == adrc::sim::SolverKind::Sampled ? sc.solver.sampled.actuator.u_max : 0.0;
         sc.controller = adrc::sim::rule_controller(sc.controller.kind, sc.plant, u_limit);
+      }
+      // --set edits the printed file (applied after the controller's rule, so they win);
+      // the options of a run have nothing to act on here.
+      if (!file.empty()) throw adrc::invalid_argument("--print-scenario takes no scenario file (got " + file + ")");
+      if (!out.empty()) throw adrc::invalid_argument("--out applies only when running a scenario, not with --print-scenario");
+      if (max_wall > 0)
+        throw adrc::invalid_argument("--max-wall applies only when running a scenario, not with --print-scenario");
+      for (const auto& a : sets) adrc_cli::apply_override(sc, a);
+      try {
+        sc.validate();
+      } catch (const adrc::invalid_argument& e) {
+        throw adrc::invalid_argument(print_name + " with --set: " + e.what());
       }
       std::fputs(adrc_cli::scenario_json(sc).c_str(), stdout);
       return 0;

@@ -149,6 +149,15 @@ check 2 "PidParameters.omega_c = 0.5: pole [rad/s] must be high enough for the n
 check 2 "gains.kd2 is set but has no effect" -- pid.json --set simulation.t_final=0.5 --set gains.kd2=5 --out out
 check 2 "--controller lqr: must be one of paper_adrc|ladrc|pid|backlash_inverse" -- --print-scenario fig08_tracking_d0.001 --controller lqr
 check 2 "--controller applies only with --print-scenario" -- fig08.json --controller ladrc --out out
+# --print-scenario prints --set edits (after the controller's rule) and refuses a run's options.
+"$tool" --print-scenario fig09_tracking_d0.01 --controller play_inverse --set observer.lambda_x=3.25 \
+  --set play_inverse.width_ratio=0.07 >edited.json || { echo "FAIL: --print-scenario --set"; fails=$((fails + 1)); }
+grep -q '"lambda_x": 3.25' edited.json || { echo "FAIL: printed scenario lacks the --set value"; fails=$((fails + 1)); }
+grep -q '"width_ratio": 0.07' edited.json || { echo "FAIL: --set did not override the controller's rule"; fails=$((fails + 1)); }
+check 2 "--set: plant.m1 = -1: nominal mass m1 [kg] must be > 0" -- --print-scenario fig09_tracking_d0.01 --set plant.m1=-1
+check 2 "--out applies only when running a scenario" -- --print-scenario fig09_tracking_d0.01 --out out
+check 2 "--max-wall applies only when running a scenario" -- --print-scenario fig09_tracking_d0.01 --max-wall 5
+check 2 "--print-scenario takes no scenario file" -- fig08.json --print-scenario fig09_tracking_d0.01
 # The implicit observer discretization runs at the ECP's 0.884 ms and refuses what it does not
 # discretize (super-twisting), naming the key.
 check 0 "wrote out/" -- fig12exp.json --set simulation.t_final=0.5 --set sampled.discretization=implicit \
