@@ -9,6 +9,8 @@
 // atomically at the end; their directory is checked for writability before any run starts.
 #include <adrc/sim/monte_carlo.hpp>
 #include <adrc/sim/improved.hpp>
+#include <cmath>
+#include <limits>
 
 #include <cerrno>
 #include <chrono>
@@ -40,6 +42,10 @@ run options (defaults in brackets):
                     --model sampled) [paper_adrc]
   --improved        the improved design at its one setting (docs/improved.md): play_inverse
                     with its tuned w/d and kp1 (not with --controller or the gain flags)
+  --lambda-e --lambda-x L     super-twisting gains of observers (27), (28) [m^0.5/s], >= 0
+                    [0: the paper's observers] (not with ladrc or pid; with --improved too)
+  --width-ratio R   the inverse's smoothing w/d of backlash_inverse or play_inverse (with
+                    --controller; [its rule's value])
   --kp1 --kd1 --kp2 --kd2 G   controller gains of (35)-(36) [158.8, 3.76, 7533, 174.7]
                     (paper_adrc, backlash_inverse and play_inverse only)
   --threads K       worker threads, 0 = all cores [0]
@@ -98,6 +104,7 @@ int run_command(const std::vector<std::string>& args) {
   adrc::sim::MonteCarloSpec spec;
   bool gains_set = false;  // --kp1 ... given
   bool controller_set = false, improved = false;
+  double width_ratio = std::numeric_limits<double>::quiet_NaN();  // --width-ratio, if given
   adrc::sim::Shard shard;
   unsigned threads = 0;
   std::string out, summary;
@@ -151,6 +158,12 @@ int run_command(const std::vector<std::string>& args) {
       controller_set = true;
     } else if (a == "--improved") {
       improved = true;
+    } else if (a == "--lambda-e") {
+      spec.lambda_e = parse_double(a, value());
+    } else if (a == "--lambda-x") {
+      spec.lambda_x = parse_double(a, value());
+    } else if (a == "--width-ratio") {
+      width_ratio = parse_double(a, value());
     } else if (a == "--kp1") {
       gains_set = true;
       spec.gains.kp1 = parse_double(a, value());
@@ -188,6 +201,16 @@ int run_command(const std::vector<std::string>& args) {
       if (controller_set || gains_set)
         throw adrc::invalid_argument("--improved sets the controller and kp1 itself: drop --controller and --kp1/--kd1/--kp2/--kd2");
       adrc::sim::apply_improved(spec.controller, spec.gains);
+    }
+    if (!std::isnan(width_ratio)) {
+      if (improved) throw adrc::invalid_argument("--improved sets the width itself: drop --width-ratio");
+      if (k == ControllerKind::BacklashInverse)
+        spec.controller.inverse_width_ratio = width_ratio;
+      else if (k == ControllerKind::PlayInverse)
+        spec.controller.play_inverse.width_ratio = width_ratio;
+      else
+        throw adrc::invalid_argument(std::string("--width-ratio applies to backlash_inverse and play_inverse, not to --controller ") +
+                                     adrc::sim::to_string(k));
     }
   }
   if (summary.empty()) summary = default_summary(out);

@@ -26,6 +26,25 @@ TEST(Simulate, EventsAreTheSwitchesAndPulseEdges) {
   EXPECT_EQ(adrc::ClosedLoop<double>(c).events(0.0, 60.0), (std::vector<double>{20, 40}));
 }
 
+// The loop's samples every output_dt by CVODE (rtol 1e-10, positions atol ε/100·1e-3, order ≤ 5)
+// and by explicit Euler at 1e-7 s, both from the zero state.
+struct TwoIntegrators {
+  std::vector<State12> cv, eu;
+  adrc::sim::SolverStats stats;
+};
+TwoIntegrators cvode_and_fine_euler(const adrc::ClosedLoop<double>& loop, const SimulationOptions& opt) {
+  TwoIntegrators r;
+  adrc::sim::CvodeOptions co;
+  co.rtol = 1e-10;
+  co.atol_scale = 1e-3;  // positions 1e-9 m for ε = 1e-4 m
+  co.max_order = 5;
+  r.stats = adrc::sim::simulate_cvode(loop, State12::Zero(), opt, co,
+                                      adrc::sim::SampleFn12([&](double, const State12& x) { r.cv.push_back(x); }));
+  adrc::sim::simulate_euler(loop, State12::Zero(), opt, 1e-7,
+                            adrc::sim::SampleFn12([&](double, const State12& x) { r.eu.push_back(x); }));
+  return r;
+}
+
 // Two different integrators of the same regularized ODE agree: CVODE (rtol 1e-10) and
 // explicit Euler at 1e-7 s over 1 s of the pulse run, which crosses an edge at 0.5 s here;
 // asymmetric parameters with a mismatched true plant (tests/asymmetric.hpp).
@@ -37,24 +56,17 @@ TEST(Simulate, CvodeAgreesWithFineEulerOnTheSameRegularizedOde) {
   SimulationOptions opt;
   opt.t_final = 1.0;
   opt.output_dt = 0.01;
-  std::vector<State12> cv, eu;
-  adrc::sim::CvodeOptions co;
-  co.rtol = 1e-10;
-  co.atol_scale = 1e-3;  // positions 1e-9 m for ε = 1e-4 m
-  co.max_order = 5;
-  const auto stats = adrc::sim::simulate_cvode(loop, State12::Zero(), opt, co,
-                                               adrc::sim::SampleFn12([&](double, const State12& x) { cv.push_back(x); }));
-  EXPECT_EQ(stats.reinits, 3);  // 0.3, 0.5, 0.6
-  adrc::sim::simulate_euler(loop, State12::Zero(), opt, 1e-7, adrc::sim::SampleFn12([&](double, const State12& x) { eu.push_back(x); }));
-  ASSERT_EQ(cv.size(), 101u);
-  ASSERT_EQ(eu.size(), 101u);
+  const TwoIntegrators r = cvode_and_fine_euler(loop, opt);
+  EXPECT_EQ(r.stats.reinits, 3);  // 0.3, 0.5, 0.6
+  ASSERT_EQ(r.cv.size(), 101u);
+  ASSERT_EQ(r.eu.size(), 101u);
   // Euler's global error is O(h): compare the plant positions with a tolerance of 1e-6 m.
-  for (std::size_t k = 0; k < cv.size(); ++k) {
-    EXPECT_NEAR(cv[k](0), eu[k](0), 1e-6) << "k=" << k;
-    EXPECT_NEAR(cv[k](2), eu[k](2), 1e-6) << "k=" << k;
+  for (std::size_t k = 0; k < r.cv.size(); ++k) {
+    EXPECT_NEAR(r.cv[k](0), r.eu[k](0), 1e-6) << "k=" << k;
+    EXPECT_NEAR(r.cv[k](2), r.eu[k](2), 1e-6) << "k=" << k;
   }
   double travel = 0;
-  for (const State12& x : cv) travel = std::max(travel, std::abs(x(2)));
+  for (const State12& x : r.cv) travel = std::max(travel, std::abs(x(2)));
   EXPECT_GT(travel, 3e-3);  // non-trivial motion
 }
 
@@ -70,19 +82,13 @@ TEST(Simulate, CvodeRunsTheSuperTwistingObserversFromZeroErrorAndAgreesWithEuler
   SimulationOptions opt;
   opt.t_final = 0.3;
   opt.output_dt = 0.01;
-  std::vector<State12> cv, eu;
-  adrc::sim::CvodeOptions co;
-  co.rtol = 1e-10;
-  co.atol_scale = 1e-3;
-  adrc::sim::simulate_cvode(loop, State12::Zero(), opt, co,
-                            adrc::sim::SampleFn12([&](double, const State12& x) { cv.push_back(x); }));
-  adrc::sim::simulate_euler(loop, State12::Zero(), opt, 1e-7, adrc::sim::SampleFn12([&](double, const State12& x) { eu.push_back(x); }));
-  ASSERT_EQ(cv.size(), 31u);
-  ASSERT_EQ(eu.size(), 31u);
-  for (std::size_t k = 0; k < cv.size(); ++k) {
-    EXPECT_NEAR(cv[k](0), eu[k](0), 1e-6) << "k=" << k;
-    EXPECT_NEAR(cv[k](2), eu[k](2), 1e-6) << "k=" << k;
-    EXPECT_NEAR(cv[k](6), eu[k](6), 1e-6) << "k=" << k;  // x̃3, where λ acts
+  const TwoIntegrators r = cvode_and_fine_euler(loop, opt);
+  ASSERT_EQ(r.cv.size(), 31u);
+  ASSERT_EQ(r.eu.size(), 31u);
+  for (std::size_t k = 0; k < r.cv.size(); ++k) {
+    EXPECT_NEAR(r.cv[k](0), r.eu[k](0), 1e-6) << "k=" << k;
+    EXPECT_NEAR(r.cv[k](2), r.eu[k](2), 1e-6) << "k=" << k;
+    EXPECT_NEAR(r.cv[k](6), r.eu[k](6), 1e-6) << "k=" << k;  // x̃3, where λ acts
   }
 }
 

@@ -48,5 +48,16 @@ check 0 "controller=play_inverse width_ratio=0.0557745747082957" "" -- run "${co
 head -1 imp.csv | grep -q 'kp1=211.288029423199 .*controller=play_inverse width_ratio=0.0557745747082957 kappa=1000' || { echo "FAIL: imp.csv spec line"; fails=$((fails + 1)); }
 check 2 "--improved sets the controller and kp1 itself" bad.csv -- run --improved --controller pid --out bad.csv
 check 2 "--improved sets the controller and kp1 itself" bad.csv -- run --improved --kp1 100 --out bad.csv
+# Super-twisting observers and the inverse's width: in the spec line, applied (the study
+# differs), and refused where they do not apply.
+check 0 "lambda_e=4.5229999999999997 lambda_x=3.198" "" -- run "${common[@]}" --controller play_inverse --width-ratio 0.02 \
+  --lambda-e 4.523 --lambda-x 3.198 --out st.csv
+head -1 st.csv | grep -q 'controller=play_inverse width_ratio=0.02 kappa=1000 lambda_e=' || { echo "FAIL: st.csv spec line"; fails=$((fails + 1)); }
+check 0 "controller=play_inverse width_ratio=0.02 kappa=1000" "" -- run "${common[@]}" --controller play_inverse --width-ratio 0.02 --out nost.csv
+[[ "$(tail -n +3 st.csv)" != "$(tail -n +3 nost.csv)" ]] || { echo "FAIL: lambda changed no band"; fails=$((fails + 1)); }
+check 2 "MonteCarloSpec.lambda_x = -1" bad.csv -- run --lambda-x -1 --out bad.csv
+check 2 "0 for ladrc (it has no sliding-mode observers)" bad.csv -- run --controller ladrc --lambda-e 1 --out bad.csv
+check 2 "--width-ratio applies to backlash_inverse and play_inverse, not to --controller pid" bad.csv -- run --controller pid --width-ratio 0.05 --out bad.csv
+check 2 "--improved sets the width itself" bad.csv -- run --improved --width-ratio 0.05 --out bad.csv
 if [[ $fails != 0 ]]; then echo "$fails failure(s)"; exit 1; fi
 echo "all adrc-montecarlo CLI checks passed"

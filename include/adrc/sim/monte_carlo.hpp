@@ -77,6 +77,9 @@ struct MonteCarloSpec {
   ControllerGains<double> gains{};  ///< the design under study (default: the paper's and ours)
   /// The controller (default: the paper's, with `gains`); a baseline uses its own parameters.
   ControllerSpec controller{};
+  /// Super-twisting gains of observers (27), (28) [m^0.5/s], >= 0 (0: the paper's observers);
+  /// for paper_adrc, backlash_inverse and play_inverse.
+  double lambda_e = 0.0, lambda_x = 0.0;
 
   void validate() const {
     gains.validate();
@@ -86,6 +89,13 @@ struct MonteCarloSpec {
     spread.validate();
     detail::require_positive("MonteCarloSpec", "t_final", t_final, "horizon [s]");
     detail::require_positive("MonteCarloSpec", "u_limit", u_limit, "amplifier limit [V]");
+    detail::require_nonnegative("MonteCarloSpec", "lambda_e", lambda_e, "super-twisting gain of (27) [m^0.5/s]");
+    detail::require_nonnegative("MonteCarloSpec", "lambda_x", lambda_x, "super-twisting gain of (28) [m^0.5/s]");
+    if ((lambda_e != 0.0 || lambda_x != 0.0) &&
+        (controller.kind == ControllerKind::Ladrc || controller.kind == ControllerKind::Pid))
+      detail::fail("MonteCarloSpec", lambda_e != 0.0 ? "lambda_e" : "lambda_x", lambda_e != 0.0 ? lambda_e : lambda_x,
+                   "super-twisting gain [m^0.5/s]",
+                   (std::string("0 for ") + to_string(controller.kind) + " (it has no sliding-mode observers)").c_str());
   }
 
   /// The line that identifies the study in every output file.
@@ -104,6 +114,14 @@ struct MonteCarloSpec {
     if (controller.kind == ControllerKind::PlayInverse) {
       std::snprintf(buf, sizeof buf, " width_ratio=%.15g kappa=%.15g", controller.play_inverse.width_ratio,
                     controller.play_inverse.kappa);
+      line += buf;
+    }
+    if (controller.kind == ControllerKind::BacklashInverse && controller.inverse_width_ratio != 0.1) {
+      std::snprintf(buf, sizeof buf, " width_ratio=%.17g", controller.inverse_width_ratio);  // not the rule's
+      line += buf;
+    }
+    if (lambda_e != 0.0 || lambda_x != 0.0) {  // absent otherwise: earlier shards' lines still match
+      std::snprintf(buf, sizeof buf, " lambda_e=%.17g lambda_x=%.17g", lambda_e, lambda_x);
       line += buf;
     }
     return line;
@@ -164,6 +182,8 @@ MonteCarloResult run_monte_carlo_one(const MonteCarloSpec& spec, long i) {
   base.experiment = false;  // the truth is drawn here, not the fixed _exp mismatch
   ClosedLoopConfig<double> cfg = paper_config(base, settings);
   cfg.gains = spec.gains;
+  cfg.observer.lambda_e = spec.lambda_e;
+  cfg.observer.lambda_x = spec.lambda_x;
   MonteCarloResult res;
   res.index = i;
   res.truth = draw_parameters(spec, cfg.nominal, i);
