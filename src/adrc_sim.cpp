@@ -32,15 +32,20 @@ std::string run_names() {
   return s;
 }
 
-int run(const std::string& file, const std::vector<std::string>& sets, const std::string& out,
-        double max_wall) {
-  adrc::sim::Scenario sc = adrc_cli::load_scenario_file(file);
+/// sc with the --set overrides applied, validated; errors name `what` (the file or run name).
+void apply_overrides(adrc::sim::Scenario& sc, const std::vector<std::string>& sets, const std::string& what) {
   for (const auto& a : sets) adrc_cli::apply_override(sc, a);
   try {
     sc.validate();
   } catch (const adrc::invalid_argument& e) {
-    throw adrc::invalid_argument(file + " with --set: " + e.what());
+    throw adrc::invalid_argument(what + " with --set: " + e.what());
   }
+}
+
+int run(const std::string& file, const std::vector<std::string>& sets, const std::string& out,
+        double max_wall) {
+  adrc::sim::Scenario sc = adrc_cli::load_scenario_file(file);
+  apply_overrides(sc, sets, file);
   adrc::sim::require_writable_directory(out);
   adrc::sim::require_space_for_csv(out, sc.simulation.num_outputs() + 1);
   const bool tty = ::isatty(STDERR_FILENO) != 0;
@@ -157,12 +162,7 @@ int main(int argc, char** argv) {
       if (!out.empty()) throw adrc::invalid_argument("--out applies only when running a scenario, not with --print-scenario");
       if (max_wall > 0)
         throw adrc::invalid_argument("--max-wall applies only when running a scenario, not with --print-scenario");
-      for (const auto& a : sets) adrc_cli::apply_override(sc, a);
-      try {
-        sc.validate();
-      } catch (const adrc::invalid_argument& e) {
-        throw adrc::invalid_argument(print_name + " with --set: " + e.what());
-      }
+      apply_overrides(sc, sets, print_name);
       std::fputs(adrc_cli::scenario_json(sc).c_str(), stdout);
       return 0;
     }

@@ -1,6 +1,6 @@
 // Every core header instantiated with Eigen::AutoDiffScalar; AutoDiff derivatives checked
 // against the analytic derivative of eq. (4) and against finite differences of the closed loop;
-// AutoDiff as the oracle of the analytic ẍ1r (ClosedLoop::x1r_ddot) the recorder uses.
+// AutoDiff as the oracle of the analytic ẍ1r (ClosedLoop::evaluate with acceleration) the recorder uses.
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
@@ -137,7 +137,7 @@ TEST(AutoDiff, SuperTwistingObserverSlopeIsFiniteAtZeroError) {
 }
 
 // ẍ1r = d/dt ẋ1r along the flow by one directional forward-mode pass (seed (Ẋ, ṫ = 1)), the
-// oracle of the hand-derived ClosedLoop::x1r_ddot. Asymmetric parameters with a model mismatch
+// oracle of the hand-derived ẍ1r of ClosedLoop::evaluate(t, X, true). Asymmetric parameters with a model mismatch
 // and forces; every switching kind, λ > 0, Γ̃ off and on, the backlash inverse off and on, the
 // sine and the smooth pulse reference.
 double x1r_ddot_by_autodiff(const adrc::ClosedLoop<double>& loop, double t, const Eigen::Matrix<double, 12, 1>& X) {
@@ -182,7 +182,7 @@ TEST(AutoDiff, AnalyticX1rAccelerationMatchesForwardModeAlongTheFlow) {
             X(CL::kX3) = (target - g0) / ((g1 - g0) / 1e-3);
             X(CL::kX3Hat) = X(CL::kX3) + 1e-4 * N(rng);  // |e| ~ ε: curved φ
             const double oracle = x1r_ddot_by_autodiff(loop, t, X);
-            const double analytic = loop.x1r_ddot(X, loop.evaluate(t, X));
+            const double analytic = loop.evaluate(t, X, true).x1r_ddot;
             EXPECT_NEAR(analytic, oracle, 1e-9 * std::abs(oracle) + 1e-12)
                 << adrc::to_string(kind) << " lambda " << lambda << " width " << width << " pulse " << pulse
                 << " t " << t;

@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <limits>
 #include <optional>
+#include <tuple>
 #include <utility>
 #include <variant>
 #include <vector>
@@ -60,6 +61,7 @@ struct ClosedLoopSignals {
   Scalar psi_injection;    ///< c3·φ(e3 − ẽ3) [m/s²], input of the Ψ̃ filter
   Scalar gamma_injection;  ///< c6·φ(x3 − x̃3) [m/s²], input of the Γ̃ filter
   Scalar x1r_dot;          ///< dx1r/dt along the flow [m/s]
+  Scalar x1r_ddot;         ///< d²x1r/dt² along the flow [m/s²]; NaN unless asked for (evaluate)
 };
 
 template <typename Scalar = double>
@@ -99,21 +101,20 @@ class ClosedLoop {
   /// switches and the reference's edges; sorted, unique.
   std::vector<double> events(double t0, double t1) const { return loop_.events(t0, t1); }
 
-  ClosedLoopSignals<Scalar> evaluate(const Scalar& t, const State& X) const {
-    ClosedLoopSignals<Scalar> s = evaluate_dynamics(t, X);
-    s.x1r_dot = x1r_rates(X, s, false).first;
-    return s;
-  }
-
-  /// ẍ1r [m/s²] = d/dt ẋ1r along the flow at the point s = evaluate(t, X) describes, analytic:
-  /// differentiating (35) once more, with e1 → x4 − ṙ, ẽ2 → dx̃4/dt − r̈ and Γ̃ → dΓ̃/dt = X11,
+  /// Every signal at (t, X). ẍ1r only with `acceleration` (the recorder's true Ψ needs it),
+  /// analytic: differentiating (35) once more, with e1 → x4 − ṙ, ẽ2 → dx̃4/dt − r̈ and
+  /// Γ̃ → dΓ̃/dt = X11,
   ///   ẍ1r0 = m2/k2·(k2/m2·r̈ + b2/m2·r⃛ + r⁗ − dX11/dt − kp1·(ẋ4 − r̈) − kd1·(d²x̃4/dt² − r⃛)),
   /// d²x̃4/dt² from observer (28) (SlidingModeObserver::velocity_acceleration, drift rate
   /// k2/m2·(x2 − x4)), and, with the backlash inverse on, the shift's second derivative
   ///   ẍ1r = ẍ1r0·(1 + k) + k̇·(ẋ1r0 − x4) − k·ẋ4,   k̇ = −2·tanh(·)/w·k·(ẋ1r0 − x4).
   /// With φ = sign the impulses at the observer's switching are not included (as in docs/model.md).
   /// Checked against forward-mode AutoDiff of ẋ1r in tests/autodiff_test.cpp.
-  Scalar x1r_ddot(const State& X, const ClosedLoopSignals<Scalar>& s) const { return x1r_rates(X, s, true).second; }
+  ClosedLoopSignals<Scalar> evaluate(const Scalar& t, const State& X, bool acceleration = false) const {
+    ClosedLoopSignals<Scalar> s = evaluate_dynamics(t, X);
+    std::tie(s.x1r_dot, s.x1r_ddot) = x1r_rates(X, s, acceleration);
+    return s;
+  }
 
   /// Ẋ alone (evaluate() without ẋ1r, which the dynamics do not use).
   State derivative(const Scalar& t, const State& X) const { return evaluate_dynamics(t, X).xdot; }

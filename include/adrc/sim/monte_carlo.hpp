@@ -116,8 +116,9 @@ struct MonteCarloSpec {
                     controller.play_inverse.kappa);
       line += buf;
     }
-    if (controller.kind == ControllerKind::BacklashInverse && controller.inverse_width_ratio != 0.1) {
-      std::snprintf(buf, sizeof buf, " width_ratio=%.17g", controller.inverse_width_ratio);  // not the rule's
+    if (controller.kind == ControllerKind::BacklashInverse &&
+        controller.inverse_width_ratio != ControllerSpec{}.inverse_width_ratio) {  // not the rule's
+      std::snprintf(buf, sizeof buf, " width_ratio=%.17g", controller.inverse_width_ratio);
       line += buf;
     }
     if (lambda_e != 0.0 || lambda_x != 0.0) {  // absent otherwise: earlier shards' lines still match

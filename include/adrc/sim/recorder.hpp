@@ -5,8 +5,8 @@
 //   the estimates x̃3 [m], x̃4 [m/s], ẽ3 [m], ẽ4 [m/s], Γ̃, Ψ̃ [m/s²];
 //   the true Γ, Ψ [m/s²] and e4 = x2 − ẋ1r [m/s], so that estimation errors are visible.
 // True Γ is TwoMassPlant::Gamma. True Ψ = PsiPlant − b1/m1·ẋ1r − ẍ1r (docs/model.md) needs
-// ẍ1r = d/dt ẋ1r along the flow: ClosedLoop::x1r_ddot, the analytic derivative (exact for the
-// regularized loop; tests/closed_loop_test.cpp checks it against forward-mode AutoDiff). With
+// ẍ1r = d/dt ẋ1r along the flow: ClosedLoop::evaluate(t, X, true), the analytic derivative (exact
+// for the regularized loop; tests/autodiff_test.cpp checks it against forward-mode AutoDiff). With
 // the exact sign, the impulsive part of ẍ1r (from the switching of x̃4) is not included.
 // A row is one closed-loop evaluation (the plant's saturation once) plus a few dozen flops.
 //
@@ -140,7 +140,7 @@ BasicRecorder<I>::BasicRecorder(const ClosedLoop<double>& loop) : loop_(loop) {}
 template <int I>
 Row BasicRecorder<I>::row(double t, const Eigen::Matrix<double, 12, 1>& X) const {
   using CL = ClosedLoop<double>;
-  const auto s = loop_.evaluate(t, X);
+  const auto s = loop_.evaluate(t, X, /*acceleration=*/true);
   const auto& p = loop_.config().nominal;
   const Eigen::Vector4d xp = X.head<4>();
   Row r;
@@ -163,7 +163,7 @@ Row BasicRecorder<I>::row(double t, const Eigen::Matrix<double, 12, 1>& X) const
   r.psi_hat() = X(CL::kPsi);
   const auto lumped = loop_.plant().lumped(xp, s.ctrl.u, s.xdot.head<4>());
   r.gamma() = lumped.gamma;
-  r.psi() = lumped.psi_plant - p.b1 / p.m1 * s.x1r_dot - loop_.x1r_ddot(X, s);
+  r.psi() = lumped.psi_plant - p.b1 / p.m1 * s.x1r_dot - s.x1r_ddot;
   r.e4() = X(CL::kX2) - s.x1r_dot;
   return r;
 }
