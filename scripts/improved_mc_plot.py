@@ -25,22 +25,25 @@ def load(path):
     header = lines[0].strip().split(",")
     col = header.index("max_abs_e1_gamma+psi")
     div = header.index("diverged")
-    bands, diverged = [], 0
+    lim = header.index("band_at_limit")
+    bands, diverged, at_limit = [], 0, 0
     for l in lines[1:]:
         v = l.rstrip("\n").split(",")
         if v[div] == "1":
             diverged += 1
             continue
+        at_limit += v[lim] == "1"
         bands.append(float(v[col]))
-    return np.array(bands), diverged
+    return np.array(bands), diverged, at_limit
 
 
 def main(d):
     fig, axes = plt.subplots(2, 4, figsize=(16, 7))
-    rows = ["| run | nominal band [m] | MC p50 [m] | MC p95 [m] | p95 / nominal | goal p95 <= 2x nominal | diverged |",
-            "|---|---|---|---|---|---|---|"]
+    rows = ["| run | nominal band [m] | MC p50 [m] | MC p95 [m] | p95 / nominal | goal p95 <= 2x nominal | diverged "
+            "| max|u| >= 10 V in the band window |",
+            "|---|---|---|---|---|---|---|---|"]
     for ax, run in zip(axes.flat, RUNS):
-        bands, diverged = load(os.path.join(d, run + ".csv"))
+        bands, diverged, at_limit = load(os.path.join(d, run + ".csv"))
         nominal = json.load(open(os.path.join(d, "nominal", run + "_improved.json")))["phases"][-1]["max_abs_e1"]
         n = len(bands) + diverged
         allb = np.concatenate([bands, np.full(diverged, np.inf)])
@@ -49,7 +52,7 @@ def main(d):
         p95 = allb[int(np.ceil(0.95 * n)) - 1]
         ratio = p95 / nominal
         rows.append(f"| {run} | {nominal:.3g} | {p50:.3g} | {p95:.3g} | {ratio:.2f} | "
-                    f"{'met' if ratio <= 2 else 'not met'} | {diverged} of {n} |")
+                    f"{'met' if ratio <= 2 else 'not met'} | {diverged} of {n} | {at_limit} of {n} |")
         ax.hist(bands * 1e3, bins=25, color="orange", edgecolor="k", lw=0.3)
         ax.axvline(nominal * 1e3, color="k", lw=1.2, label="nominal plant")
         ax.axvline(2 * nominal * 1e3, color="r", lw=1.0, ls="--", label="2x nominal (goal for p95)")

@@ -52,7 +52,8 @@ run options (defaults in brackets):
   --shard k/n       run only shard k of n (0 <= k < n), e.g. from SLURM_ARRAY_TASK_ID
   --out FILE.csv    one row per run: drawn parameters and each phase's error band
   --summary FILE    JSON summary: median, 95th percentile and max of each phase's band,
-                    fractions diverged and at the amplifier limit [FILE.csv with .json]
+                    fractions diverged, at the amplifier limit, and at it in the last
+                    phase's band window (band_at_limit) [FILE.csv with .json]
 Progress (completed, total, rate, ETA) goes to stderr when it is a terminal.
 Exit codes: 0 ok, 2 bad usage or input, 1 other errors (I/O).
 )";
@@ -95,6 +96,8 @@ void print_summary(const std::string& spec_line, const adrc::sim::MonteCarloSumm
   std::printf("runs %ld, diverged %ld (%.1f %%), at the amplifier limit %ld (%.1f %%)\n", s.runs,
               s.diverged, s.runs ? 100.0 * double(s.diverged) / double(s.runs) : 0.0, s.hit_limit,
               s.runs ? 100.0 * double(s.hit_limit) / double(s.runs) : 0.0);
+  std::printf("at the limit in the last phase's band window %ld (%.1f %%)\n", s.band_at_limit,
+              s.runs ? 100.0 * double(s.band_at_limit) / double(s.runs) : 0.0);
   for (const auto& p : s.phases)
     std::printf("  %-10s max|e1| median %.3e  p95 %.3e  max %.3e m  (%ld runs)\n", p.phase.c_str(),
                 p.median, p.p95, p.max, p.runs);

@@ -160,6 +160,41 @@ TEST(MonteCarlo, DivergingRunsAreCountedNotThrown) {
   EXPECT_NE(csv.find("kp2=0 kd2=0"), std::string::npos);
 }
 
+TEST(MonteCarlo, BandAtLimitMarksSaturationInTheLastBandWindow) {
+  // A Sampled run applies clamp(u, ±u_limit): with a 0.05 V amplifier the loop cannot hold the
+  // reference, so the last phase's band window sees the applied u at the limit in every run;
+  // with 10 V the same short runs stay inside it. The flag survives the CSV and the summary.
+  MonteCarloSpec s = short_spec();
+  s.model = MonteCarloModel::Sampled;
+  s.n = 2;
+  s.t_final = 0.4;
+  for (const double limit : {0.05, 10.0}) {
+    s.u_limit = limit;
+    const auto rs = run_monte_carlo(s, {}, 2);
+    for (const auto& r : rs) {
+      ASSERT_FALSE(r.diverged) << r.failure;
+      EXPECT_LE(r.max_abs_u_band, limit);  // the applied u never exceeds the amplifier
+      EXPECT_EQ(r.band_at_limit, limit < 1.0) << "u_limit " << limit << ", max|u| band " << r.max_abs_u_band;
+      if (limit < 1.0) EXPECT_EQ(r.max_abs_u_band, limit);
+      else EXPECT_GT(r.max_abs_u_band, 0.0);
+    }
+    const std::string path = tmp_path("band_at_limit.csv");
+    write_file_atomically(path, monte_carlo_csv(s, rs));
+    const MonteCarloSummary sum = summarize(read_monte_carlo_csv(path));
+    EXPECT_EQ(sum.band_at_limit, limit < 1.0 ? 2 : 0);
+    EXPECT_EQ(sum.band_at_limit, summarize(rs).band_at_limit);
+  }
+  // Continuous: the flag is max_abs_u_band >= u_limit with no amplifier in the loop.
+  MonteCarloSpec c = short_spec();
+  c.n = 3;
+  c.u_limit = 1e-3;
+  for (const auto& r : run_monte_carlo(c, {}, 2)) {
+    EXPECT_LE(r.max_abs_u_band, r.max_abs_u);
+    EXPECT_GT(r.max_abs_u_band, c.u_limit);
+    EXPECT_TRUE(r.band_at_limit);
+  }
+}
+
 TEST(MonteCarlo, BadSpecsAreNamed) {
   auto expect_error = [](MonteCarloSpec s, const char* text) {
     try {

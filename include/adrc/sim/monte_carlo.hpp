@@ -12,6 +12,10 @@
 // Per run: each phase's error band (adrc/sim/metrics.hpp), max|u| [V], whether the run
 // diverged (a solver_error: non-finite or exploding state, CVODE failure) and whether it hit
 // the amplifier limit (Continuous: max|u| > u_limit; Sampled: the limit was active in a sample).
+// band_at_limit: the last phase's max|u| over its band windows (max_abs_u_band, the applied u
+// of a Sampled run) reaches u_limit. A run that converged but settles in a saturated
+// oscillation is not `diverged`; this flag is what marks it (hit_limit alone also fires on a
+// start transient that saturates briefly).
 //
 // Sharding: shard k of n (0 ≤ k < n) owns the contiguous runs [b_k, b_{k+1}), b_k = k·q + min(k, r)
 // with q = N / n, r = N % n (the first r shards get one run more). Every shard writes the
@@ -162,6 +166,8 @@ struct MonteCarloResult {
   double max_abs_u = 0.0;      ///< [V] (Sampled: the commanded u)
   std::vector<double> bands;  ///< max|e1| per phase [m]; empty when diverged
   std::string failure;        ///< the solver_error message when diverged
+  double max_abs_u_band = 0.0;  ///< last phase: max|u| over its band windows [V] (Sampled: applied)
+  bool band_at_limit = false;   ///< max_abs_u_band >= u_limit
 };
 
 inline PlantParameters<double> draw_parameters(const MonteCarloSpec& spec,
@@ -205,6 +211,8 @@ MonteCarloResult run_monte_carlo_one(const MonteCarloSpec& spec, long i) {
       res.bands.push_back(p.max_abs_e1);
       max_abs_u = std::max(max_abs_u, p.max_abs_u);
     }
+    res.max_abs_u_band = r.phases.back().max_abs_u_band;
+    res.band_at_limit = res.max_abs_u_band >= spec.u_limit;
     if (spec.model == MonteCarloModel::Continuous) {
       res.max_abs_u = max_abs_u;
       res.hit_limit = res.max_abs_u > spec.u_limit;
@@ -273,6 +281,7 @@ inline std::vector<std::string> monte_carlo_columns() {
   for (const char* n : ParameterSpread::kNames) c.push_back(n);
   for (const char* n : {"diverged", "hit_limit", "max_abs_u"}) c.push_back(n);
   for (const char* ph : {"max_abs_e1_none", "max_abs_e1_gamma", "max_abs_e1_gamma+psi"}) c.push_back(ph);
+  for (const char* n : {"band_at_limit", "max_abs_u_band"}) c.push_back(n);
   c.push_back("failure");
   return c;
 }
@@ -302,6 +311,11 @@ inline std::string monte_carlo_csv(const MonteCarloSpec& spec, const std::vector
       }
       out += ',';
     }
+    out += r.band_at_limit ? "1," : "0,";
+    if (r.diverged)
+      out += ',';
+    else
+      num(r.max_abs_u_band);
     std::string f = r.failure;  // one CSV field: no separators, no quotes, no newlines
     std::replace_if(f.begin(), f.end(), [](char c) { return c == ',' || c == '"' || c == '\n'; }, ';');
     out += f + "\n";
@@ -315,6 +329,7 @@ struct MonteCarloRecord {
   bool diverged = false, hit_limit = false;
   double max_abs_u = 0;
   std::vector<double> bands;  ///< per phase; empty when diverged
+  bool band_at_limit = false;
 };
 
 struct MonteCarloTable {
@@ -387,6 +402,7 @@ inline MonteCarloRecord parse_record(const std::string& line, const std::string&
   if (!r.diverged)
     for (std::size_t p = 12; p < 15; ++p)
       if (!f.at(p).empty()) r.bands.push_back(detail_mc::number(f[p], where));
+  r.band_at_limit = f.at(15) == "1";
   return r;
 }
 
@@ -431,6 +447,7 @@ struct PhaseStatistics {
 
 struct MonteCarloSummary {
   long runs = 0, diverged = 0, hit_limit = 0;
+  long band_at_limit = 0;  ///< converged runs whose last band window reaches u_limit
   std::vector<PhaseStatistics> phases;
   double max_abs_u_median = 0, max_abs_u_max = 0;
 };
@@ -452,6 +469,7 @@ inline MonteCarloSummary summarize(const std::vector<MonteCarloRecord>& rs) {
     s.diverged += r.diverged;
     s.hit_limit += r.hit_limit;
     if (r.diverged) continue;
+    s.band_at_limit += r.band_at_limit;
     umax.push_back(r.max_abs_u);
     for (std::size_t p = 0; p < r.bands.size() && p < 3; ++p) bands[p].push_back(r.bands[p]);
   }
@@ -476,7 +494,7 @@ inline MonteCarloSummary summarize(const MonteCarloTable& t) {
 
 inline MonteCarloSummary summarize(const std::vector<MonteCarloResult>& rs) {
   std::vector<MonteCarloRecord> recs;
-  for (const auto& r : rs) recs.push_back({r.index, r.diverged, r.hit_limit, r.max_abs_u, r.bands});
+  for (const auto& r : rs) recs.push_back({r.index, r.diverged, r.hit_limit, r.max_abs_u, r.bands, r.band_at_limit});
   return summarize(recs);
 }
 
@@ -487,6 +505,8 @@ inline std::string summary_json(const std::string& spec_line, const MonteCarloSu
   w.field("runs", s.runs).field("diverged", s.diverged).field("hit_limit", s.hit_limit);
   w.field("diverged_fraction", s.runs ? double(s.diverged) / double(s.runs) : 0.0);
   w.field("hit_limit_fraction", s.runs ? double(s.hit_limit) / double(s.runs) : 0.0);
+  w.field("band_at_limit", s.band_at_limit);
+  w.field("band_at_limit_fraction", s.runs ? double(s.band_at_limit) / double(s.runs) : 0.0);
   w.field("max_abs_u_median", s.max_abs_u_median).field("max_abs_u_max", s.max_abs_u_max);
   w.key("phases").begin_array();
   for (const auto& p : s.phases) {
