@@ -61,8 +61,11 @@ def main(d):
         ax.set_xlabel("last-phase band max|e1| [mm]", fontsize=8)
         ax.tick_params(labelsize=7)
     axes.flat[0].legend(fontsize=7)
-    fig.suptitle("improved design (play-model backlash inverse, one setting): ±10 % Monte Carlo of all 8 plant "
-                 "parameters, seed 1", fontsize=10)
+    with open(os.path.join(d, RUNS[0] + ".csv")) as f:
+        spec = f.readline()
+    setting = spec[spec.index(" gains ") + 1:].strip() if " gains " in spec else "?"
+    fig.suptitle("play-model backlash inverse, one setting for all 8 runs: ±10 % Monte Carlo of all 8 plant "
+                 f"parameters, seed 1\n{setting}", fontsize=10)
     fig.tight_layout(rect=(0, 0, 1, 0.95))
     fig.savefig(os.path.join(d, "histograms.png"), dpi=100)
     text = "\n".join(rows) + "\n"

@@ -21,6 +21,11 @@
 #   --u-max V   either round with the constraint max|u| <= V instead (the same for every
 #               controller); writes <out>_u<V>/. `--all-runs --u-max 3` asks whether one setting
 #               can serve all 8 runs within the 3 V of the fig09 and fig12_exp goals.
+#   --robust N  the robust objective instead (adrc-tune --robust N, seed 1, ±10 %): the p90 over
+#               N seeded draws of all 8 plant parameters of the worst band, subject to the p90
+#               of max|u| <= u_max; writes <out>_robust<N>/. N·(runs) simulations per
+#               evaluation: `--all-runs --robust 20` takes ≈ 45 s per evaluation on 2 cores.
+#   --only C,…  only these rows (a subset of the controllers below), e.g. `--only play_inverse`
 # Each controller's adrc-tune outputs and history.png go to <out>/<controller>/, the round's
 # table to <out>/table.md, every tuned setting on every run of the round to <out>/per_run.md.
 # A few minutes on 2 cores (the all-runs round ≈ 8 min).
@@ -29,6 +34,8 @@ cd "$(dirname "$0")/.."
 build=1
 all=0
 u_override=
+robust=0
+only=
 while [ $# -gt 0 ]; do
   case "$1" in
     --no-build) build=0 ;;
@@ -40,7 +47,18 @@ while [ $# -gt 0 ]; do
       /usr/bin/python3 -c 'import math,sys; v=float(sys.argv[1]); sys.exit(0 if math.isfinite(v) and v > 0 else 1)' \
         "$u_override" 2>/dev/null || { echo "tune_round.sh: --u-max must be a positive voltage, not '$u_override'" >&2; exit 2; }
       ;;
-    *) echo "tune_round.sh: unknown option $1 (use --no-build, --all-runs, --u-max V)" >&2; exit 2 ;;
+    --robust)
+      [ $# -ge 2 ] || { echo "tune_round.sh: --robust needs a number of draws" >&2; exit 2; }
+      robust=$2
+      shift
+      [[ "$robust" =~ ^[1-9][0-9]*$ ]] || { echo "tune_round.sh: --robust must be a positive number of draws, not '$robust'" >&2; exit 2; }
+      ;;
+    --only)
+      [ $# -ge 2 ] || { echo "tune_round.sh: --only needs a comma-separated list of rows" >&2; exit 2; }
+      only=$2
+      shift
+      ;;
+    *) echo "tune_round.sh: unknown option $1 (use --no-build, --all-runs, --u-max V, --robust N, --only C,...)" >&2; exit 2 ;;
   esac
   shift
 done
@@ -63,6 +81,18 @@ if [ -n "$u_override" ]; then
   u_max=$u_override
   out=${out}_u${u_max}
 fi
+robust_args=()
+if [ "$robust" != 0 ]; then
+  robust_args=(--robust "$robust" --seed 1)
+  out=${out}_robust${robust}
+fi
+controllers="paper_adrc ladrc pid backlash_inverse paper_alpha play_inverse play_inverse_st"
+if [ -n "$only" ]; then
+  for c in ${only//,/ }; do
+    [[ " $controllers " == *" $c "* ]] || { echo "tune_round.sh: --only: unknown row '$c' (rows: $controllers)" >&2; exit 2; }
+  done
+  controllers=${only//,/ }
+fi
 rm -rf "$out"
 mkdir -p "$out"
 sim=${ADRC_SIM:-build/src/adrc-sim}
@@ -81,10 +111,10 @@ declare -A edits=(
   [play_inverse_st]="--set observer.lambda_e=4.523 --set observer.lambda_x=3.198"
 )
 {
-  echo "| controller | start: worst band [m] | start: max abs u band [V] | tuned: worst band [m] | tuned: max abs u band [V] | evaluations (failed) | tuned parameters |"
+  q=; [ "$robust" != 0 ] && q="p90 over $robust draws of "
+  echo "| controller | start: ${q}worst band [m] | start: ${q}max abs u band [V] | tuned: ${q}worst band [m] | tuned: ${q}max abs u band [V] | evaluations (failed) | tuned parameters |"
   echo "|---|---|---|---|---|---|---|"
 } >"$out/table.md"
-controllers="paper_adrc ladrc pid backlash_inverse paper_alpha play_inverse play_inverse_st"
 for c in $controllers; do
   d="$out/$c"
   mkdir -p "$d"
@@ -100,7 +130,7 @@ for c in $controllers; do
   echo "tune_round: $c"
   rc=0
   # shellcheck disable=SC2086
-  "$tune" "${files[@]}" ${params[$c]} --u-max "$u_max" --budget "$budget" --out "$d" >"$d/log.txt" || rc=$?
+  "$tune" "${files[@]}" ${params[$c]} --u-max "$u_max" --budget "$budget" "${robust_args[@]}" --out "$d" >"$d/log.txt" || rc=$?
   [ "$rc" -eq 0 ] || [ "$rc" -eq 3 ] || { cat "$d/log.txt"; exit "$rc"; }
   /usr/bin/python3 scripts/tune_plot.py "$d" >/dev/null
   /usr/bin/python3 - "$d" "$c" "$u_max" >>"$out/table.md" <<'PY'

@@ -86,10 +86,11 @@ if(TARGET adrc-montecarlo)
             $<TARGET_FILE:adrc-montecarlo> ${CMAKE_CURRENT_BINARY_DIR}/cli-montecarlo)
   set_tests_properties(cli.montecarlo PROPERTIES LABELS cli TIMEOUT 300)
 endif()
-if(TARGET adrc-tune AND TARGET adrc-sim)
+if(TARGET adrc-tune AND TARGET adrc-sim AND TARGET adrc-montecarlo)
   add_test(NAME cli.tune
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/tune_cli_test.sh
-            $<TARGET_FILE:adrc-tune> $<TARGET_FILE:adrc-sim> ${CMAKE_CURRENT_BINARY_DIR}/cli-tune)
+            $<TARGET_FILE:adrc-tune> $<TARGET_FILE:adrc-sim> ${CMAKE_CURRENT_BINARY_DIR}/cli-tune
+            $<TARGET_FILE:adrc-montecarlo>)
   set_tests_properties(cli.tune PROPERTIES LABELS cli TIMEOUT 300)
 endif()
 if(TARGET adrc-sim)

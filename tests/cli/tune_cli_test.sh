@@ -2,11 +2,12 @@
 # adrc-tune from the shell: a short search writes its summary, history and best scenario (which
 # adrc-sim runs), the same inputs give the same history, and every bad input exits 2 with a
 # message naming the problem and writes nothing.
-# usage: tune_cli_test.sh ADRC_TUNE ADRC_SIM WORKDIR
+# usage: tune_cli_test.sh ADRC_TUNE ADRC_SIM WORKDIR ADRC_MONTECARLO
 set -u
 tool=$1
 sim=$2
 work=$3
+mc=$4
 rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
 fails=0
 check() {  # check EXPECTED_RC EXPECTED_TEXT -- ARGS...
@@ -54,6 +55,22 @@ grep -q '"robust_draws": 3' b/summary.json || { echo "FAIL: robust summary"; fai
 cp b/history.csv robust1.csv
 check 0 "objective: p90 over 3 plant draws" -- ladrc.json "${short[@]}" --param ladrc.omega_c=10:30 --robust 3 --budget 2 --threads 1 --out b
 cmp -s <(cut -d, -f1-4 robust1.csv) <(cut -d, -f1-4 b/history.csv) || { echo "FAIL: robust search depends on the thread count"; fails=$((fails + 1)); }
+# The robust objective is the Monte Carlo's: draw i of the tuner is adrc-montecarlo's run i (the
+# same seed), so the start's p90 over 10 draws equals the nearest-rank p90 (9th of 10) of the
+# bands that adrc-montecarlo writes for the same 10 plants, computed here from its CSV.
+check 0 "objective: p90 over 10 plant draws" -- paper.json "${short[@]}" --param gains.kp1=100:200 --robust 10 --seed 7 \
+  --budget 1 --out b
+"$mc" run --run fig08_tracking_d0.001 --n 10 --seed 7 --t-final 1.5 --out mc.csv >/dev/null || { echo "FAIL: adrc-montecarlo"; fails=$((fails + 1)); }
+/usr/bin/python3 - b/history.csv mc.csv <<'PY' || fails=$((fails + 1))
+import csv, sys
+tuned = float(next(csv.DictReader(open(sys.argv[1])))["objective [m]"])
+rows = list(csv.DictReader(l for l in open(sys.argv[2]) if not l.startswith("#")))
+assert len(rows) == 10 and all(r["diverged"] == "0" for r in rows), rows
+last = [c for c in ("max_abs_e1_gamma+psi", "max_abs_e1_gamma", "max_abs_e1_none") if rows[0][c]][0]
+bands = sorted(float(r[last]) for r in rows)
+assert bands[0] < bands[-1], bands  # the draws do differ
+assert abs(tuned - bands[8]) <= 1e-12 * bands[8], (tuned, bands)
+PY
 check 2 "ParameterSpread.m1 = 1.5" -- ladrc.json --param ladrc.omega_c=10:30 --robust 2 --spread 1.5 --out bad
 # A constraint that no candidate can meet: exit 3, outputs written and saying so.
 check 3 "NOT FEASIBLE" -- ladrc.json "${short[@]}" --param ladrc.omega_c=10:30 --u-max 0.001 --budget 3 --out b
