@@ -1,6 +1,11 @@
 #!/usr/bin/python3
 """Histograms and table of the improved design's Monte Carlo (scripts/improved_mc.sh).
 
+Columns beyond the percentiles: diverged (solver failures), band > 10x nominal (draws that lost
+the objective, e.g. a saturated oscillation; diverged ones included) and the draws whose last
+band window sees max|u| >= 10 V (band_at_limit: on the _exp runs the applied, clipped u, so the
+amplifier was active there; on the simulations, which have no amplifier, a command of 10 V).
+
 usage: improved_mc_plot.py DIR      reads DIR/<run>.csv and DIR/nominal/<run>_improved.json,
 writes DIR/histograms.png and DIR/table.md (and prints the table).
 """
@@ -40,8 +45,8 @@ def load(path):
 def main(d):
     fig, axes = plt.subplots(2, 4, figsize=(16, 7))
     rows = ["| run | nominal band [m] | MC p50 [m] | MC p95 [m] | p95 / nominal | goal p95 <= 2x nominal | diverged "
-            "| max|u| >= 10 V in the band window |",
-            "|---|---|---|---|---|---|---|---|"]
+            "| band > 10x nominal | max\\|u\\| >= 10 V in the band window |",
+            "|---|---|---|---|---|---|---|---|---|"]
     for ax, run in zip(axes.flat, RUNS):
         bands, diverged, at_limit = load(os.path.join(d, run + ".csv"))
         nominal = json.load(open(os.path.join(d, "nominal", run + "_improved.json")))["phases"][-1]["max_abs_e1"]
@@ -51,8 +56,9 @@ def main(d):
         p50 = allb[int(np.ceil(0.5 * n)) - 1]
         p95 = allb[int(np.ceil(0.95 * n)) - 1]
         ratio = p95 / nominal
+        lost = int(np.sum(bands > 10 * nominal)) + diverged  # a diverged draw is lost too
         rows.append(f"| {run} | {nominal:.3g} | {p50:.3g} | {p95:.3g} | {ratio:.2f} | "
-                    f"{'met' if ratio <= 2 else 'not met'} | {diverged} of {n} | {at_limit} of {n} |")
+                    f"{'met' if ratio <= 2 else 'not met'} | {diverged} of {n} | {lost} of {n} | {at_limit} of {n} |")
         ax.hist(bands * 1e3, bins=25, color="orange", edgecolor="k", lw=0.3)
         ax.axvline(nominal * 1e3, color="k", lw=1.2, label="nominal plant")
         ax.axvline(2 * nominal * 1e3, color="r", lw=1.0, ls="--", label="2x nominal (goal for p95)")
