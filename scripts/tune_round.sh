@@ -25,6 +25,8 @@
 #               N seeded draws of all 8 plant parameters of the worst band, subject to the p90
 #               of max|u| <= u_max; writes <out>_robust<N>/. N·(runs) simulations per
 #               evaluation: `--all-runs --robust 20` takes ≈ 45 s per evaluation on 2 cores.
+#   --algorithm A  every row with adrc-tune --algorithm A instead of COBYLA (e.g. direct, the
+#               global DIRECT-L); writes <out>_<A>/
 #   --only C,…  only these rows (a subset of the controllers below), e.g. `--only play_inverse`
 # Each controller's adrc-tune outputs and history.png go to <out>/<controller>/, the round's
 # table to <out>/table.md, every tuned setting on every run of the round to <out>/per_run.md.
@@ -36,6 +38,7 @@ all=0
 u_override=
 robust=0
 only=
+algorithm=cobyla
 while [ $# -gt 0 ]; do
   case "$1" in
     --no-build) build=0 ;;
@@ -53,12 +56,18 @@ while [ $# -gt 0 ]; do
       shift
       [[ "$robust" =~ ^[1-9][0-9]*$ ]] || { echo "tune_round.sh: --robust must be a positive number of draws, not '$robust'" >&2; exit 2; }
       ;;
+    --algorithm)
+      [ $# -ge 2 ] || { echo "tune_round.sh: --algorithm needs a name" >&2; exit 2; }
+      algorithm=$2
+      shift
+      case "$algorithm" in cobyla|bobyqa|neldermead|sbplx|direct) ;; *) echo "tune_round.sh: unknown algorithm '$algorithm' (cobyla, bobyqa, neldermead, sbplx, direct)" >&2; exit 2 ;; esac
+      ;;
     --only)
       [ $# -ge 2 ] || { echo "tune_round.sh: --only needs a comma-separated list of rows" >&2; exit 2; }
       only=$2
       shift
       ;;
-    *) echo "tune_round.sh: unknown option $1 (use --no-build, --all-runs, --u-max V, --robust N, --only C,...)" >&2; exit 2 ;;
+    *) echo "tune_round.sh: unknown option $1 (use --no-build, --all-runs, --u-max V, --robust N, --algorithm A, --only C,...)" >&2; exit 2 ;;
   esac
   shift
 done
@@ -86,6 +95,7 @@ if [ "$robust" != 0 ]; then
   robust_args=(--robust "$robust" --seed 1)
   out=${out}_robust${robust}
 fi
+[ "$algorithm" = cobyla ] || out=${out}_${algorithm}
 controllers="paper_adrc ladrc pid backlash_inverse paper_alpha play_inverse play_inverse_st"
 if [ -n "$only" ]; then
   for c in ${only//,/ }; do
@@ -130,7 +140,7 @@ for c in $controllers; do
   echo "tune_round: $c"
   rc=0
   # shellcheck disable=SC2086
-  "$tune" "${files[@]}" ${params[$c]} --u-max "$u_max" --budget "$budget" "${robust_args[@]}" --out "$d" >"$d/log.txt" || rc=$?
+  "$tune" "${files[@]}" ${params[$c]} --u-max "$u_max" --budget "$budget" --algorithm "$algorithm" "${robust_args[@]}" --out "$d" >"$d/log.txt" || rc=$?
   [ "$rc" -eq 0 ] || [ "$rc" -eq 3 ] || { cat "$d/log.txt"; exit "$rc"; }
   /usr/bin/python3 scripts/tune_plot.py "$d" >/dev/null
   /usr/bin/python3 - "$d" "$c" "$u_max" >>"$out/table.md" <<'PY'

@@ -1,7 +1,7 @@
 // adrc-tune — tune scenario keys with NLopt (include/adrc/sim/tuner.hpp).
 //
 //   adrc-tune SCENARIO.json [SCENARIO.json ...] --param KEY=LO:HI [--param ...] --out DIR
-//             [--u-max V] [--algorithm cobyla|bobyqa|neldermead|sbplx] [--budget N]
+//             [--u-max V] [--algorithm cobyla|bobyqa|neldermead|sbplx|direct] [--budget N]
 //             [--xtol X] [--robust N [--spread S]] [--seed S] [--threads K] [--set KEY=VALUE ...]
 //
 // Objective (stated in every output): the worst, over the given scenarios, of the last phase's
@@ -113,8 +113,9 @@ int main(int argc, char** argv) {
   app.add_option("--param", params, "a number key to tune and its bounds, KEY=LO:HI (repeatable)")->required()->type_name("KEY=LO:HI");
   app.add_option("--out", out, "output directory (must exist)")->required()->type_name("DIR");
   app.add_option("--u-max", u_max, "constraint: max|u| in the last phase's band windows <= this [V] (0 = none)")->check(CLI::NonNegativeNumber);
-  app.add_option("--algorithm", algorithm, "cobyla (default; the constraint natively), bobyqa, neldermead or sbplx (box only; "
-                                           "a constraint through NLopt's augmented Lagrangian)");
+  app.add_option("--algorithm", algorithm, "cobyla (default; the constraint natively), bobyqa, neldermead, sbplx or direct (box only; "
+                                           "a constraint through NLopt's augmented Lagrangian; direct = DIRECT-L, a global "
+                                           "search that starts at the box's centre)");
   app.add_option("--budget", budget, "number of evaluations [100]");
   app.add_option("--xtol", xtol, "stop when a step changes every normalized parameter by less [1e-4]");
   app.add_option("--robust", robust, "N > 0: the p90 over N seeded plant draws per scenario [0 = the nominal plant]");

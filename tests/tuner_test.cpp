@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <stdexcept>
@@ -44,7 +45,8 @@ TEST(Tune, CobylaFindsTheConstrainedOptimumOnTheConstraint) {
 }
 
 TEST(Tune, EveryAlgorithmFindsTheBoxOptimum) {
-  for (TuneAlgorithm a : {TuneAlgorithm::Cobyla, TuneAlgorithm::Bobyqa, TuneAlgorithm::NelderMead, TuneAlgorithm::Sbplx}) {
+  for (TuneAlgorithm a : {TuneAlgorithm::Cobyla, TuneAlgorithm::Bobyqa, TuneAlgorithm::NelderMead, TuneAlgorithm::Sbplx,
+                          TuneAlgorithm::DirectL}) {
     TuneOptions o;
     o.algorithm = a;
     o.budget = 600;
@@ -62,6 +64,42 @@ TEST(Tune, EveryAlgorithmFindsTheBoxOptimum) {
   const auto r = adrc::sim::tune(kBox, quadratic, o);
   ASSERT_TRUE(r.best_feasible);
   EXPECT_NEAR(r.best_p[0], 23.0 / 11.0, 1e-2);
+}
+
+// Two basins: f = min((a − 2)² + (b + 1)², (a − 8)² + (b + 1)² + 0.5), global minimum 0 at
+// (2, −1), a local one of 0.5 at (8, −1). From the start a = 8 a local algorithm stays in the
+// local basin (checked, so that the problem does have two); DIRECT-L searches the whole box and
+// finds the global one. With the constraint a ≥ 5 (g = 5 − a) the global one is infeasible and
+// DIRECT-L, through the augmented Lagrangian, returns the local one instead.
+TuneValue two_basins(const std::vector<double>& p) {
+  const double a = p[0], b = p[1];
+  return {std::min((a - 2) * (a - 2) + (b + 1) * (b + 1), (a - 8) * (a - 8) + (b + 1) * (b + 1) + 0.5), 5 - a};
+}
+
+TEST(Tune, DirectSearchesTheWholeBoxWhereALocalAlgorithmStopsInItsBasin) {
+  TuneOptions local;
+  local.budget = 300;
+  local.xtol_rel = 1e-8;
+  const auto l = adrc::sim::tune(kBox, two_basins, local);
+  EXPECT_NEAR(l.best_p[0], 8.0, 1e-2);  // COBYLA from a = 8: the local minimum
+  EXPECT_NEAR(l.best.objective, 0.5, 1e-3);
+
+  TuneOptions global = local;
+  global.algorithm = TuneAlgorithm::DirectL;
+  const auto g = adrc::sim::tune(kBox, two_basins, global);
+  EXPECT_NEAR(g.best_p[0], 2.0, 1e-2);
+  EXPECT_NEAR(g.best_p[1], -1.0, 1e-2);
+  EXPECT_LT(g.best.objective, 1e-3);
+  EXPECT_LE(g.evaluations, 300);
+  EXPECT_DOUBLE_EQ(g.history.front().p[0], 5.0);  // DIRECT starts at the box's centre, not at the start
+  EXPECT_DOUBLE_EQ(g.history.front().p[1], 0.0);
+
+  global.constrained = true;
+  global.budget = 3000;
+  const auto c = adrc::sim::tune(kBox, two_basins, global);
+  ASSERT_TRUE(c.best_feasible);
+  EXPECT_NEAR(c.best_p[0], 8.0, 2e-2);
+  EXPECT_NEAR(c.best.objective, 0.5, 1e-2);
 }
 
 // Two gains of a linear plant: a PD on the double integrator ÿ = u, u = −kp·y − kd·ẏ. The
@@ -136,6 +174,27 @@ TEST(Tune, TheSameProblemAndSeedGiveTheSameHistoryAndTheBudgetHolds) {
   for (std::size_t i = 0; i < a.history.size(); ++i) EXPECT_EQ(a.history[i].p, b.history[i].p) << i;
   EXPECT_EQ(a.evaluations, 37);
   EXPECT_EQ(a.stop_reason, "MAXEVAL_REACHED");
+  // The budget is a hard limit for every algorithm, with and without the constraint (the
+  // augmented Lagrangian's outer and inner loops each have NLopt's maxeval).
+  for (TuneAlgorithm alg : {TuneAlgorithm::Cobyla, TuneAlgorithm::Bobyqa, TuneAlgorithm::NelderMead, TuneAlgorithm::Sbplx,
+                            TuneAlgorithm::DirectL})
+    for (const bool constrained : {false, true}) {
+      TuneOptions q;
+      q.algorithm = alg;
+      q.constrained = constrained;
+      q.xtol_rel = 1e-12;
+      for (const long budget : {1L, 5L, 23L}) {
+        q.budget = budget;
+        const auto r = adrc::sim::tune(kBox, quadratic, q);
+        // Never more; fewer only under the augmented Lagrangian, whose counts include the
+        // repeated x that the tuner does not evaluate twice.
+        if (constrained && alg != TuneAlgorithm::Cobyla)
+          EXPECT_LE(r.evaluations, budget) << adrc::sim::to_string(alg) << " constrained";
+        else
+          EXPECT_EQ(r.evaluations, budget) << adrc::sim::to_string(alg);
+        EXPECT_EQ(r.stop_reason, "MAXEVAL_REACHED") << adrc::sim::to_string(alg) << " budget " << budget;
+      }
+    }
 }
 
 TEST(Tune, BadProblemsAreNamed) {

@@ -10,7 +10,12 @@
 //   Cobyla      NLOPT_LN_COBYLA: linear approximations, the constraint natively (the default);
 //   Bobyqa      NLOPT_LN_BOBYQA: quadratic models, box only;
 //   NelderMead  NLOPT_LN_NELDERMEAD: simplex with bounds, box only;
-//   Sbplx       NLOPT_LN_SBPLX: Rowan's subplex, box only.
+//   Sbplx       NLOPT_LN_SBPLX: Rowan's subplex, box only;
+//   DirectL     NLOPT_GN_DIRECT_L: Gablonsky's locally biased DIRECT, a *global* search of the
+//               box by trisection of hyper-rectangles, box only. It ignores the start (its first
+//               point is the box's centre) and, being deterministic, the seed. For rough
+//               objectives with several basins, where a local algorithm stops in the one it
+//               starts in.
 // The box-only algorithms take a constraint through NLopt's augmented Lagrangian
 // (NLOPT_AUGLAG with the chosen algorithm as its subsidiary optimizer).
 //
@@ -61,7 +66,7 @@ struct TuneParameter {
   }
 };
 
-enum class TuneAlgorithm { Cobyla, Bobyqa, NelderMead, Sbplx };
+enum class TuneAlgorithm { Cobyla, Bobyqa, NelderMead, Sbplx, DirectL };
 
 inline const char* to_string(TuneAlgorithm a) {
   switch (a) {
@@ -69,14 +74,16 @@ inline const char* to_string(TuneAlgorithm a) {
     case TuneAlgorithm::Bobyqa: return "bobyqa";
     case TuneAlgorithm::NelderMead: return "neldermead";
     case TuneAlgorithm::Sbplx: return "sbplx";
+    case TuneAlgorithm::DirectL: return "direct";
   }
   return "?";
 }
 
 inline TuneAlgorithm tune_algorithm(const std::string& name) {
-  for (TuneAlgorithm a : {TuneAlgorithm::Cobyla, TuneAlgorithm::Bobyqa, TuneAlgorithm::NelderMead, TuneAlgorithm::Sbplx})
+  for (TuneAlgorithm a : {TuneAlgorithm::Cobyla, TuneAlgorithm::Bobyqa, TuneAlgorithm::NelderMead, TuneAlgorithm::Sbplx,
+                          TuneAlgorithm::DirectL})
     if (name == to_string(a)) return a;
-  throw adrc::invalid_argument("unknown tuning algorithm '" + name + "': one of cobyla, bobyqa, neldermead, sbplx");
+  throw adrc::invalid_argument("unknown tuning algorithm '" + name + "': one of cobyla, bobyqa, neldermead, sbplx, direct");
 }
 
 struct TuneOptions {
@@ -139,12 +146,13 @@ inline const char* result_name(nlopt::result r) {
   }
 }
 
-inline nlopt::algorithm local_algorithm(TuneAlgorithm a) {
+inline nlopt::algorithm nlopt_algorithm(TuneAlgorithm a) {
   switch (a) {
     case TuneAlgorithm::Cobyla: return nlopt::LN_COBYLA;
     case TuneAlgorithm::Bobyqa: return nlopt::LN_BOBYQA;
     case TuneAlgorithm::NelderMead: return nlopt::LN_NELDERMEAD;
     case TuneAlgorithm::Sbplx: return nlopt::LN_SBPLX;
+    case TuneAlgorithm::DirectL: return nlopt::GN_DIRECT_L;
   }
   return nlopt::LN_COBYLA;
 }
@@ -159,6 +167,7 @@ struct Context {
   std::vector<double> last_x;
   TuneValue last{};
   bool have_last = false;
+  bool budget_spent = false;  // a new x was asked for after `budget` evaluations
   std::exception_ptr error;  // an exception that is not a bad candidate, rethrown after NLopt
 
   std::vector<double> physical(const std::vector<double>& x) const {
@@ -171,8 +180,13 @@ struct Context {
     return p;
   }
 
+  struct BudgetSpent {};
+
   const TuneValue& at(const std::vector<double>& x) {
     if (have_last && x == last_x) return last;
+    // The budget is a hard limit on evaluations. NLopt's maxeval is one per optimizer, and the
+    // augmented Lagrangian's outer and inner ones together can overrun it by one.
+    if (static_cast<long>(res->history.size()) >= opt->budget) throw BudgetSpent{};
     TuneEvaluation e;
     e.index = static_cast<long>(res->history.size()) + 1;
     e.p = physical(x);
@@ -218,6 +232,9 @@ inline double guarded(Context* c, unsigned n, const double* x, bool constraint) 
   try {
     const TuneValue& v = c->at(std::vector<double>(x, x + n));
     return constraint ? v.constraint : v.objective;
+  } catch (const Context::BudgetSpent&) {
+    c->budget_spent = true;
+    throw nlopt::forced_stop();
   } catch (...) {
     c->error = std::current_exception();
     throw nlopt::forced_stop();
@@ -246,10 +263,10 @@ inline TuneResult tune(const std::vector<TuneParameter>& params,
   opt.validate();
   const auto n = static_cast<unsigned>(params.size());
   TuneResult res;
-  detail_tune::Context ctx{&params, &f, &opt, &res, {}, {}, false, nullptr};
-  const nlopt::algorithm local = detail_tune::local_algorithm(opt.algorithm);
+  detail_tune::Context ctx{&params, &f, &opt, &res, {}, {}, false, false, nullptr};
+  const nlopt::algorithm alg = detail_tune::nlopt_algorithm(opt.algorithm);
   const bool auglag = opt.constrained && opt.algorithm != TuneAlgorithm::Cobyla;
-  nlopt::opt o(auglag ? nlopt::AUGLAG : local, n);
+  nlopt::opt o(auglag ? nlopt::AUGLAG : alg, n);
   o.set_lower_bounds(std::vector<double>(n, 0.0));
   o.set_upper_bounds(std::vector<double>(n, 1.0));
   o.set_min_objective(detail_tune::objective_cb, &ctx);
@@ -257,7 +274,7 @@ inline TuneResult tune(const std::vector<TuneParameter>& params,
   o.set_maxeval(static_cast<int>(std::min<long>(opt.budget, std::numeric_limits<int>::max())));
   o.set_xtol_rel(opt.xtol_rel);
   if (auglag) {
-    nlopt::opt sub(local, n);
+    nlopt::opt sub(alg, n);
     sub.set_xtol_rel(opt.xtol_rel);
     sub.set_maxeval(static_cast<int>(std::min<long>(opt.budget, std::numeric_limits<int>::max())));
     o.set_local_optimizer(sub);
@@ -272,7 +289,7 @@ inline TuneResult tune(const std::vector<TuneParameter>& params,
   } catch (const nlopt::roundoff_limited&) {
     res.stop_reason = "ROUNDOFF_LIMITED";
   } catch (const nlopt::forced_stop&) {
-    res.stop_reason = "FORCED_STOP";
+    res.stop_reason = ctx.budget_spent ? "MAXEVAL_REACHED" : "FORCED_STOP";
   } catch (const std::invalid_argument& e) {
     if (ctx.error) std::rethrow_exception(ctx.error);
     throw adrc::invalid_argument(std::string("tune: NLopt refused the problem: ") + e.what());
