@@ -14,8 +14,10 @@
 // the amplifier limit (Continuous: max|u| > u_limit; Sampled: the limit was active in a sample).
 // band_at_limit: the last phase's max|u| over its band windows (max_abs_u_band, the applied u
 // of a Sampled run) reaches u_limit. A run that converged but settles in a saturated
-// oscillation is not `diverged`; this flag is what marks it (hit_limit alone also fires on a
-// start transient that saturates briefly).
+// oscillation is not `diverged`, and hit_limit also fires on a start transient that saturates
+// briefly; this flag looks only at the band windows. It cannot separate such runs where the
+// nominal plant already touches the limit there (the d = 0.01 emulations of the improved
+// design, docs/improved.md); their band does.
 //
 // Sharding: shard k of n (0 ≤ k < n) owns the contiguous runs [b_k, b_{k+1}), b_k = k·q + min(k, r)
 // with q = N / n, r = N % n (the first r shards get one run more). Every shard writes the
