@@ -30,16 +30,14 @@ def load(path):
     header = lines[0].strip().split(",")
     col = header.index("max_abs_e1_gamma+psi")
     div = header.index("diverged")
-    lim = header.index("band_at_limit")
-    bands, diverged, at_limit = [], 0, 0
+    bands, diverged = [], 0
     for l in lines[1:]:
         v = l.rstrip("\n").split(",")
         if v[div] == "1":
             diverged += 1
             continue
-        at_limit += v[lim] == "1"
         bands.append(float(v[col]))
-    return np.array(bands), diverged, at_limit
+    return np.array(bands), diverged
 
 
 def main(d):
@@ -48,7 +46,8 @@ def main(d):
             "| band > 10x nominal | max\\|u\\| >= 10 V in the band window |",
             "|---|---|---|---|---|---|---|---|---|"]
     for ax, run in zip(axes.flat, RUNS):
-        bands, diverged, at_limit = load(os.path.join(d, run + ".csv"))
+        bands, diverged = load(os.path.join(d, run + ".csv"))
+        at_limit = json.load(open(os.path.join(d, run + ".json")))["band_at_limit"]  # adrc-montecarlo's summary
         nominal = json.load(open(os.path.join(d, "nominal", run + "_improved.json")))["phases"][-1]["max_abs_e1"]
         n = len(bands) + diverged
         allb = np.concatenate([bands, np.full(diverged, np.inf)])

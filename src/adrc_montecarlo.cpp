@@ -9,14 +9,14 @@
 // atomically at the end; their directory is checked for writability before any run starts.
 #include <adrc/sim/monte_carlo.hpp>
 #include <adrc/sim/improved.hpp>
-#include <cmath>
-#include <limits>
 
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <unistd.h>
 #include <vector>

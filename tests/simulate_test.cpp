@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <vector>
 
 #include "adrc/sim/paper_runs.hpp"
@@ -45,6 +46,13 @@ TwoIntegrators cvode_and_fine_euler(const adrc::ClosedLoop<double>& loop, const 
   return r;
 }
 
+/// Both integrators' samples agree within tol in each of the given states.
+void expect_samples_agree(const TwoIntegrators& r, std::initializer_list<int> states, double tol) {
+  ASSERT_EQ(r.cv.size(), r.eu.size());
+  for (std::size_t k = 0; k < r.cv.size(); ++k)
+    for (const int i : states) EXPECT_NEAR(r.cv[k](i), r.eu[k](i), tol) << "k=" << k << " state " << i;
+}
+
 // Two different integrators of the same regularized ODE agree: CVODE (rtol 1e-10) and
 // explicit Euler at 1e-7 s over 1 s of the pulse run, which crosses an edge at 0.5 s here;
 // asymmetric parameters with a mismatched true plant (tests/asymmetric.hpp).
@@ -61,10 +69,7 @@ TEST(Simulate, CvodeAgreesWithFineEulerOnTheSameRegularizedOde) {
   ASSERT_EQ(r.cv.size(), 101u);
   ASSERT_EQ(r.eu.size(), 101u);
   // Euler's global error is O(h): compare the plant positions with a tolerance of 1e-6 m.
-  for (std::size_t k = 0; k < r.cv.size(); ++k) {
-    EXPECT_NEAR(r.cv[k](0), r.eu[k](0), 1e-6) << "k=" << k;
-    EXPECT_NEAR(r.cv[k](2), r.eu[k](2), 1e-6) << "k=" << k;
-  }
+  expect_samples_agree(r, {0, 2}, 1e-6);
   double travel = 0;
   for (const State12& x : r.cv) travel = std::max(travel, std::abs(x(2)));
   EXPECT_GT(travel, 3e-3);  // non-trivial motion
@@ -85,11 +90,7 @@ TEST(Simulate, CvodeRunsTheSuperTwistingObserversFromZeroErrorAndAgreesWithEuler
   const TwoIntegrators r = cvode_and_fine_euler(loop, opt);
   ASSERT_EQ(r.cv.size(), 31u);
   ASSERT_EQ(r.eu.size(), 31u);
-  for (std::size_t k = 0; k < r.cv.size(); ++k) {
-    EXPECT_NEAR(r.cv[k](0), r.eu[k](0), 1e-6) << "k=" << k;
-    EXPECT_NEAR(r.cv[k](2), r.eu[k](2), 1e-6) << "k=" << k;
-    EXPECT_NEAR(r.cv[k](6), r.eu[k](6), 1e-6) << "k=" << k;  // x̃3, where λ acts
-  }
+  expect_samples_agree(r, {0, 2, 6}, 1e-6);  // x1, x3 and x̃3, where λ acts
 }
 
 TEST(Simulate, UnstableGainsAreDetectedAndNamed) {
