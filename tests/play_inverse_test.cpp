@@ -153,7 +153,7 @@ TEST(PlayInverse, ImplicitSampledFormIsConsistentWithEulerAndKeepsTheOperator) {
     }
     previous = gap;
   }
-  // Neither the smoothed sign nor super-twisting gains have an implicit form: named, not ignored.
+  // The smoothed sign has no implicit form: named, not ignored.
   try {
     make().discretize(1e-3, adrc::SampledDiscretization::Implicit);
     FAIL();

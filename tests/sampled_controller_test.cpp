@@ -133,8 +133,10 @@ TEST(SampledController, RejectsBadSampleTime) {
 // The implicit and explicit schemes are two discretizations of the same continuous loop: as
 // Ts → 0 their trajectories converge to each other (both are first order), on the asymmetric
 // set with a mismatched plant (integrated by RK4 with the control held over the sample).
-double implicit_vs_explicit(double h) {
-  const adrc::ClosedLoopConfig<double> c = adrc_test::asymmetric_config({adrc::Switching::Sign, 0.0});
+double implicit_vs_explicit(double h, double lambda = 0.0) {
+  adrc::ClosedLoopConfig<double> c = adrc_test::asymmetric_config({adrc::Switching::Sign, 0.0});
+  c.observer.lambda_e = 1.3 * lambda;  // two different super-twisting gains
+  c.observer.lambda_x = lambda;
   adrc::SampledController<double> imp(c, h, adrc::SampledDiscretization::Implicit);
   adrc::SampledController<double> exp(c, h, adrc::SampledDiscretization::Euler);
   const adrc::TwoMassPlant<double> plant(c.nominal, c.truth);
@@ -167,7 +169,32 @@ TEST(SampledController, ImplicitAndExplicitConvergeAsTsShrinks) {
   EXPECT_LT(fine, 1e-6);  // against x3 of several mm
 }
 
-TEST(SampledController, ImplicitNeedsTheExactSignAndNoSuperTwisting) {
+TEST(SampledController, ImplicitAndExplicitSuperTwistingConvergeAsTsShrinks) {
+  const double coarse = implicit_vs_explicit(1e-4, 3.198), mid = implicit_vs_explicit(1e-5, 3.198),
+               fine = implicit_vs_explicit(1e-6, 3.198);
+  std::printf("super-twisting implicit - explicit, max |x3| difference: %.3g %.3g %.3g m\n", coarse, mid, fine);
+  EXPECT_LT(mid, 0.3 * coarse);
+  EXPECT_LT(fine, 0.3 * mid);
+  EXPECT_LT(fine, 1e-6);
+  // And λ acts: the trajectories differ from λ = 0's by more than the discretization error.
+  adrc::ClosedLoopConfig<double> c = adrc_test::asymmetric_config({adrc::Switching::Sign, 0.0});
+  adrc::SampledController<double> plain(c, 1e-5, adrc::SampledDiscretization::Implicit);
+  c.observer.lambda_e = 1.3 * 3.198;
+  c.observer.lambda_x = 3.198;
+  adrc::SampledController<double> st(c, 1e-5, adrc::SampledDiscretization::Implicit);
+  const adrc::TwoMassPlant<double> plant(c.nominal, c.truth);
+  Eigen::Vector4d xp = Eigen::Vector4d::Zero(), xs = xp;
+  double diff = 0;
+  for (long k = 0; k < 50000; ++k) {
+    const double t = static_cast<double>(k) * 1e-5;
+    xp += 1e-5 * plant.derivative(xp, plain.step(t, xp(0), xp(2)).ctrl.u);
+    xs += 1e-5 * plant.derivative(xs, st.step(t, xs(0), xs(2)).ctrl.u);
+    diff = std::max(diff, std::abs(xp(2) - xs(2)));
+  }
+  EXPECT_GT(diff, 10 * fine);
+}
+
+TEST(SampledController, ImplicitNeedsTheExactSign) {
   adrc::ClosedLoopConfig<double> c = adrc_test::asymmetric_config({adrc::Switching::Tanh, 1e-5});
   try {
     adrc::SampledController<double>(c, 1e-3, adrc::SampledDiscretization::Implicit);
@@ -176,14 +203,8 @@ TEST(SampledController, ImplicitNeedsTheExactSignAndNoSuperTwisting) {
     EXPECT_NE(std::string(e.what()).find("exact sign"), std::string::npos) << e.what();
   }
   c.phi = {adrc::Switching::Sign, 0.0};
-  c.observer.lambda_x = 3.0;
-  try {
-    adrc::SampledController<double>(c, 1e-3, adrc::SampledDiscretization::Implicit);
-    FAIL();
-  } catch (const adrc::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("super-twisting"), std::string::npos) << e.what();
-  }
-  c.observer.lambda_x = 0.0;
+  EXPECT_NO_THROW(adrc::SampledController<double>(c, 1e-3, adrc::SampledDiscretization::Implicit));
+  c.observer.lambda_x = 3.0;  // super-twisting is discretized implicitly too
   EXPECT_NO_THROW(adrc::SampledController<double>(c, 1e-3, adrc::SampledDiscretization::Implicit));
 }
 

@@ -132,10 +132,11 @@ TEST(SlidingModeObserver, InjectionIsGainTimesSwitching) {
 }
 
 // The implicit step against a brute-force solution of the same inclusion, written from the
-// unreduced equations  ŷ' = ŷ + h(v̂' + l1σ),  v̂' = v̂ + h(f − a·v̂' + l2σ + c·s),  s ∈ Sgn(σ),
-// σ = y − ŷ':  for s = sign(σ) the residual R(σ) = y − ŷ'(σ) − σ is strictly decreasing in σ on
-// each side of 0; if it changes sign across 0 the solution is σ = 0 and s ∈ [−1, 1] solves
-// y − ŷ'(0, s) = 0 (bisection on s); otherwise bisection on σ on the side where R changes sign.
+// unreduced equations  ŷ' = ŷ + h(v̂' + l1σ + λ|σ|^{1/2}sgn σ),  v̂' = v̂ + h(f − a·v̂' + l2σ + c·s),
+// s ∈ Sgn(σ), σ = y − ŷ':  for s = sign(σ) the residual R(σ) = y − ŷ'(σ) − σ is strictly
+// decreasing in σ on each side of 0; if it changes sign across 0 the solution is σ = 0 and
+// s ∈ [−1, 1] solves y − ŷ'(0, s) = 0 (bisection on s); otherwise bisection on σ on the side
+// where R changes sign. No closed form is used, so the quadratic in |σ|^{1/2} is checked too.
 struct Brute {
   double yhat, vhat, injection;
 };
@@ -143,7 +144,7 @@ Brute brute_force(const SlidingModeObserverParameters<double>& p, double yh, dou
                   double f, double h) {
   auto next = [&](double sigma, double sw, double& y1, double& v1) {
     v1 = (vh + h * (f + p.l2 * sigma + p.c * sw)) / (1 + h * p.damping);
-    y1 = yh + h * (v1 + p.l1 * sigma);
+    y1 = yh + h * (v1 + p.l1 * sigma + p.lambda * std::sqrt(std::abs(sigma)) * (sigma > 0 ? 1.0 : sigma < 0 ? -1.0 : 0.0));
   };
   auto R = [&](double sigma, double sw) {
     double y1, v1;
@@ -174,13 +175,15 @@ Brute brute_force(const SlidingModeObserverParameters<double>& p, double yh, dou
 TEST(SlidingModeObserver, ImplicitStepSolvesTheInclusionLikeBruteForce) {
   std::mt19937_64 gen(20261215);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
-  int sliding = 0, reaching = 0;
-  for (int trial = 0; trial < 4000; ++trial) {
+  int sliding = 0, reaching = 0, reaching_st = 0;
+  for (int trial = 0; trial < 8000; ++trial) {
     SlidingModeObserverParameters<double> p;
     p.damping = 5.0 * (1 + U(gen));  // [0, 10] 1/s
     p.l1 = 60.0 * (1 + U(gen));
     p.l2 = 2.0 * (1 + U(gen));
     p.c = 10.0 * (1 + U(gen)) + 0.1;
+    // Super-twisting in half the trials (λ up to 10 m^0.5/s; the design's are 3.2 and 4.5).
+    p.lambda = trial % 4 < 2 ? 0.0 : 5.0 * (1 + U(gen));
     p.phi = {Switching::Sign, 0.0};
     const SlidingModeObserver<double> obs(p);
     const double h = std::pow(10.0, -5.0 + 3.0 * (0.5 + 0.5 * U(gen)));  // 1e-5 .. 1e-2 s
@@ -192,6 +195,7 @@ TEST(SlidingModeObserver, ImplicitStepSolvesTheInclusionLikeBruteForce) {
     const auto r = obs.implicit_step({yh, vh}, y, f, h);
     const Brute b = brute_force(p, yh, vh, y, f, h);
     (r.sliding ? sliding : reaching)++;
+    if (!r.sliding && p.lambda > 0) ++reaching_st;
     ASSERT_NEAR(r.next(0), b.yhat, 1e-13) << trial;
     ASSERT_NEAR(r.next(1), b.vhat, 1e-11 * (1 + std::abs(b.vhat))) << trial;
     // s = B/G: B is a difference of positions of size |y| + |ŷ| + h·|v̂| + h²·|f|, computed to
@@ -204,21 +208,41 @@ TEST(SlidingModeObserver, ImplicitStepSolvesTheInclusionLikeBruteForce) {
       ASSERT_EQ(r.next(0), y) << "on the manifold the estimate equals the measurement";
     }
   }
-  EXPECT_GT(sliding, 500);  // both branches are exercised
-  EXPECT_GT(reaching, 500);
+  EXPECT_GT(sliding, 1000);  // both branches are exercised, the reaching one with λ > 0 too
+  EXPECT_GT(reaching, 1000);
+  EXPECT_GT(reaching_st, 500);
+}
+
+// With λ > 0 the reaching step differs from λ = 0's: the |σ|^{1/2} term pulls ŷ' toward y. By
+// hand, for a = l1 = l2 = 0, c = 1, h = 0.1, λ = 2, ŷ = v̂ = f = 0, y = 0.1 m:
+//   A = 1, B = 0.1, G = 0.01, so r² + 0.2·r − 0.09 = 0, r = −0.1 + sqrt(0.01 + 0.09) = 0.216228,
+//   σ = r² = 0.046754 m (λ = 0: σ = 0.09 m), v̂' = h·c = 0.1 m/s.
+TEST(SlidingModeObserver, ImplicitSuperTwistingStepByHand) {
+  SlidingModeObserverParameters<double> p;
+  p.damping = 0;
+  p.l1 = 0;
+  p.l2 = 0;
+  p.c = 1;
+  p.lambda = 2;
+  p.phi = {Switching::Sign, 0.0};
+  const double r = -0.1 + std::sqrt(0.1);
+  const auto st = SlidingModeObserver<double>(p).implicit_step({0, 0}, 0.1, 0.0, 0.1);
+  EXPECT_FALSE(st.sliding);
+  EXPECT_NEAR(st.next(0), 0.1 - r * r, 1e-15);
+  EXPECT_NEAR(st.next(1), 0.1, 1e-15);
+  EXPECT_DOUBLE_EQ(st.injection, 1.0);
+  p.lambda = 0;
+  EXPECT_NEAR(SlidingModeObserver<double>(p).implicit_step({0, 0}, 0.1, 0.0, 0.1).next(0), 0.01, 1e-15);
 }
 
 TEST(SlidingModeObserver, ImplicitStepRefusesWhatItDoesNotDiscretize) {
   SlidingModeObserverParameters<double> p;
   p.phi = {Switching::Tanh, 1e-6};
-  EXPECT_THROW(SlidingModeObserver<double>(p).implicit_step({0, 0}, 0.0, 0.0, 1e-3), adrc::invalid_argument);
-  p.phi = {Switching::Sign, 0.0};
-  p.lambda = 2.0;
   try {
     SlidingModeObserver<double>(p).implicit_step({0, 0}, 0.0, 0.0, 1e-3);
     FAIL();
   } catch (const adrc::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("lambda"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("phi.kind"), std::string::npos) << e.what();
   }
 }
 
@@ -230,12 +254,13 @@ TEST(SlidingModeObserver, ImplicitStepRefusesWhatItDoesNotDiscretize) {
 struct Chatter {
   double tv_per_s, max_vel_err;
 };
-Chatter chatter(bool implicit, double ts) {
+Chatter chatter(bool implicit, double ts, double lambda = 0.0) {
   SlidingModeObserverParameters<double> p;
   p.damping = 3.53;
   p.l1 = 50;
   p.l2 = 1;
   p.c = 5;
+  p.lambda = lambda;
   p.phi = {Switching::Sign, 0.0};
   const SlidingModeObserver<double> obs(p);
   const double a = p.damping, k = 100.0;
@@ -293,6 +318,21 @@ TEST(SlidingModeObserver, ImplicitStepHasNoSampleRateChattering) {
     EXPECT_LT(imp.max_vel_err, 0.5 * exp.max_vel_err + 1e-3) << "Ts = " << ts;
   }
   EXPECT_LT(fine.tv_per_s, 20.0);  // of the order of the input's own variation (≈ 1 /s)
+  EXPECT_GT(fine.tv_per_s, 0.5);
+}
+
+// The same with the super-twisting term (λ = 3.198 m^0.5/s, Levant's rule for c = 5 as in the
+// improved design's observer (28)): implicit, it adds no chattering either.
+TEST(SlidingModeObserver, ImplicitSuperTwistingStepHasNoSampleRateChattering) {
+  const double lambda = 3.198;
+  const Chatter fine = chatter(true, 1e-4, lambda);
+  for (double ts : {1e-3, 4.42e-3}) {
+    const Chatter imp = chatter(true, ts, lambda), exp = chatter(false, ts, lambda);
+    EXPECT_LT(imp.tv_per_s, 1.3 * fine.tv_per_s) << "Ts = " << ts;
+    EXPECT_GT(exp.tv_per_s, 20 * imp.tv_per_s) << "Ts = " << ts;
+    EXPECT_LT(imp.max_vel_err, 0.5 * exp.max_vel_err + 1e-3) << "Ts = " << ts;
+  }
+  EXPECT_LT(fine.tv_per_s, 20.0);
   EXPECT_GT(fine.tv_per_s, 0.5);
 }
 

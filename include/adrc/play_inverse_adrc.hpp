@@ -124,7 +124,7 @@ class PlayInverseAdrc {
 
   /// The sampled form at sample time ts [s] > 0 (header comment): the exact play operator, then
   /// the paper's observers and filters by `method` (adrc/sampled_controller.hpp; Implicit needs
-  /// the exact sign and λ = 0 and throws otherwise).
+  /// the exact sign and throws otherwise).
   class Discrete {
    public:
     Discrete(const PlayInverseAdrc& c, Scalar ts, SampledDiscretization method)
@@ -134,7 +134,7 @@ class PlayInverseAdrc {
           zoh_(c.adrc_.filter_parameters(),
                (detail::require_positive("PlayInverseAdrc::discretize", "ts", detail::value_of(ts), "sample time [s]"),
                 ts)) {
-      require_discretizable("PlayInverseAdrc::discretize", method, c.adrc_.phi(), c.adrc_.observer_gains());
+      require_discretizable("PlayInverseAdrc::discretize", method, c.adrc_.phi());
     }
     SampledEval<Scalar, 9> step(const Scalar& t, const State& z, const Measurement<Scalar>& y,
                                 const ReferenceSample<Scalar>& ref) const {

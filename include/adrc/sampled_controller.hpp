@@ -19,9 +19,10 @@
 //              linear terms are implicit too (backward Euler), which keeps the inclusion scalar
 //              and is A-stable for any Ts: exact ZOH of the linear part would need the matrix
 //              exponential inside the inclusion, and the linear observer poles (≈ l1 = 50 1/s)
-//              are slow next to 1/Ts even at 4.42 ms (l1·Ts ≤ 0.23). Needs the exact sign and
-//              λ = 0 (no implicit super-twisting scheme is provided): the constructor throws
-//              otherwise. Acary & Brogliato 2010, Acary, Brogliato & Orlov 2012 (docs/sample_rate.md).
+//              are slow next to 1/Ts even at 4.42 ms (l1·Ts ≤ 0.23). Super-twisting gains
+//              λ > 0 are implicit too (their |σ|^{1/2} term in the same scalar inclusion, still
+//              closed form). Needs the exact sign: the constructor throws otherwise. Acary &
+//              Brogliato 2010, Acary, Brogliato & Orlov 2012 (docs/sample_rate.md).
 // Euler and ZohFilters keep the observers explicit: their injection is discontinuous in the
 // state, so no exact discretization of their linear part survives the switching term. (A Tustin filter,
 // adrc/butterworth.hpp, has a direct feedthrough and no (Γ̃, dΓ̃/dt) state; it is not offered
@@ -64,20 +65,14 @@ struct SampledStep {
 };
 
 /// Throws adrc::invalid_argument, naming the key, unless `method` can discretize observers with
-/// switching function `phi` and super-twisting gains `observer`: Implicit needs the exact sign
-/// and λ = 0.
+/// switching function `phi`: Implicit needs the exact sign. (Every method takes super-twisting
+/// gains λ ≥ 0.)
 template <typename Scalar>
-void require_discretizable(const char* who, SampledDiscretization method, const SwitchingFunction<Scalar>& phi,
-                           const ObserverGains<Scalar>& observer) {
+void require_discretizable(const char* who, SampledDiscretization method, const SwitchingFunction<Scalar>& phi) {
   if (method != SampledDiscretization::Implicit) return;
   if (phi.kind != Switching::Sign)
     detail::fail(who, "phi.kind", 0.0, "switching function (discretization implicit)",
                  "the exact sign: the implicit scheme discretizes the set-valued Sgn itself");
-  if (observer.lambda_e != Scalar(0) || observer.lambda_x != Scalar(0))
-    detail::fail(who, "observer.lambda",
-                 detail::value_of(observer.lambda_e != Scalar(0) ? observer.lambda_e : observer.lambda_x),
-                 "super-twisting gain [m^0.5/s] (discretization implicit)",
-                 "0: no implicit super-twisting discretization is provided");
 }
 
 /// One sample of the paper's controller (steps 2 and 3 of the header comment): the signals at
@@ -145,7 +140,7 @@ class SampledController {
         adrc_(cfg.nominal, cfg.gains, cfg.observer, cfg.filter, cfg.phi, cfg.schedule, cfg.inverse, cfg.gamma_scale),
         zoh_(cfg.filter,
              (detail::require_positive("SampledController", "ts", ts, "sample time [s]"), ts)) {
-    require_discretizable("SampledController", method, cfg.phi, cfg.observer);
+    require_discretizable("SampledController", method, cfg.phi);
   }
 
   const State& state() const { return z_; }

@@ -30,8 +30,19 @@
 // whose unique solution is closed-form: s = proj_[−1,1](B/G), σ = (B − G·s)/A. When |B| ≤ G
 // the observer is on the sliding manifold: σ = 0 exactly and s = B/G is the equivalent value
 // (no chattering); otherwise s = sign(B). The injection c·s [m/s²] is what the filter (34)
-// consumes. Only for the exact sign (the set-valued Sgn is what is discretized) and λ = 0 (the
-// implicit super-twisting scheme is not provided: implicit_step throws).
+// consumes. Only for the exact sign: the set-valued Sgn is what is discretized (implicit_step
+// throws for a regularized φ).
+// Super-twisting (λ > 0): the term λ·|σ|^{1/2}·sgn(σ) is implicit as well, in dŷ/dt at σ = y − ŷ',
+// which adds h·λ·|σ|^{1/2}·sgn(σ) to the left side:
+//     A·σ + h·λ·|σ|^{1/2}·sgn(σ) = B − G·s,  s ∈ Sgn(σ).
+// The left side is strictly increasing in σ and 0 at σ = 0, so the solution is still unique and
+// closed-form: |B| ≤ G gives the same σ = 0, s = B/G (the term vanishes on the manifold);
+// otherwise s = sign(B) and r = |σ|^{1/2} is the positive root of A·r² + h·λ·r − (|B| − G) = 0,
+//     r = 2·(|B| − G) / (h·λ + sqrt(h²·λ² + 4·A·(|B| − G))),   σ = sign(B)·r²
+// (the form without cancellation; λ = 0 gives σ = (B − G·s)/A). This is backward Euler of the
+// whole inclusion, the implicit method of Brogliato & Polyakov's tutorial (Int. J. Robust
+// Nonlinear Control 31, 2021) and of Brogliato, Polyakov & Efimov's implicit super-twisting
+// (IEEE TAC 65, 2020), written for this observer's structure; no iteration.
 #pragma once
 
 #include <Eigen/Core>
@@ -116,16 +127,12 @@ class SlidingModeObserver {
   };
 
   /// One implicit step of length h [s] > 0 with measurement y [m] and drift f_known [m/s²]
-  /// (see the header comment). Throws adrc::invalid_argument unless phi is the exact sign and
-  /// λ = 0.
+  /// (see the header comment), with λ ≥ 0. Throws adrc::invalid_argument unless phi is the
+  /// exact sign.
   ImplicitStep implicit_step(const State& s, const Scalar& y, const Scalar& f_known, const Scalar& h) const {
     if (p_.phi.kind != Switching::Sign)
       detail::fail("SlidingModeObserver::implicit_step", "phi.kind", 0.0, "switching function",
                    "the exact sign (the implicit scheme discretizes the set-valued Sgn)");
-    if (p_.lambda != Scalar(0))
-      detail::fail("SlidingModeObserver::implicit_step", "lambda", detail::value_of(p_.lambda),
-                   "super-twisting gain lambda [m^0.5/s]",
-                   "0 (the implicit super-twisting discretization is not provided)");
     const Scalar q = Scalar(1) + h * p_.damping;
     const Scalar A = Scalar(1) + h * p_.l1 + h * h * p_.l2 / q;
     const Scalar B = y - s(0) - h * (s(1) + h * f_known) / q;
@@ -138,7 +145,18 @@ class SlidingModeObserver {
       m = B / G;
     else
       m = B > Scalar(0) ? Scalar(1) : (B < Scalar(0) ? Scalar(-1) : Scalar(0));
-    const Scalar sigma = r.sliding ? Scalar(0) : (B - G * m) / A;
+    Scalar sigma = Scalar(0);
+    if (!r.sliding) {
+      if (p_.lambda == Scalar(0)) {
+        sigma = (B - G * m) / A;
+      } else {
+        using std::sqrt;
+        const Scalar beta = abs(B) - G;  // > 0 off the manifold
+        const Scalar hl = h * p_.lambda;
+        const Scalar root = Scalar(2) * beta / (hl + sqrt(hl * hl + Scalar(4) * A * beta));
+        sigma = m * root * root;
+      }
+    }
     r.next(1) = (s(1) + h * f_known + h * p_.l2 * sigma + h * p_.c * m) / q;
     r.next(0) = y - sigma;
     r.injection = p_.c * m;

@@ -158,14 +158,15 @@ check 2 "--set: plant.m1 = -1: nominal mass m1 [kg] must be > 0" -- --print-scen
 check 2 "--out applies only when running a scenario" -- --print-scenario fig09_tracking_d0.01 --out out
 check 2 "--max-wall applies only when running a scenario" -- --print-scenario fig09_tracking_d0.01 --max-wall 5
 check 2 "--print-scenario takes no scenario file" -- fig08.json --print-scenario fig09_tracking_d0.01
-# The implicit observer discretization runs at the ECP's 0.884 ms and refuses what it does not
-# discretize (super-twisting), naming the key.
+# The implicit observer discretization runs at the ECP's 0.884 ms, super-twisting gains included.
 check 0 "wrote out/" -- fig12exp.json --set simulation.t_final=0.5 --set sampled.discretization=implicit \
   --set solver.ts=8.84e-4 --set simulation.output_dt=8.84e-4 --out out
 grep -q '"discretization": "implicit"' out/*.json || { echo "FAIL: summary lacks discretization implicit"; fails=$((fails + 1)); }
 rm -f out/*
-check 2 "no implicit super-twisting discretization" -- fig12exp.json "${short[@]}" --set sampled.discretization=implicit \
+check 0 "wrote out/" -- fig12exp.json "${short[@]}" --set sampled.discretization=implicit \
   --set observer.lambda_x=2 --out out
+grep -q '"lambda_x": 2' out/*.json || { echo "FAIL: summary lacks lambda_x 2"; fails=$((fails + 1)); }
+rm -f out/*
 # The same keys are honoured where they apply: switching the printed CVODE run to the sampled
 # solver means removing its CVODE keys first, as the message says.
 check 2 "remove the key or change the solver" -- fig08.json "${short[@]}" --set solver.kind=sampled --set solver.switching=sign --out out

@@ -465,6 +465,7 @@ inline std::string summary_json(const RunResult& r) {
     w.key("observer").begin_object();
     w.field("c1", c.observer.c1).field("c2", c.observer.c2).field("c3", c.observer.c3);
     w.field("c4", c.observer.c4).field("c5", c.observer.c5).field("c6", c.observer.c6);
+    w.field("lambda_e", c.observer.lambda_e).field("lambda_x", c.observer.lambda_x);
     w.end_object();
     w.field("omega_c", c.filter.omega_c).field("gamma_scale", c.gamma_scale);
   }
