@@ -33,6 +33,7 @@ struct Case {
   std::string run;
   adrc::sim::ControllerSpec controller;
   adrc::ControllerGains<double> gains{};  ///< of (35)/(36), for the paper's and the inverses' cascades
+  adrc::ObserverGains<double> observer{};  ///< of (27), (28) (the improved design's λ > 0)
   adrc::sim::RunResult res{};
   std::string error;
   long mc_n = 0, mc_diverged = 0;  ///< Monte Carlo runs and how many diverged (0: not computed)
@@ -85,7 +86,7 @@ int main(int argc, char** argv) {
     for (const auto& run : adrc::sim::paper_runs()) {
       Case c;
       c.run = run.name;
-      adrc::sim::apply_improved(c.controller, c.gains);
+      adrc::sim::apply_improved(c.controller, c.gains, c.observer);
       improved.push_back(c);
     }
     cases.insert(cases.end(), improved.begin(), improved.end());
@@ -102,6 +103,7 @@ int main(int argc, char** argv) {
       out.on_row = [&csv](const adrc::sim::Row& r) { csv.write(r); };
       adrc::ClosedLoopConfig<double> cfg = adrc::sim::paper_config(run, s);
       cfg.gains = c.gains;
+      cfg.observer = c.observer;
       c.res = adrc::sim::run_config(run, cfg, c.controller, s, {}, out);
       csv.commit();
     } catch (const std::exception& e) {
@@ -118,6 +120,8 @@ int main(int argc, char** argv) {
       spec.model = run.experiment ? adrc::sim::MonteCarloModel::Sampled : adrc::sim::MonteCarloModel::Continuous;
       spec.controller = c.controller;
       spec.gains = c.gains;
+      spec.lambda_e = c.observer.lambda_e;
+      spec.lambda_x = c.observer.lambda_x;
       std::fprintf(stderr, "compare: Monte Carlo %s %s (%ld runs)\n", c.run.c_str(),
                    adrc::sim::to_string(c.controller.kind), mc);
       std::vector<double> bands;
@@ -144,9 +148,10 @@ int main(int argc, char** argv) {
     w.key("parameters").begin_object();
     if (c.controller.kind != ControllerKind::Ladrc && c.controller.kind != ControllerKind::Pid) {
       const adrc::ControllerGains<double>& g = c.gains;
-      const adrc::ObserverGains<double> o;
+      const adrc::ObserverGains<double>& o = c.observer;
       w.field("kp1", g.kp1).field("kd1", g.kd1).field("kp2", g.kp2).field("kd2", g.kd2);
       w.field("c1", o.c1).field("c2", o.c2).field("c3", o.c3).field("c4", o.c4).field("c5", o.c5).field("c6", o.c6);
+      w.field("lambda_e", o.lambda_e).field("lambda_x", o.lambda_x);
       w.field("omega_c", adrc::ButterworthParameters<double>{}.omega_c);
     }
     // The nominal plant of the run (the rules of LADRC and the PID do not use d; the inverses' w does).

@@ -81,9 +81,9 @@ int main(int argc, char** argv) {
   }
   const std::vector<double> rates = {1e-5, 1e-4, 4.42e-4, 8.84e-4, 1.768e-3, 4.42e-3};
   std::vector<Case> cases;
-  // The paper's controller, then the improved design (play inverse at
-  // adrc::sim::kImprovedSetting), each with the paper's two observer schemes: the improved
-  // design's observers and filters are the paper's.
+  // The paper's controller, then the improved design (play inverse and super-twisting observers
+  // at adrc::sim::kImprovedSetting), each with the two observer schemes: the improved design's
+  // observers are the paper's plus the super-twisting term, which both schemes discretize.
   for (bool improved : {false, true})
     for (const char* run : {"fig10_tracking_d0.001_exp", "fig12_tracking_d0.01_exp", "fig08_tracking_d0.001"})
       for (auto scheme : {adrc::SampledDiscretization::Euler, adrc::SampledDiscretization::Implicit})

@@ -41,9 +41,10 @@ run options (defaults in brackets):
                     tuning rule's defaults (LADRC and PID told the +-10 V limit with
                     --model sampled) [paper_adrc]
   --improved        the improved design at its one setting (docs/improved.md): play_inverse
-                    with its tuned w/d and kp1 (not with --controller or the gain flags)
+                    with its tuned w/d and kp1 and super-twisting observers (not with
+                    --controller, the gain flags or --lambda-e/--lambda-x)
   --lambda-e --lambda-x L     super-twisting gains of observers (27), (28) [m^0.5/s], >= 0
-                    [0: the paper's observers] (not with ladrc or pid; with --improved too)
+                    [0: the paper's observers] (not with ladrc or pid)
   --width-ratio R   the inverse's smoothing w/d of backlash_inverse or play_inverse (with
                     --controller; [its rule's value])
   --kp1 --kd1 --kp2 --kd2 G   controller gains of (35)-(36) [158.8, 3.76, 7533, 174.7]
@@ -105,7 +106,8 @@ void print_summary(const std::string& spec_line, const adrc::sim::MonteCarloSumm
 
 int run_command(const std::vector<std::string>& args) {
   adrc::sim::MonteCarloSpec spec;
-  bool gains_set = false;  // --kp1 ... given
+  bool gains_set = false;   // --kp1 ... given
+  bool lambda_set = false;  // --lambda-e / --lambda-x given
   bool controller_set = false, improved = false;
   double width_ratio = std::numeric_limits<double>::quiet_NaN();  // --width-ratio, if given
   adrc::sim::Shard shard;
@@ -162,8 +164,10 @@ int run_command(const std::vector<std::string>& args) {
     } else if (a == "--improved") {
       improved = true;
     } else if (a == "--lambda-e") {
+      lambda_set = true;
       spec.lambda_e = parse_double(a, value());
     } else if (a == "--lambda-x") {
+      lambda_set = true;
       spec.lambda_x = parse_double(a, value());
     } else if (a == "--width-ratio") {
       width_ratio = parse_double(a, value());
@@ -201,9 +205,14 @@ int run_command(const std::vector<std::string>& args) {
     const double u_limit = spec.model == adrc::sim::MonteCarloModel::Sampled ? spec.u_limit : 0.0;
     spec.controller = adrc::sim::rule_controller(k, adrc::PlantParameters<double>{}, u_limit);
     if (improved) {
-      if (controller_set || gains_set)
-        throw adrc::invalid_argument("--improved sets the controller and kp1 itself: drop --controller and --kp1/--kd1/--kp2/--kd2");
-      adrc::sim::apply_improved(spec.controller, spec.gains);
+      if (controller_set || gains_set || lambda_set)
+        throw adrc::invalid_argument(
+            "--improved sets the controller, kp1 and the super-twisting gains itself: drop --controller, "
+            "--kp1/--kd1/--kp2/--kd2 and --lambda-e/--lambda-x");
+      adrc::ObserverGains<double> observer;
+      adrc::sim::apply_improved(spec.controller, spec.gains, observer);
+      spec.lambda_e = observer.lambda_e;
+      spec.lambda_x = observer.lambda_x;
     }
     if (!std::isnan(width_ratio)) {
       if (improved) throw adrc::invalid_argument("--improved sets the width itself: drop --width-ratio");

@@ -1,19 +1,20 @@
 // The improved design (docs/improved.md): the paper's cascade with the hysteresis-aware
-// backlash inverse (adrc/play_inverse_adrc.hpp) at the one setting of all 8 runs
-// (adrc::sim::kImprovedSetting), full 60 s runs at the reproduction's solver settings. Each run
-// is simulated once and checked for both of the following.
+// backlash inverse (adrc/play_inverse_adrc.hpp) and super-twisting observers at the one setting
+// of all 8 runs (adrc::sim::kImprovedSetting), full 60 s runs at the reproduction's solver
+// settings. Each run is simulated once and checked for both of the following.
 //
 // Regression: every phase's max|e1| against the values stored below, produced by this code
 // (`build/examples/<run> --improved`). Tolerances from a measured sensitivity, not chosen to
-// pass: perturbing kp1 by ±1e-9, ±2e-9 (relative) moves the CVODE bands by < 0.1 % (fig11's
-// uncompensated 3.5e-6 m band by 2.6 %, fig13's Γ̃+Ψ̃ band by 0.6 %) but the compensated bands of
-// the experiment emulations by up to ±18 % (exact sign, play-operator truth, 6e6 samples: the
-// compensated loop is sensitive at the rounding level). Hence 1 % (3 % for those two) on the
-// simulations, 1 % on the emulations' uncompensated phase and 35 % on their compensated ones.
+// pass: perturbing kp1 by ±1e-9, ±2e-9 (relative) moves the CVODE bands by < 0.5 % (fig11's
+// uncompensated 4.0e-5 m band by 1.4 %) but the compensated bands of the experiment emulations
+// by up to 20 % (fig10_exp's last phase; exact sign, play-operator truth, 6e6 samples: the
+// compensated loop is sensitive at the rounding level). Hence 1 % on the simulations (5 % on
+// fig11's uncompensated band), 1 % on the emulations' uncompensated phase and 35 % on their
+// compensated ones.
 //
-// Properties on the d = 0.01 m runs (independent of the values stored below): where the gap's
-// hysteresis or the tracking motion matters (fig09, fig12_exp, fig13_exp) the inverse stage
-// lowers the band at least 5× from no compensation; and on all four the improved design's
+// Properties on the d = 0.01 m runs (independent of the values stored below): the inverse stage
+// lowers the band from no compensation, at least 5× where the gap's hysteresis or the tracking
+// motion matters (fig09, fig12_exp, fig13_exp); and on all four the improved design's
 // compensated bands are below half the paper's controller's in the same phases — the Γ̃ stage
 // that raised the error (docs/limit_cycle.md). The paper's bands are the reproduction's, as
 // stored by tests/regression_test.cpp (simulations) and measured by the same code for the
@@ -38,14 +39,14 @@ struct Stored {
 };
 
 const Stored kStored[] = {
-    {"fig08_tracking_d0.001", {2.79514e-04, 6.76309e-05, 5.93864e-05}, {0, 0, 0}},
-    {"fig09_tracking_d0.01", {2.18758e-03, 2.96166e-04, 2.99562e-04}, {2.54027e-3, 3.48720e-3, 2.90695e-3}},
-    {"fig11_regulation_d0.001", {3.34457e-05, 3.77599e-06, 4.43792e-06}, {0, 0, 0}},
-    {"fig13_regulation_d0.01", {2.64168e-04, 6.41120e-04, 5.36548e-04}, {1.02826e-3, 3.45353e-3, 2.86897e-3}},
-    {"fig10_tracking_d0.001_exp", {5.27349e-04, 6.16976e-05, 6.69281e-05}, {0, 0, 0}},
-    {"fig11_regulation_d0.001_exp", {5.14659e-04, 7.63892e-05, 8.37415e-05}, {0, 0, 0}},
-    {"fig12_tracking_d0.01_exp", {5.12256e-03, 5.26155e-04, 4.79145e-04}, {5.44243e-3, 2.90665e-3, 2.51150e-3}},
-    {"fig13_regulation_d0.01_exp", {5.10671e-03, 5.01057e-04, 4.11721e-04}, {5.42271e-3, 2.90929e-3, 2.50946e-3}},
+    {"fig08_tracking_d0.001", {2.06019e-04, 8.14106e-05, 8.17957e-05}, {0, 0, 0}},
+    {"fig09_tracking_d0.01", {1.61134e-03, 2.45863e-04, 2.44307e-04}, {2.54027e-3, 3.48720e-3, 2.90695e-3}},
+    {"fig11_regulation_d0.001", {4.01588e-05, 6.39789e-06, 1.64964e-05}, {0, 0, 0}},
+    {"fig13_regulation_d0.01", {5.96780e-04, 2.39377e-04, 1.88110e-04}, {1.02826e-3, 3.45353e-3, 2.86897e-3}},
+    {"fig10_tracking_d0.001_exp", {5.03056e-04, 9.65009e-05, 7.87727e-05}, {0, 0, 0}},
+    {"fig11_regulation_d0.001_exp", {4.70176e-04, 1.09125e-04, 1.06058e-04}, {0, 0, 0}},
+    {"fig12_tracking_d0.01_exp", {4.63744e-03, 4.72251e-04, 4.37013e-04}, {5.44243e-3, 2.90665e-3, 2.51150e-3}},
+    {"fig13_regulation_d0.01_exp", {4.62446e-03, 4.53245e-04, 3.98119e-04}, {5.42271e-3, 2.90929e-3, 2.50946e-3}},
 };
 
 class Improved : public ::testing::TestWithParam<Stored> {};
@@ -58,15 +59,15 @@ TEST_P(Improved, PhaseBandsAndTheCompensationStage) {
   const auto res = adrc::sim::run_improved(meta, out);
   EXPECT_EQ(res.run.name, std::string(s.run) + "_improved");
   EXPECT_EQ(res.controller.kind, adrc::sim::ControllerKind::PlayInverse);
+  EXPECT_GT(res.config.observer.lambda_x, 0.0);  // super-twisting observers
   ASSERT_EQ(res.phases.size(), 3u);
   const std::string name = s.run;
   for (int k = 0; k < 3; ++k) {
     double tol = 0.01;
     if (meta.experiment && k > 0) tol = 0.35;
-    if (name == "fig13_regulation_d0.01" && k == 2) tol = 0.03;
-    // fig11's uncompensated band depends on CVODE's step sequence (tests/regression_test.cpp):
-    // over the same five solver variants it spans 3.342e-5 … 3.479e-5 m, +4.0 % from the
-    // default's value.
+    // fig11's uncompensated band is the least converged CVODE band (1.4 % above; at the
+    // previous setting it moved by 4 % over five equally valid solver variants,
+    // tests/regression_test.cpp).
     if (name == "fig11_regulation_d0.001" && k == 0) tol = 0.05;
     EXPECT_NEAR(res.phases[k].max_abs_e1, s.e1[k], tol * s.e1[k]) << s.run << " " << res.phases[k].name;
   }
@@ -78,11 +79,9 @@ TEST_P(Improved, PhaseBandsAndTheCompensationStage) {
   // ... the improved design's compensated phases are below half the paper's.
   for (int k = 1; k < 3; ++k)
     EXPECT_LT(res.phases[k].max_abs_e1, 0.5 * s.paper[k]) << name << " phase " << res.phases[k].name;
-  // Where the gap's hysteresis or the tracking motion matters, the stage lowers the band 5×
-  // (not on fig13's smooth-model regulation: docs/improved.md).
-  if (name != "fig13_regulation_d0.01") {
-    EXPECT_LT(res.phases[1].max_abs_e1, 0.2 * res.phases[0].max_abs_e1) << name;
-  }
+  // The stage lowers the band; 5× where the gap's hysteresis or the tracking motion matters
+  // (fig13's smooth-model regulation: 2.5×, docs/improved.md).
+  EXPECT_LT(res.phases[1].max_abs_e1, (name == "fig13_regulation_d0.01" ? 0.5 : 0.2) * res.phases[0].max_abs_e1) << name;
 }
 
 INSTANTIATE_TEST_SUITE_P(PaperRuns, Improved, ::testing::ValuesIn(kStored), adrc_test::RunParamName{});

@@ -40,12 +40,14 @@ TEST(Scenario, ImprovedScenariosAreTheImprovedRuns) {
     EXPECT_EQ(s.controller.kind, ControllerKind::PlayInverse);
     EXPECT_EQ(s.gains.kp1, kImprovedSetting.kp1);
     EXPECT_EQ(s.controller.play_inverse.width_ratio, kImprovedSetting.width_ratio);
+    EXPECT_EQ(s.observer.lambda_e, kImprovedSetting.lambda_e);
+    EXPECT_EQ(s.observer.lambda_x, kImprovedSetting.lambda_x);
     s.simulation.t_final = 0.3;
     const RunResult a = run_scenario(s);
     const SolverSettings st = default_settings(run);
     adrc::ClosedLoopConfig<double> cfg = paper_config(run, st);
     ControllerSpec c;
-    apply_improved(c, cfg.gains);
+    apply_improved(c, cfg.gains, cfg.observer);
     SimulationOptions opt;
     opt.t_final = 0.3;
     const RunResult b = run_config(run, cfg, c, st, opt, RunOutput{});

@@ -181,7 +181,7 @@ inline Scenario paper_scenario(const std::string& name) { return paper_scenario(
 inline Scenario improved_scenario(const PaperRun& run) {
   Scenario s = paper_scenario(run);
   s.name = run.name + "_improved";
-  apply_improved(s.controller, s.gains);
+  apply_improved(s.controller, s.gains, s.observer);
   return s;
 }
 
