@@ -48,8 +48,10 @@ echo "Controller comparison (paper's ADRC, LADRC, PID, backlash inverse; rule de
 ./scripts/compare.sh --no-build
 # One fair tuning round of every controller (docs/tuning.md): build/tune_round/.
 ./scripts/tune_round.sh --no-build
-# The all-runs round (one setting for all 8 runs), which found the improved design's setting:
-# build/tune_round_all/ (docs/improved.md).
+# The all-runs round (one setting for all 8 runs, every controller tuned alike):
+# build/tune_round_all/ (docs/improved.md). The improved design's stored setting comes from its
+# robust round, `./scripts/tune_round.sh --all-runs --robust 20 --only play_inverse_st`
+# (≈ 35 min; not run here).
 ./scripts/tune_round.sh --no-build --all-runs
 # The improved design under ±10 % plant uncertainty (docs/improved.md): build/improved_mc/.
 ./scripts/improved_mc.sh --no-build
