@@ -23,6 +23,7 @@
 #include <benchmark/benchmark.h>
 
 #include <adrc/sampled_controller.hpp>
+#include <adrc/sim/improved.hpp>
 #include <adrc/sim/monte_carlo.hpp>
 #include <adrc/sim/paper_runs.hpp>
 
@@ -376,6 +377,16 @@ adrc::PlayInverseAdrc<double> improved_controller() {
 }
 BENCHMARK_CAPTURE(BM_LoopRhs, play_inverse, loop_of(improved_controller()))->Name("LoopRhs/play_inverse");
 BENCHMARK_CAPTURE(BM_ControllerStep, play_inverse, improved_controller())->Name("ControllerStep/play_inverse");
+// The improved design at its stored setting (adrc/sim/improved.hpp): the same structure with the
+// super-twisting observers, so the difference to play_inverse above is the λ·|e|^{1/2} terms.
+adrc::PlayInverseAdrc<double> improved_setting_controller() {
+  adrc::ClosedLoopConfig<double> c = sim::paper_config(sim::paper_run(kRun), sim::SolverSettings{});
+  sim::ControllerSpec spec;
+  sim::apply_improved(spec, c.gains, c.observer);
+  return adrc::PlayInverseAdrc<double>(c.nominal, c.gains, c.observer, c.filter, c.phi, c.schedule, spec.play_inverse);
+}
+BENCHMARK_CAPTURE(BM_LoopRhs, improved, loop_of(improved_setting_controller()))->Name("LoopRhs/improved");
+BENCHMARK_CAPTURE(BM_ControllerStep, improved, improved_setting_controller())->Name("ControllerStep/improved");
 BENCHMARK(BM_ControllerUpdate<double>)->Name("ControllerUpdate/double");
 BENCHMARK(BM_ControllerUpdate<float>)->Name("ControllerUpdate/float");
 BENCHMARK(BM_Rhs)->Name("Rhs");

@@ -468,7 +468,7 @@ const std::vector<ScenarioKey>& scenario_keys() {
     }
     v.push_back(only_for(choice<SampledDiscretization>(
         "sampled.discretization",
-        "euler: all explicit; zoh_filters: filters by ZOH; implicit: observers by backward Euler with the set-valued sign (closed form), filters by ZOH",
+        "euler: all explicit; zoh_filters: filters by ZOH; implicit: observers by backward Euler with the set-valued sign and the super-twisting term (closed form), filters by ZOH",
         {{"euler", SampledDiscretization::Euler}, {"zoh_filters", SampledDiscretization::ZohFilters},
          {"implicit", SampledDiscretization::Implicit}},
         [](Scenario& s) -> SampledDiscretization& { return s.solver.sampled.discretization; }), {SolverKind::Sampled}, "solver.kind = sampled"));
