@@ -371,22 +371,19 @@ BENCHMARK_CAPTURE(BM_LoopRhs, ladrc, loop_of(adrc::CascadedLadrc<double>{}))->Na
 BENCHMARK_CAPTURE(BM_LoopRhs, pid, loop_of(adrc::CascadedPid<double>{}))->Name("LoopRhs/pid");
 BENCHMARK_CAPTURE(BM_LoopRhs, backlash_inverse, backlash_inverse_loop())->Name("LoopRhs/backlash_inverse");
 // The improved design (docs/improved.md): the paper's controller + the play-model inverse (9 states).
-adrc::PlayInverseAdrc<double> improved_controller() {
-  const adrc::ClosedLoopConfig<double> c = sim::paper_config(sim::paper_run(kRun), sim::SolverSettings{});
-  return adrc::PlayInverseAdrc<double>(c.nominal, c.gains, c.observer, c.filter, c.phi, c.schedule);
-}
-BENCHMARK_CAPTURE(BM_LoopRhs, play_inverse, loop_of(improved_controller()))->Name("LoopRhs/play_inverse");
-BENCHMARK_CAPTURE(BM_ControllerStep, play_inverse, improved_controller())->Name("ControllerStep/play_inverse");
-// The improved design at its stored setting (adrc/sim/improved.hpp): the same structure with the
-// super-twisting observers, so the difference to play_inverse above is the λ·|e|^{1/2} terms.
-adrc::PlayInverseAdrc<double> improved_setting_controller() {
+// The play-model inverse at the paper's gains and the rule's width (play_inverse), and at the
+// improved design's stored setting (adrc/sim/improved.hpp; improved): the same structure, with
+// kp1, w/d and the super-twisting observers' λ set, so their difference is the setting's cost.
+adrc::PlayInverseAdrc<double> play_inverse_controller(bool stored_setting) {
   adrc::ClosedLoopConfig<double> c = sim::paper_config(sim::paper_run(kRun), sim::SolverSettings{});
   sim::ControllerSpec spec;
-  sim::apply_improved(spec, c.gains, c.observer);
+  if (stored_setting) sim::apply_improved(spec, c.gains, c.observer);
   return adrc::PlayInverseAdrc<double>(c.nominal, c.gains, c.observer, c.filter, c.phi, c.schedule, spec.play_inverse);
 }
-BENCHMARK_CAPTURE(BM_LoopRhs, improved, loop_of(improved_setting_controller()))->Name("LoopRhs/improved");
-BENCHMARK_CAPTURE(BM_ControllerStep, improved, improved_setting_controller())->Name("ControllerStep/improved");
+BENCHMARK_CAPTURE(BM_LoopRhs, play_inverse, loop_of(play_inverse_controller(false)))->Name("LoopRhs/play_inverse");
+BENCHMARK_CAPTURE(BM_ControllerStep, play_inverse, play_inverse_controller(false))->Name("ControllerStep/play_inverse");
+BENCHMARK_CAPTURE(BM_LoopRhs, improved, loop_of(play_inverse_controller(true)))->Name("LoopRhs/improved");
+BENCHMARK_CAPTURE(BM_ControllerStep, improved, play_inverse_controller(true))->Name("ControllerStep/improved");
 BENCHMARK(BM_ControllerUpdate<double>)->Name("ControllerUpdate/double");
 BENCHMARK(BM_ControllerUpdate<float>)->Name("ControllerUpdate/float");
 BENCHMARK(BM_Rhs)->Name("Rhs");

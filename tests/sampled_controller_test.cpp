@@ -133,10 +133,17 @@ TEST(SampledController, RejectsBadSampleTime) {
 // The implicit and explicit schemes are two discretizations of the same continuous loop: as
 // Ts → 0 their trajectories converge to each other (both are first order), on the asymmetric
 // set with a mismatched plant (integrated by RK4 with the control held over the sample).
-double implicit_vs_explicit(double h, double lambda = 0.0) {
+/// The asymmetric set with the exact sign and super-twisting gains λx = lambda, λe = 1.3·lambda
+/// (two different gains; 0: the paper's observers).
+adrc::ClosedLoopConfig<double> sign_config(double lambda) {
   adrc::ClosedLoopConfig<double> c = adrc_test::asymmetric_config({adrc::Switching::Sign, 0.0});
-  c.observer.lambda_e = 1.3 * lambda;  // two different super-twisting gains
+  c.observer.lambda_e = 1.3 * lambda;
   c.observer.lambda_x = lambda;
+  return c;
+}
+
+double implicit_vs_explicit(double h, double lambda = 0.0) {
+  const adrc::ClosedLoopConfig<double> c = sign_config(lambda);
   adrc::SampledController<double> imp(c, h, adrc::SampledDiscretization::Implicit);
   adrc::SampledController<double> exp(c, h, adrc::SampledDiscretization::Euler);
   const adrc::TwoMassPlant<double> plant(c.nominal, c.truth);
@@ -177,10 +184,8 @@ TEST(SampledController, ImplicitAndExplicitSuperTwistingConvergeAsTsShrinks) {
   EXPECT_LT(fine, 0.3 * mid);
   EXPECT_LT(fine, 1e-6);
   // And λ acts: the trajectories differ from λ = 0's by more than the discretization error.
-  adrc::ClosedLoopConfig<double> c = adrc_test::asymmetric_config({adrc::Switching::Sign, 0.0});
-  adrc::SampledController<double> plain(c, 1e-5, adrc::SampledDiscretization::Implicit);
-  c.observer.lambda_e = 1.3 * 3.198;
-  c.observer.lambda_x = 3.198;
+  const adrc::ClosedLoopConfig<double> c = sign_config(3.198);
+  adrc::SampledController<double> plain(sign_config(0.0), 1e-5, adrc::SampledDiscretization::Implicit);
   adrc::SampledController<double> st(c, 1e-5, adrc::SampledDiscretization::Implicit);
   const adrc::TwoMassPlant<double> plant(c.nominal, c.truth);
   Eigen::Vector4d xp = Eigen::Vector4d::Zero(), xs = xp;
