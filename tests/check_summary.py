@@ -4,7 +4,7 @@ keys the report scripts and users rely on, with values of the right types and ra
 
 usage: check_summary.py SUMMARY.json [...]
 Required: run, figure, d, reference, solver{kind, switching, epsilon, wall_s, and rtol for
-CVODE or ts otherwise}, gains{kp1 kd1 kp2 kd2}, observer{c1..c6 lambda_e lambda_x}, omega_c, schedule{gamma_on
+CVODE or ts otherwise}, gains{kp1 kd1 kp2 kd2 u_limit}, observer{c1..c6 lambda_e lambda_x}, omega_c, schedule{gamma_on
 psi_on}, t_final, output_dt, paper{error_after_compensation, claim}, phases[{name t0 t1
 max_abs_e1 max_abs_u max_abs_u_band tv_u_band}], and experiment{...} for the sampled solver. Extra keys
 are allowed; a missing or mistyped one fails with its name.
@@ -35,7 +35,7 @@ def check(path):
         assert "experiment" in s, f"{path}: a sampled run lacks experiment"
         for k in ("backlash", "u_max", "true_plant", "true_over_nominal", "samples"):
             assert k in s["experiment"], f"{path}: experiment lacks {k}"
-    assert set(s["gains"]) == {"kp1", "kd1", "kp2", "kd2"}, f"{path}: gains {s['gains']}"
+    assert set(s["gains"]) == {"kp1", "kd1", "kp2", "kd2", "u_limit"}, f"{path}: gains {s['gains']}"
     assert set(s["observer"]) == {"c1", "c2", "c3", "c4", "c5", "c6", "lambda_e", "lambda_x"}, f"{path}: observer {s['observer']}"
     assert all(number(v) for v in list(s["gains"].values()) + list(s["observer"].values())), f"{path}: gains"
     assert number(s["omega_c"]) and s["omega_c"] > 0, f"{path}: omega_c"

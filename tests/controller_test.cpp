@@ -8,10 +8,13 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <limits>
+#include <string>
 #include <vector>
 
 #include "adrc/cascade_analysis.hpp"
 #include "adrc/ideal_controller.hpp"
+#include "adrc/paper_adrc.hpp"
 #include "asymmetric.hpp"
 #include "eigenvalues.hpp"
 
@@ -53,6 +56,47 @@ TEST(CascadedController, LawsMatchEq35And36ByHand) {
   EXPECT_NEAR(off.x1r, x1r + 0.07 / k2m2, 1e-14);
   in.gamma_hat = in.psi_hat = 123.0;
   EXPECT_DOUBLE_EQ(c.compute(in, {false, false}).u, off.u);
+}
+
+// The commanded-voltage limit (adrc/controller.hpp): u of (36) clamped to ±u_limit, and the
+// paper's error observer (27) driven by the clamped u; a limit above |u| changes nothing.
+TEST(CascadedController, VoltageLimitClampsUAndTheErrorObserverSeesTheClampedU) {
+  const auto p = adrc_test::asymmetric_nominal();
+  ControllerGains<double> g = adrc_test::asymmetric_gains();
+  adrc::ControllerInput<double> in;
+  in.ref = {0.004, 0.009, -0.004, 0, 0};
+  in.y1 = 0.008;  // e3 ≈ 4 mm: u of (36) ≈ −11 V
+  in.y2 = 0.0035;
+  const double u_free = CascadedController<double>(p, g).compute(in, {false, false}).u;
+  ASSERT_LT(u_free, -5.0);
+  g.u_limit = 2.5;
+  EXPECT_EQ(CascadedController<double>(p, g).compute(in, {false, false}).u, -2.5);
+  in.y1 = -0.006;  // the other side: u ≫ +2.5 V
+  EXPECT_EQ(CascadedController<double>(p, g).compute(in, {false, false}).u, 2.5);
+  in.y1 = 0.008;
+  g.u_limit = 2.0 * std::abs(u_free);
+  EXPECT_EQ(CascadedController<double>(p, g).compute(in, {false, false}).u, u_free);
+
+  // (27)'s drift −(k1+k2)/m1·e3 + k2/m1·x3 − (k1+k2)/m1·x1r + ka/m1·u with u = −2.5 V
+  // (m1 = 0.55, ka = 1.31, k1 + k2 = 200.5, k2 = 69.5).
+  g.u_limit = 2.5;
+  const adrc::PaperAdrc<double> a(p, g, adrc_test::asymmetric_observer(), {}, {adrc::Switching::Sign, 0.0},
+                                  adrc::CompensationSchedule{});
+  adrc::PaperAdrc<double>::State z = adrc::PaperAdrc<double>::State::Zero();
+  const auto l = a.law(0.0, z, {in.y1, in.y2}, in.ref);
+  EXPECT_EQ(l.ctrl.u, -2.5);
+  const double drift = -200.5 / 0.55 * l.ctrl.e3 + 69.5 / 0.55 * 0.0035 - 200.5 / 0.55 * l.ctrl.x1r + 1.31 / 0.55 * -2.5;
+  EXPECT_NEAR(l.drift_e, drift, 1e-9);
+
+  for (double bad : {-1.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    g.u_limit = bad;
+    try {
+      g.validate();
+      ADD_FAILURE() << bad << " accepted";
+    } catch (const adrc::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("ControllerGains.u_limit"), std::string::npos) << e.what();
+    }
+  }
 }
 
 // The backlash inverse (adrc/controller.hpp) by hand: x1r ← x1r0 + d/2·tanh((x1r0 − x3)/w), on

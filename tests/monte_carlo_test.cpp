@@ -47,6 +47,15 @@ TEST(MonteCarlo, SampledModelIsReproducibleToo) {
   EXPECT_EQ(monte_carlo_csv(s, run_monte_carlo(s, {}, 1)), monte_carlo_csv(s, run_monte_carlo(s, {}, 2)));
 }
 
+// The study's line names the cascade's commanded-voltage limit when it is set, and only then
+// (the line of every earlier study is unchanged).
+TEST(MonteCarlo, SpecLineNamesTheCommandedVoltageLimit) {
+  MonteCarloSpec s = short_spec();
+  EXPECT_EQ(s.spec_line().find("command_u_limit"), std::string::npos);
+  s.gains.u_limit = 2.5;
+  EXPECT_NE(s.spec_line().find(" command_u_limit=2.5"), std::string::npos) << s.spec_line();
+}
+
 TEST(MonteCarlo, RunIDependsOnlyOnSeedAndI) {
   const MonteCarloSpec s = short_spec();
   const auto all = run_monte_carlo(s, {}, 2);

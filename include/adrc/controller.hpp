@@ -6,6 +6,12 @@
 // Inner stage (actuated subsystem (20)): u makes x1 track x1r,
 //   u = m1/ka·( −k2/m1·x3 + (k1+k2)/m1·x1r − Ψ̃ − kp2·e3 − kd2·ẽ4 )                       (36)
 //   e3 = x1 − x1r [m] (measured), ẽ4 [m/s] from observer (27). u in [V].
+// Commanded-voltage limit (ours, not the paper's; off by default): with gains.u_limit > 0,
+//   u ← clamp(u, −u_limit, u_limit)                                                       [V]
+// and every user of ControllerOutput::u sees the clamped value, so observer (27)'s drift is fed
+// the voltage actually commanded (adrc/paper_adrc.hpp) — the ESO anti-windup that
+// adrc/ladrc_controller.hpp uses. It is how one asks the cascade to stay under a voltage (the
+// 3 V of docs/improved.md) instead of leaving it to the amplifier's clip.
 // Γ̃, Ψ̃ [m/s²] are the filtered injections of (28), (27) (eqs. (32)–(34)); each enters only
 // when its compensation switch is on (the paper: Γ̃ from t = 20 s, Ψ̃ from t = 40 s).
 // All model coefficients are the nominal plant parameters.
@@ -34,6 +40,7 @@ struct ControllerGains {
   Scalar kd1 = Scalar(3.76);   ///< outer derivative gain [1/s], >= 0 (eq. (39))
   Scalar kp2 = Scalar(7533.0);  ///< inner proportional gain [1/s²], >= 0 (ours: ωn2 = 5·ωn1, ζ2 = 1)
   Scalar kd2 = Scalar(174.7);   ///< inner derivative gain [1/s], >= 0 (ours: ωn2 = 5·ωn1, ζ2 = 1)
+  double u_limit = 0.0;  ///< commanded-voltage limit of (36) [V], >= 0 (header comment); 0 = none (the paper)
 
   void validate() const {
     constexpr const char* w = "ControllerGains";
@@ -41,12 +48,13 @@ struct ControllerGains {
     detail::require_nonnegative(w, "kd1", kd1, "gain kd1 [1/s]");
     detail::require_nonnegative(w, "kp2", kp2, "gain kp2 [1/s^2]");
     detail::require_nonnegative(w, "kd2", kd2, "gain kd2 [1/s]");
+    detail::require_nonnegative(w, "u_limit", u_limit, "commanded-voltage limit of (36) [V]");
   }
 
   template <typename T>
   ControllerGains<T> cast() const {
     auto v = [](const Scalar& x) { return T(detail::value_of(x)); };
-    return {v(kp1), v(kd1), v(kp2), v(kd2)};
+    return {v(kp1), v(kd1), v(kp2), v(kd2), u_limit};
   }
 };
 
@@ -127,6 +135,11 @@ class CascadedController {
     }
     out.e3 = in.y1 - out.x1r;
     out.u = control(in.y2, out.x1r, out.e3, in.e4_hat, comp.psi ? in.psi_hat : Scalar(0));
+    if (g_.u_limit > 0.0) {
+      const Scalar lim = static_cast<Scalar>(g_.u_limit);
+      if (out.u > lim) out.u = lim;
+      if (out.u < -lim) out.u = -lim;
+    }
     return out;
   }
 

@@ -132,6 +132,13 @@ check 0 "wrote out/fig12_tracking_d0.01_exp.csv" -- play.json "${short[@]}" --se
 rm -f out/*
 check 2 "controller.kind = play_inverse: it applies only with controller.kind = paper_adrc or backlash_inverse" \
   -- play.json "${short[@]}" --set filter.gamma_scale=0.5 --out out
+# The cascade's commanded-voltage limit: the applied u stays within it, up to the 16-bit DAC's
+# step over ±10 V (the amplifier's limit is 10 V).
+check 0 "wrote out/fig12_tracking_d0.01_exp.csv" -- play.json "${short[@]}" --set gains.u_limit=1 --out out
+/usr/bin/python3 -c "import json,sys; s=json.load(open('out/fig12_tracking_d0.01_exp.json')); u=max(p['max_abs_u'] for p in s['phases']); sys.exit(not (s['gains']['u_limit'] == 1 and 0.99 < u <= 1 + 20 / 2**16))" ||
+  { echo "FAIL: gains.u_limit=1 did not hold max|u| at 1 V"; fails=$((fails + 1)); }
+rm -f out/*
+check 2 "gains.u_limit = -1: commanded-voltage limit of (36)" -- play.json "${short[@]}" --set gains.u_limit=-1 --out out
 check 2 "play_inverse.kappa = 0: relaxation rate" -- play.json "${short[@]}" --set play_inverse.kappa=0 --out out
 check 2 "play_inverse.width_ratio is set but has no effect" -- fig08.json "${short[@]}" --set play_inverse.width_ratio=0.2 --out out
 check 2 "LadrcParameters.omega_o" -- ladrc.json "${short[@]}" --set ladrc.omega_o=1 --out out
@@ -146,6 +153,7 @@ grep -q '"kind": "pid"' out/fig12_tracking_d0.01_exp.json || { echo "FAIL: PID s
 rm -f out/*
 check 2 "PidParameters.n_filter = 0.5" -- pid.json --set simulation.t_final=0.5 --set pid.n_filter=0.5 --out out
 check 2 "PidParameters.omega_c = 0.5: pole [rad/s] must be high enough for the nominal plant" -- pid.json --set simulation.t_final=0.5 --set pid.omega_c=0.5 --out out
+check 2 "gains.u_limit is set but has no effect" -- pid.json --set simulation.t_final=0.5 --set gains.u_limit=3 --out out
 check 2 "gains.kd2 is set but has no effect" -- pid.json --set simulation.t_final=0.5 --set gains.kd2=5 --out out
 check 2 "--controller lqr: must be one of paper_adrc|ladrc|pid|backlash_inverse" -- --print-scenario fig08_tracking_d0.001 --controller lqr
 check 2 "--controller applies only with --print-scenario" -- fig08.json --controller ladrc --out out

@@ -116,6 +116,10 @@ struct MonteCarloSpec {
                   t_final, u_limit, s.m1, s.m2, s.k1, s.k2, s.b1, s.b2, s.ka, s.d, gains.kp1,
                   gains.kd1, gains.kp2, gains.kd2);
     std::string line = buf;
+    if (gains.u_limit > 0.0) {  // the cascade's commanded-voltage limit (adrc/controller.hpp), when set
+      std::snprintf(buf, sizeof buf, " command_u_limit=%.15g", gains.u_limit);
+      line += buf;
+    }
     if (controller.kind != ControllerKind::PaperAdrc) line += std::string(" controller=") + to_string(controller.kind);
     if (controller.kind == ControllerKind::PlayInverse) {
       std::snprintf(buf, sizeof buf, " width_ratio=%.15g kappa=%.15g", controller.play_inverse.width_ratio,

@@ -461,6 +461,7 @@ inline std::string summary_json(const RunResult& r) {
   if (r.controller.kind != ControllerKind::Ladrc && r.controller.kind != ControllerKind::Pid) {
     w.key("gains").begin_object();
     w.field("kp1", c.gains.kp1).field("kd1", c.gains.kd1).field("kp2", c.gains.kp2).field("kd2", c.gains.kd2);
+    w.field("u_limit", c.gains.u_limit);
     w.end_object();
     w.key("observer").begin_object();
     w.field("c1", c.observer.c1).field("c2", c.observer.c2).field("c3", c.observer.c3);

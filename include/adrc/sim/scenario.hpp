@@ -5,7 +5,7 @@
 // Keys use the paper's symbols, grouped: plant.{m1 m2 k1 k2 b1 b2 ka d rho} (nominal, what the
 // controller uses), truth.{same} (the integrated plant; each defaults to plant.*),
 // truth.backlash, forces.{f1 f2}, reference.{kind amplitude omega level period rise},
-// gains.{kp1 kd1 kp2 kd2}, observer.{c1..c6 lambda_e lambda_x}, filter.{omega_c gamma_scale},
+// gains.{kp1 kd1 kp2 kd2 u_limit}, observer.{c1..c6 lambda_e lambda_x}, filter.{omega_c gamma_scale},
 // schedule.{gamma_on psi_on}, solver.{kind switching epsilon rtol atol_scale max_step
 // max_num_steps max_order ts}, sampled.{discretization plant_max_step encoder_resolution
 // noise_std noise_seed u_max dac_bits delay}, simulation.{t_final output_dt divergence_limit}.
@@ -397,6 +397,9 @@ const std::vector<ScenarioKey>& scenario_keys() {
                        [](Scenario& s) -> double& { return s.gains.kp2; }));
     v.push_back(number("gains.kd2", "1/s", "inner gain kd2 of (36)", C::NonNegative,
                        [](Scenario& s) -> double& { return s.gains.kd2; }));
+    v.push_back(number("gains.u_limit", "V",
+                       "commanded-voltage limit of (36) (u clamped, observer (27) fed the clamped u; 0 = none)",
+                       C::NonNegative, [](Scenario& s) -> double& { return s.gains.u_limit; }));
     const P obs[8] = {{"c1", "1/s", "observer (27) gain c1", C::NonNegative},
                       {"c2", "1/s^2", "observer (27) gain c2", C::NonNegative},
                       {"c3", "m/s^2", "observer (27) switching gain c3", C::NonNegative},
