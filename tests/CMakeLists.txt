@@ -80,6 +80,10 @@ if(TARGET adrc_sim)
 endif()
 
 # The command-line tools from the shell: exit codes, messages, no partial output.
+add_test(NAME cli.gap_crossings
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/gap_crossings_test.sh ${PROJECT_SOURCE_DIR}/scripts/gap_crossings.py
+          ${CMAKE_CURRENT_BINARY_DIR}/cli-gap-crossings)
+set_tests_properties(cli.gap_crossings PROPERTIES LABELS cli)
 if(TARGET adrc-montecarlo)
   add_test(NAME cli.montecarlo
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/montecarlo_cli_test.sh
