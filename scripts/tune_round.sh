@@ -21,6 +21,10 @@
 #   --u-max V   either round with the constraint max|u| <= V instead (the same for every
 #               controller); writes <out>_u<V>/. `--all-runs --u-max 3` asks whether one setting
 #               can serve all 8 runs within the 3 V of the fig09 and fig12_exp goals.
+#   --command-limit V  every row told to keep its command within ±V instead of leaving it to
+#               the amplifier's clip: gains.u_limit = V for the cascade rows (adrc/controller.hpp),
+#               ladrc.u_limit and pid.u_limit = V for the baselines (their anti-windups); writes
+#               <out>_cmd<V>/. `--all-runs --u-max 3 --command-limit 3` is the fair 3 V round.
 #   --robust N  the robust objective instead (adrc-tune --robust N, seed 1, ±10 %): the p90 over
 #               N seeded draws of all 8 plant parameters of the worst band, subject to the p90
 #               of max|u| <= u_max; writes <out>_robust<N>/. N·(runs) simulations per
@@ -36,6 +40,7 @@ cd "$(dirname "$0")/.."
 build=1
 all=0
 u_override=
+command_limit=
 robust=0
 only=
 algorithm=cobyla
@@ -49,6 +54,13 @@ while [ $# -gt 0 ]; do
       shift
       /usr/bin/python3 -c 'import math,sys; v=float(sys.argv[1]); sys.exit(0 if math.isfinite(v) and v > 0 else 1)' \
         "$u_override" 2>/dev/null || { echo "tune_round.sh: --u-max must be a positive voltage, not '$u_override'" >&2; exit 2; }
+      ;;
+    --command-limit)
+      [ $# -ge 2 ] || { echo "tune_round.sh: --command-limit needs a voltage" >&2; exit 2; }
+      command_limit=$2
+      shift
+      /usr/bin/python3 -c 'import math,sys; v=float(sys.argv[1]); sys.exit(0 if math.isfinite(v) and v > 0 else 1)' \
+        "$command_limit" 2>/dev/null || { echo "tune_round.sh: --command-limit must be a positive voltage, not '$command_limit'" >&2; exit 2; }
       ;;
     --robust)
       [ $# -ge 2 ] || { echo "tune_round.sh: --robust needs a number of draws" >&2; exit 2; }
@@ -67,7 +79,7 @@ while [ $# -gt 0 ]; do
       only=$2
       shift
       ;;
-    *) echo "tune_round.sh: unknown option $1 (use --no-build, --all-runs, --u-max V, --robust N, --algorithm A, --only C,...)" >&2; exit 2 ;;
+    *) echo "tune_round.sh: unknown option $1 (use --no-build, --all-runs, --u-max V, --command-limit V, --robust N, --algorithm A, --only C,...)" >&2; exit 2 ;;
   esac
   shift
 done
@@ -90,6 +102,7 @@ if [ -n "$u_override" ]; then
   u_max=$u_override
   out=${out}_u${u_max}
 fi
+[ -z "$command_limit" ] || out=${out}_cmd${command_limit}
 robust_args=()
 if [ "$robust" != 0 ]; then
   robust_args=(--robust "$robust" --seed 1)
@@ -131,10 +144,17 @@ for c in $controllers; do
   kind=$c
   [ "$c" = paper_alpha ] && kind=paper_adrc
   [ "$c" = play_inverse_st ] && kind=play_inverse
+  limit_edit=
+  if [ -n "$command_limit" ]; then
+    case "$kind" in
+      ladrc | pid) limit_edit="--set $kind.u_limit=$command_limit" ;;
+      *) limit_edit="--set gains.u_limit=$command_limit" ;;
+    esac
+  fi
   files=()
   for r in $runs; do
     # shellcheck disable=SC2086
-    "$sim" --print-scenario "$r" --controller "$kind" ${edits[$c]:-} >"$d/$r.json"
+    "$sim" --print-scenario "$r" --controller "$kind" ${edits[$c]:-} $limit_edit >"$d/$r.json"
     files+=("$d/$r.json")
   done
   echo "tune_round: $c"
