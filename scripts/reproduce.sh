@@ -53,6 +53,9 @@ echo "Controller comparison (paper's ADRC, LADRC, PID, backlash inverse; rule de
 # robust round, `./scripts/tune_round.sh --all-runs --robust 20 --only play_inverse_st`
 # (≈ 35 min; not run here).
 ./scripts/tune_round.sh --no-build --all-runs
+# The fair 3 V round (every row told the same ±3 V command limit; the fig12_exp goal's 3 V):
+# build/tune_round_all_u3_cmd3/ (docs/improved.md, ≈ 8 min).
+./scripts/tune_round.sh --no-build --all-runs --u-max 3 --command-limit 3
 # The improved design under ±10 % plant uncertainty (docs/improved.md): build/improved_mc/.
 ./scripts/improved_mc.sh --no-build
 echo
@@ -61,6 +64,6 @@ echo "Convergence: $out/convergence.md   Gain scan: $out/gain_scan.md"
 echo "Experiment ablation: $out/experiment_ablation.md"
 echo "Sample-rate sweep: build/sample_rate/table.md, build/sample_rate/sweep.png"
 echo "Controller comparison: build/compare/table.md, build/compare/figures/"
-echo "Tuning rounds: build/tune_round/table.md, build/tune_round_all/table.md"
+echo "Tuning rounds: build/tune_round/table.md, build/tune_round_all/table.md, build/tune_round_all_u3_cmd3/table.md"
 echo "Limit cycle: build/limit_cycle/limit_cycle.md"
 echo "Improved design: build/reproduce/table.md (column), build/improved_mc/table.md"
