@@ -37,6 +37,13 @@
 # A few minutes on 2 cores (the all-runs round ≈ 8 min).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# The positive, finite voltage that option $1 takes as $2 (printed), or exit 2 naming it.
+voltage_arg() {
+  [ $# -ge 2 ] || { echo "tune_round.sh: $1 needs a voltage" >&2; exit 2; }
+  /usr/bin/python3 -c 'import math,sys; v=float(sys.argv[1]); sys.exit(0 if math.isfinite(v) and v > 0 else 1)' \
+    "$2" 2>/dev/null || { echo "tune_round.sh: $1 must be a positive voltage, not '$2'" >&2; exit 2; }
+  echo "$2"
+}
 build=1
 all=0
 u_override=
@@ -49,18 +56,12 @@ while [ $# -gt 0 ]; do
     --no-build) build=0 ;;
     --all-runs) all=1 ;;
     --u-max)
-      [ $# -ge 2 ] || { echo "tune_round.sh: --u-max needs a voltage" >&2; exit 2; }
-      u_override=$2
+      u_override=$(voltage_arg "$@")
       shift
-      /usr/bin/python3 -c 'import math,sys; v=float(sys.argv[1]); sys.exit(0 if math.isfinite(v) and v > 0 else 1)' \
-        "$u_override" 2>/dev/null || { echo "tune_round.sh: --u-max must be a positive voltage, not '$u_override'" >&2; exit 2; }
       ;;
     --command-limit)
-      [ $# -ge 2 ] || { echo "tune_round.sh: --command-limit needs a voltage" >&2; exit 2; }
-      command_limit=$2
+      command_limit=$(voltage_arg "$@")
       shift
-      /usr/bin/python3 -c 'import math,sys; v=float(sys.argv[1]); sys.exit(0 if math.isfinite(v) and v > 0 else 1)' \
-        "$command_limit" 2>/dev/null || { echo "tune_round.sh: --command-limit must be a positive voltage, not '$command_limit'" >&2; exit 2; }
       ;;
     --robust)
       [ $# -ge 2 ] || { echo "tune_round.sh: --robust needs a number of draws" >&2; exit 2; }
