@@ -15,6 +15,8 @@ reference's reversals (2 per period) from a cycle of the inverse across the gap.
 import csv
 import sys
 
+COLUMNS = ("t", "x1", "x3", "u", "deflection_hat")  # read by name from the CSV header
+
 
 def main(path, d, t0, t1):
     if not (d > 0 and t1 > t0):
@@ -22,10 +24,10 @@ def main(path, d, t0, t1):
     with open(path) as fh:
         rows = csv.reader(fh)
         header = [h.split(" ")[0] for h in next(rows)]
-        missing = [c for c in ("t", "x1", "x3", "u", "deflection_hat") if c not in header]
+        missing = [c for c in COLUMNS if c not in header]
         if missing:
             sys.exit(f"gap_crossings.py: {path} has no column {', '.join(missing)} (not a play_inverse run?)")
-        col = {c: header.index(c) for c in ("t", "x1", "x3", "u", "deflection_hat")}
+        col = {c: header.index(c) for c in COLUMNS}
         side = changes = n = at_limit = 0
         u_max = 0.0
         for r in rows:

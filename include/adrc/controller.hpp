@@ -134,12 +134,8 @@ class CascadedController {
       out.x1r += p_.d / Scalar(2) * tanh((out.x1r - in.y2 + in.deflection_hat) / Scalar(inverse_.width));
     }
     out.e3 = in.y1 - out.x1r;
-    out.u = control(in.y2, out.x1r, out.e3, in.e4_hat, comp.psi ? in.psi_hat : Scalar(0));
-    if (g_.u_limit > 0.0) {
-      const Scalar lim = static_cast<Scalar>(g_.u_limit);
-      if (out.u > lim) out.u = lim;
-      if (out.u < -lim) out.u = -lim;
-    }
+    out.u = detail::clamp_limit(control(in.y2, out.x1r, out.e3, in.e4_hat, comp.psi ? in.psi_hat : Scalar(0)),
+                                g_.u_limit);
     return out;
   }
 

@@ -116,13 +116,8 @@ class CascadedLadrc {
   /// u [V] from x1r and the inner ESO's estimate (clamped to ±u_limit when it is set).
   Scalar control(const Scalar& x1r, const Eigen::Matrix<Scalar, 3, 1>& w) const {
     const Scalar& wc = p_.omega_ci;
-    const Scalar u = (wc * wc * (x1r - w(0)) - Scalar(2) * wc * w(1) - w(2)) / inner_.b0();
-    if (p_.u_limit > 0) {
-      const Scalar lim(p_.u_limit);
-      if (u > lim) return lim;
-      if (u < -lim) return -lim;
-    }
-    return u;
+    return detail::clamp_limit(Scalar((wc * wc * (x1r - w(0)) - Scalar(2) * wc * w(1) - w(2)) / inner_.b0()),
+                               p_.u_limit);
   }
 
   ControllerEval<Scalar, 6> evaluate(const Scalar& /*t*/, const State& z, const Measurement<Scalar>& y,

@@ -160,14 +160,9 @@ class CascadedPid {
     const Scalar e = ref.r - y.y2;
     l.x1r = g_.kp * e + g_.ki * z(kI) + g_.kd * (ref.rd - v3);
     l.u_raw = g_.kpi * (l.x1r - y.y1) - g_.kdi * v1;
-    l.u = l.u_raw;
+    l.u = detail::clamp_limit(l.u_raw, p_.u_limit);
     l.idot = e;
-    if (p_.u_limit > 0) {
-      const Scalar lim(p_.u_limit);
-      if (l.u > lim) l.u = lim;
-      if (l.u < -lim) l.u = -lim;
-      l.idot += (l.u - l.u_raw) * p_.omega_c / (g_.kpi * g_.ki);  // 1/Tt = ωc
-    }
+    if (p_.u_limit > 0) l.idot += (l.u - l.u_raw) * p_.omega_c / (g_.kpi * g_.ki);  // 1/Tt = ωc
     return l;
   }
 

@@ -6,7 +6,9 @@
 //   value_of(x)  the plain double value of x (recursing through nested AutoDiff);
 //   log1p(x)     Eigen 3.4's AutoDiffScalar has no log1p; d/dx log1p(x) = 1/(1+x);
 //   expm1(x)     likewise missing; d/dx expm1(x) = e^x;
-//   sign(x)      sign with sign(0) = 0, derivative 0 almost everywhere.
+//   sign(x)      sign with sign(0) = 0, derivative 0 almost everywhere;
+//   clamp_limit(x, limit)  x clamped to ±limit for limit > 0, x itself otherwise (the
+//                controllers' actuator limits, where 0 means none).
 // It does not include <unsupported/Eigen/AutoDiff>: AutoDiff types are detected by
 // their derivatives() member, so the core target depends on Eigen's core only.
 #pragma once
@@ -66,6 +68,17 @@ T sign(const T& x) {
   if (x > T(0)) return T(1);
   if (x < T(0)) return T(-1);
   return T(0);
+}
+
+/// x clamped to [−limit, limit] when limit > 0; x unchanged when limit <= 0 (no limit). The
+/// clamped value carries no derivative (AutoDiff).
+template <typename T>
+T clamp_limit(const T& x, double limit) {
+  if (!(limit > 0.0)) return x;
+  const T lim = static_cast<T>(limit);
+  if (x > lim) return lim;
+  if (x < -lim) return -lim;
+  return x;
 }
 
 }  // namespace adrc::detail
