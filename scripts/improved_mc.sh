@@ -7,10 +7,10 @@
 # p95 <= 2x nominal). About 8 min on 2 cores at MC_RUNS=100.
 #
 # A candidate instead of the stored setting (to check a tuning result before adopting it):
-#   improved_mc.sh [--no-build] --kp1 X --width-ratio W [--lambda-e L --lambda-x L] [--out DIR]
-# runs the same draws with play_inverse at that kp1 and w/d (and super-twisting observers when
-# given, λ = 0 otherwise), the nominal bands with the same edits, into DIR (default
-# build/improved_mc_candidate).
+#   improved_mc.sh [--no-build] --kp1 X --width-ratio W [--kd1 K] [--lambda-e L --lambda-x L] [--out DIR]
+# runs the same draws with play_inverse at that kp1 and w/d (kd1 the paper's 3.76 unless given;
+# super-twisting observers when given, λ = 0 otherwise), the nominal bands with the same edits,
+# into DIR (default build/improved_mc_candidate).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=1
@@ -24,10 +24,11 @@ while [ $# -gt 0 ]; do
     --no-build) build=0 ;;
     --kp1) need "$1" $#; candidate=1; mc_kp1=$2; sim_setting+=(--set "gains.kp1=$2"); shift ;;
     --width-ratio) need "$1" $#; candidate=1; mc_w=$2; sim_setting+=(--set "play_inverse.width_ratio=$2"); shift ;;
+    --kd1) need "$1" $#; candidate=1; mc_kd1=$2; shift ;;
     --lambda-e) need "$1" $#; candidate=1; mc_le=$2; shift ;;
     --lambda-x) need "$1" $#; candidate=1; mc_lx=$2; shift ;;
     --out) need "$1" $#; out=$2; shift ;;
-    *) echo "improved_mc.sh: unknown option $1 (use --no-build, --kp1, --width-ratio, --lambda-e, --lambda-x, --out)" >&2; exit 2 ;;
+    *) echo "improved_mc.sh: unknown option $1 (use --no-build, --kp1, --width-ratio, --kd1, --lambda-e, --lambda-x, --out)" >&2; exit 2 ;;
   esac
   shift
 done
@@ -36,6 +37,10 @@ if [ "$candidate" = 1 ]; then
   # λ not given is 0 in both the draws and the nominal runs (the stored setting's λ is not
   # inherited by a candidate).
   mc_setting=(--controller play_inverse --kp1 "$mc_kp1" --width-ratio "$mc_w" --lambda-e "${mc_le:-0}" --lambda-x "${mc_lx:-0}")
+  if [ -n "${mc_kd1:-}" ]; then
+    mc_setting+=(--kd1 "$mc_kd1")
+    sim_setting+=(--set "gains.kd1=$mc_kd1")
+  fi
   sim_setting+=(--set "observer.lambda_e=${mc_le:-0}" --set "observer.lambda_x=${mc_lx:-0}")
   out=${out:-build/improved_mc_candidate}
 fi

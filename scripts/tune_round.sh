@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Fair tuning rounds (docs/tuning.md, docs/improved.md): every controller gets the same
 # objective, the same algorithm (COBYLA), the same budget (BUDGET, default 40 evaluations) and
-# two parameters each, starting from its rule's defaults, with boxes fixed before the round:
+# two parameters each (three with --third-param, below), starting from its rule's defaults, with
+# boxes fixed before the round:
 #   paper_adrc        gains.kp1 [50, 400] 1/s², filter.omega_c [5, 200] rad/s
 #   ladrc             ladrc.omega_c [8, 40], ladrc.omega_ci [40, 200] rad/s
 #   pid               pid.omega_c [8, 40], pid.omega_ci [40, 200] rad/s
@@ -31,6 +32,14 @@
 #               evaluation: `--all-runs --robust 20` takes ≈ 45 s per evaluation on 2 cores.
 #   --algorithm A  every row with adrc-tune --algorithm A instead of COBYLA (e.g. direct, the
 #               global DIRECT-L); writes <out>_<A>/
+#   --third-param  every row tunes one more parameter (three each), the one its rule fixed that
+#               shapes its outer loop, boxes fixed before the round (docs/tuning.md):
+#                 cascade rows (paper_adrc, backlash_inverse, paper_alpha, play_inverse,
+#                 play_inverse_st): gains.kd1 [1, 40] 1/s, the outer loop's damping term
+#                 (the paper's 3.76, never tuned in the two-parameter rounds);
+#                 ladrc: ladrc.omega_o [40, 400] rad/s, the outer ESO's bandwidth (its rule's
+#                 5·ωc spans [40, 200] over ωc's box); pid: pid.n_filter [2, 40], the
+#                 derivative filter's ratio N (its rule's 10); writes <out>_p3/
 #   --only C,…  only these rows (a subset of the controllers below), e.g. `--only play_inverse`
 # Each controller's adrc-tune outputs and history.png go to <out>/<controller>/, the round's
 # table to <out>/table.md, every tuned setting on every run of the round to <out>/per_run.md.
@@ -49,12 +58,14 @@ all=0
 u_override=
 command_limit=
 robust=0
+third=0
 only=
 algorithm=cobyla
 while [ $# -gt 0 ]; do
   case "$1" in
     --no-build) build=0 ;;
     --all-runs) all=1 ;;
+    --third-param) third=1 ;;
     --u-max)
       u_override=$(voltage_arg "$@")
       shift
@@ -80,7 +91,7 @@ while [ $# -gt 0 ]; do
       only=$2
       shift
       ;;
-    *) echo "tune_round.sh: unknown option $1 (use --no-build, --all-runs, --u-max V, --command-limit V, --robust N, --algorithm A, --only C,...)" >&2; exit 2 ;;
+    *) echo "tune_round.sh: unknown option $1 (use --no-build, --all-runs, --u-max V, --command-limit V, --robust N, --third-param, --algorithm A, --only C,...)" >&2; exit 2 ;;
   esac
   shift
 done
@@ -104,6 +115,7 @@ if [ -n "$u_override" ]; then
   out=${out}_u${u_max}
 fi
 [ -z "$command_limit" ] || out=${out}_cmd${command_limit}
+[ "$third" = 0 ] || out=${out}_p3
 robust_args=()
 if [ "$robust" != 0 ]; then
   robust_args=(--robust "$robust" --seed 1)
@@ -130,6 +142,13 @@ declare -A params=(
   [play_inverse]="--param gains.kp1=50:400 --param play_inverse.width_ratio=0.01:0.5"
   [play_inverse_st]="--param gains.kp1=50:400 --param play_inverse.width_ratio=0.01:0.5"
 )
+if [ "$third" = 1 ]; then
+  for c in paper_adrc backlash_inverse paper_alpha play_inverse play_inverse_st; do
+    params[$c]+=" --param gains.kd1=1:40"
+  done
+  params[ladrc]+=" --param ladrc.omega_o=40:400"
+  params[pid]+=" --param pid.n_filter=2:40"
+fi
 # Scenario edits of a row beyond its controller's rule (printed into its scenario files).
 declare -A edits=(
   [play_inverse_st]="--set observer.lambda_e=4.523 --set observer.lambda_x=3.198"
