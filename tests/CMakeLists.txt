@@ -90,6 +90,12 @@ if(TARGET adrc-montecarlo)
             $<TARGET_FILE:adrc-montecarlo> ${CMAKE_CURRENT_BINARY_DIR}/cli-montecarlo)
   set_tests_properties(cli.montecarlo PROPERTIES LABELS cli TIMEOUT 300)
 endif()
+if(TARGET adrc-sim AND TARGET adrc-montecarlo)
+  add_test(NAME cli.mc_rerun
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mc_rerun_test.sh ${PROJECT_SOURCE_DIR}/scripts/mc_rerun.py
+            $<TARGET_FILE:adrc-montecarlo> $<TARGET_FILE:adrc-sim> ${CMAKE_CURRENT_BINARY_DIR}/cli-mc-rerun)
+  set_tests_properties(cli.mc_rerun PROPERTIES LABELS cli TIMEOUT 300)
+endif()
 if(TARGET adrc-tune AND TARGET adrc-sim AND TARGET adrc-montecarlo)
   add_test(NAME cli.tune
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/tune_cli_test.sh
