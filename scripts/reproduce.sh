@@ -56,6 +56,11 @@ echo "Controller comparison (paper's ADRC, LADRC, PID, backlash inverse; rule de
 # The fair 3 V round (every row told the same ±3 V command limit; the fig12_exp goal's 3 V):
 # build/tune_round_all_u3_cmd3/ (docs/improved.md, ≈ 8 min).
 ./scripts/tune_round.sh --no-build --all-runs --u-max 3 --command-limit 3
+# Both all-runs rounds again with a third parameter per row (kd1 for the cascades, LADRC's ω_o,
+# the PID's N; docs/improved.md): build/tune_round_all_p3/, build/tune_round_all_u3_cmd3_p3/
+# (≈ 9 min each).
+./scripts/tune_round.sh --no-build --all-runs --third-param
+./scripts/tune_round.sh --no-build --all-runs --u-max 3 --command-limit 3 --third-param
 # The improved design under ±10 % plant uncertainty (docs/improved.md): build/improved_mc/.
 ./scripts/improved_mc.sh --no-build
 echo
