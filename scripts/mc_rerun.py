@@ -18,7 +18,8 @@ of both (nearest rank, as the Monte Carlo summary). Without --known-gap and --se
 must give the study's band: then a mismatch is an error (exit 1), because it means the two
 paths (adrc-montecarlo's and adrc-sim's) no longer simulate the same loop.
 Bad input (a file that is not a study, a scenario of another model, sensor noise, which the
-study draws per run from its seed) exits 2 with a message that names it.
+study draws per run from its seed) exits 2 with a message that names it; a failing adrc-sim
+(e.g. an unknown --set key) exits with adrc-sim's code and message.
 """
 import argparse
 import concurrent.futures
@@ -104,7 +105,7 @@ def main():
             sets += ["--set", f"plant.d={r['d']}"]
         p = subprocess.run([sim, a.scenario, *sets, *edits, "--out", d], capture_output=True, text=True)
         if p.returncode != 0:
-            fail(f"draw {r['index']}: adrc-sim failed: {p.stderr.strip()}", 1)
+            fail(f"draw {r['index']}: adrc-sim failed: {p.stderr.strip()}", p.returncode)
         with open(os.path.join(d, f"{name}.json")) as f:
             return json.load(f)["phases"][-1]["max_abs_e1"]
 

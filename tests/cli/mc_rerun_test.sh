@@ -43,5 +43,6 @@ expect2 "is not an adrc-montecarlo study" same.json same.json --out o
 expect2 "but the study's model is 'continuous'" study.csv sampled.json --out o
 expect2 "is not a writable directory" study.csv same.json --out no/such/dir
 expect2 "--first must be >= 0" study.csv same.json --out o --first -1
+expect2 "unknown key 'bogus.key'" study.csv same.json --out o --set bogus.key=1
 [[ $fails == 0 ]] && echo "mc_rerun: all checks passed" || echo "$fails failure(s)"
 exit $((fails != 0))
