@@ -2,6 +2,7 @@
 """Reruns draws of an adrc-montecarlo study as full scenarios (adrc-sim), optionally edited.
 
     mc_rerun.py MC.csv SCENARIO.json --out DIR [--first N] [--known-gap] [--set KEY=VALUE ...]
+                [--plants-only] [--summaries-only]
 
 MC.csv is a study written by `adrc-montecarlo run` (its spec line names the run and the model);
 SCENARIO.json is a scenario of that run with the controller under study, e.g. from
@@ -12,10 +13,14 @@ simulated into DIR/draw<i>/ (CSV and summary JSON, as adrc-sim writes them).
   --known-gap   the controller is also given the drawn gap (plant.d = the true d): what a
                 perfect gap estimate would give (docs/improved.md)
   --set K=V     any further scenario edit, applied to every draw
+  --plants-only the scenario's controller need not be the study's (e.g. a baseline on the
+                study's plants): only the plants are taken from the study
+  --summaries-only  keep each draw's summary JSON, delete its CSV (≈ 10 MB per 60 s run)
 
 Prints one row per draw (true d, the study's last-phase band, the rerun's) and the p50 and p95
-of both (nearest rank, as the Monte Carlo summary). Without --known-gap and --set, the rerun
-must give the study's band: then a mismatch is an error (exit 1), because it means the two
+of both (nearest rank, as the Monte Carlo summary; a draw on which adrc-sim reports a solver
+failure, exit 3, is `diverged` and counts as an infinite band). Without --known-gap, --set and
+--plants-only, the rerun must give the study's band: then a mismatch is an error (exit 1), because it means the two
 paths (adrc-montecarlo's and adrc-sim's) no longer simulate the same loop.
 Bad input (a file that is not a study, a scenario of another model, sensor noise, which the
 study draws per run from its seed) exits 2 with a message that names it; a failing adrc-sim
@@ -74,6 +79,8 @@ def main():
     ap.add_argument("--first", type=int, default=0)
     ap.add_argument("--known-gap", action="store_true")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
+    ap.add_argument("--plants-only", action="store_true")
+    ap.add_argument("--summaries-only", action="store_true")
     a = ap.parse_args()
     if a.first < 0:
         fail(f"--first must be >= 0, not {a.first}")
@@ -104,8 +111,12 @@ def main():
         if a.known_gap:
             sets += ["--set", f"plant.d={r['d']}"]
         p = subprocess.run([sim, a.scenario, *sets, *edits, "--out", d], capture_output=True, text=True)
+        if p.returncode == 3:  # solver failure: a diverged draw, not a tool error
+            return math.inf
         if p.returncode != 0:
             fail(f"draw {r['index']}: adrc-sim failed: {p.stderr.strip()}", p.returncode)
+        if a.summaries_only:
+            os.remove(os.path.join(d, f"{name}.csv"))
         with open(os.path.join(d, f"{name}.json")) as f:
             return json.load(f)["phases"][-1]["max_abs_e1"]
 
@@ -114,11 +125,12 @@ def main():
     print(f"| draw | true d [m] | study band [m] | rerun band [m]{' (controller told d)' if a.known_gap else ''} |")
     print("|---|---|---|---|")
     for r, b in zip(rows, bands):
-        print(f"| {r['index']} | {float(r['d']):.4g} | {r['band']:.4g} | {b:.4g} |")
+        print(f"| {r['index']} | {float(r['d']):.4g} | {r['band']:.4g} | {'diverged' if math.isinf(b) else f'{b:.4g}'} |")
     study = [r['band'] for r in rows]
     print(f"draws {len(rows)}: study p50 {percentile(study, 0.5):.3g} p95 {percentile(study, 0.95):.3g} m; "
-          f"rerun p50 {percentile(bands, 0.5):.3g} p95 {percentile(bands, 0.95):.3g} m")
-    if not a.known_gap and not a.set:
+          f"rerun p50 {percentile(bands, 0.5):.3g} p95 {percentile(bands, 0.95):.3g} m, "
+          f"diverged {sum(math.isinf(b) for b in bands)}")
+    if not a.known_gap and not a.set and not a.plants_only:
         bad = [r["index"] for r, b in zip(rows, bands) if abs(b - r['band']) > 1e-9 * abs(r['band'])]
         if bad:
             fail(f"the rerun does not reproduce the study's band on draws {bad}", 1)

@@ -3,7 +3,8 @@
 # draw by draw through adrc-sim must give the study's bands (two separate code paths: the
 # study's run_config loop and adrc-sim's scenario files); a scenario that differs from the
 # study's controller (kp1 = 300) must be caught (exit 1); --known-gap changes the controller's
-# d and so the bands; bad inputs exit 2 naming the problem.
+# d; --plants-only accepts another controller; a diverging draw is counted; bad inputs exit 2
+# naming the problem.
 # usage: mc_rerun_test.sh SCRIPT ADRC_MONTECARLO ADRC_SIM WORKDIR
 set -u
 script=$1
@@ -31,6 +32,13 @@ import json, sys
 s = json.load(open("o/draw0/fig08_tracking_d0.001.json"))
 sys.exit(0 if abs(s["d"] - float(sys.argv[1])) <= 1e-12 else 1)
 PY
+out=$(/usr/bin/python3 "$script" study.csv other.json --out o --plants-only --summaries-only) || { echo "FAIL: --plants-only exit $?"; fails=$((fails + 1)); }
+[[ $out == *"diverged 0"* && -s o/draw2/fig08_tracking_d0.001.json && ! -e o/draw2/fig08_tracking_d0.001.csv ]] ||
+  { echo "FAIL: --plants-only --summaries-only: $out"; fails=$((fails + 1)); }
+# A draw that adrc-sim reports as diverged (exit 3; here a divergence limit of 1 mm) is counted, not fatal.
+out=$(/usr/bin/python3 "$script" study.csv same.json --out o --first 1 --set simulation.divergence_limit=0.001 --summaries-only) ||
+  { echo "FAIL: diverging draw: exit $?"; fails=$((fails + 1)); }
+[[ $out == *"| diverged |"* && $out == *"diverged 1"* ]] || { echo "FAIL: diverging draw: $out"; fails=$((fails + 1)); }
 expect2() {  # expect2 TEXT ARGS...: exit 2 with TEXT in the message
   local text=$1
   shift
