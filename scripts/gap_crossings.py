@@ -12,8 +12,9 @@ count, the rate per second and max|u| [V] over the window, and the share of samp
 |u| >= 9.999 V (the emulations' amplifier limit is 10 V). docs/improved.md uses it to tell the
 reference's reversals (2 per period) from a cycle of the inverse across the gap.
 """
-import csv
 import sys
+
+from run_csv import named_rows
 
 COLUMNS = ("t", "x1", "x3", "u", "deflection_hat")  # read by name from the CSV header
 
@@ -21,29 +22,22 @@ COLUMNS = ("t", "x1", "x3", "u", "deflection_hat")  # read by name from the CSV 
 def main(path, d, t0, t1):
     if not (d > 0 and t1 > t0):
         sys.exit(f"gap_crossings.py: need D > 0 and T1 > T0, got D = {d}, [{t0}, {t1}]")
-    with open(path) as fh:
-        rows = csv.reader(fh)
-        header = [h.split(" ")[0] for h in next(rows)]
-        missing = [c for c in COLUMNS if c not in header]
-        if missing:
-            sys.exit(f"gap_crossings.py: {path} has no column {', '.join(missing)} (not a play_inverse run?)")
-        col = {c: header.index(c) for c in COLUMNS}
-        side = changes = n = at_limit = 0
-        u_max = 0.0
-        for r in rows:
-            t = float(r[col["t"]])
-            if t < t0 or t > t1:
-                continue
-            q = float(r[col["x3"]]) - float(r[col["x1"]]) - float(r[col["deflection_hat"]])
-            s = 1 if q > d / 4 else (-1 if q < -d / 4 else 0)
-            if s and side and s != side:
-                changes += 1
-            if s:
-                side = s
-            u = abs(float(r[col["u"]]))
-            n += 1
-            at_limit += u >= 9.999
-            u_max = max(u_max, u)
+    side = changes = n = at_limit = 0
+    u_max = 0.0
+    for r in named_rows(path, COLUMNS, "gap_crossings.py", "not a play_inverse run?"):
+        t = r["t"]
+        if t < t0 or t > t1:
+            continue
+        q = r["x3"] - r["x1"] - r["deflection_hat"]
+        s = 1 if q > d / 4 else (-1 if q < -d / 4 else 0)
+        if s and side and s != side:
+            changes += 1
+        if s:
+            side = s
+        u = abs(r["u"])
+        n += 1
+        at_limit += u >= 9.999
+        u_max = max(u_max, u)
     if n == 0:
         sys.exit(f"gap_crossings.py: {path} has no samples in [{t0}, {t1}] s")
     print(f"{path}: {changes} side changes in [{t0:g}, {t1:g}] s ({changes / (t1 - t0):.2f}/s); "

@@ -84,6 +84,10 @@ add_test(NAME cli.gap_crossings
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/gap_crossings_test.sh ${PROJECT_SOURCE_DIR}/scripts/gap_crossings.py
           ${CMAKE_CURRENT_BINARY_DIR}/cli-gap-crossings)
 set_tests_properties(cli.gap_crossings PROPERTIES LABELS cli)
+add_test(NAME cli.gap_observability
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/gap_observability_test.sh ${PROJECT_SOURCE_DIR}/scripts/gap_observability.py
+          ${CMAKE_CURRENT_BINARY_DIR}/cli-gap-observability)
+set_tests_properties(cli.gap_observability PROPERTIES LABELS cli)
 if(TARGET adrc-montecarlo)
   add_test(NAME cli.montecarlo
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/montecarlo_cli_test.sh
