@@ -11,6 +11,7 @@
 # Default rows: paper_adrc, ladrc and pid from build/tune_round_all_robust20_rest/, paper_alpha
 # and backlash_inverse from build/tune_round_all_robust20_baselines/ (where docs/improved.md
 # keeps them), and the improved design's own robust row from build/tune_round_all_robust20/.
+# TABLE_ONLY=1 rebuilds table.md from the results already in build/baseline_mc/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 rows=("$@")
@@ -33,6 +34,7 @@ for spec in "${rows[@]}"; do
     [ -s "$dir/$row/best/$r.json" ] || { echo "baseline_mc.sh: $dir/$row/best/$r.json is missing (run its robust round first)" >&2; exit 2; }
   done
 done
+if [ "${TABLE_ONLY:-0}" != 1 ]; then
 rm -rf "$out"
 for spec in "${rows[@]}"; do
   dir=${spec%%:*}
@@ -46,15 +48,17 @@ for spec in "${rows[@]}"; do
       --plants-only --summaries-only >"$out/$row/$r.txt"
   done
 done
+fi
 rowlist=$(for spec in "${rows[@]}"; do echo "${spec#*:}"; done)
 # shellcheck disable=SC2086
 /usr/bin/python3 - "$out" "$rowlist" $runs >"$out/table.md" <<'PY'
-import json, math, sys
+import json, math, re, sys
 out, rows, runs = sys.argv[1], sys.argv[2].split(), sys.argv[3:]
-def p95_of(path):
-    line = [l for l in open(path) if l.startswith("draws ")][-1]
-    v = line.split("rerun p95 ")[1].split(" m")[0]
-    return float(v), int(line.rsplit("diverged ", 1)[1])
+def p95_of(path):  # from mc_rerun.py's last line: "... rerun p50 X p95 Y m, diverged N"
+    m = re.search(r"rerun p50 \S+ p95 (\S+) m, diverged (\d+)", open(path).read())
+    if not m:
+        sys.exit(f"baseline_mc.sh: {path} has no mc_rerun.py summary line")
+    return float(m.group(1)), int(m.group(2))
 print("p95 over the 100 draws of build/improved_mc (seed 1) / the same setting's nominal band; "
       "in brackets the p95 [m] and, if any, the diverged draws.\n")
 print("| controller (robust point) | " + " | ".join(runs) + " |")
