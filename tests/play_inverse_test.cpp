@@ -1,6 +1,8 @@
 // Tests of adrc/play_inverse_adrc.hpp on the asymmetric plant: the hysteresis-aware inverse
 // undoes the play operator (checked with adrc/play_operator.hpp, tested on its own), reduces to
-// the dead-zone baseline with p̂ = 0, follows its schedule, and its two forms update p̂ as stated.
+// the dead-zone baseline with p̂ = 0, follows its schedule, and its two forms update p̂ as stated;
+// the optional online gap estimate follows its hand-computed rate, window and bounds, scales the
+// inverse and the play model by d̂/d, is off by default, and converges on a known contact signal.
 #include "adrc/play_inverse_adrc.hpp"
 
 #include <gtest/gtest.h>
@@ -12,15 +14,16 @@
 
 namespace {
 
-adrc::PlayInverseAdrc<double> make(double width_ratio = 0.1, double kappa = 700.0, adrc::CompensationSchedule sched = {}) {
+adrc::PlayInverseAdrc<double> make(double width_ratio = 0.1, double kappa = 700.0, adrc::CompensationSchedule sched = {},
+                                   double gap_rate = 0.0, double gap_bound = 0.2) {
   const adrc::ClosedLoopConfig<double> c = adrc_test::asymmetric_config({adrc::Switching::Tanh, 1e-4});
   return adrc::PlayInverseAdrc<double>(c.nominal, c.gains, c.observer, c.filter, c.phi, sched,
-                                       adrc::PlayInverseParameters{width_ratio, kappa});
+                                       adrc::PlayInverseParameters{width_ratio, kappa, gap_rate, gap_bound});
 }
 
-adrc::PlayInverseAdrc<double>::State state(double p) {
+adrc::PlayInverseAdrc<double>::State state(double p, double gap_state = 0.0) {
   adrc::PlayInverseAdrc<double>::State z;
-  z << 1e-4, -2e-3, 3e-4, 5e-3, 0.07, -0.4, 0.3, 2.0, p;  // Γ̃ = 0.3 m/s²: must not enter x1r
+  z << 1e-4, -2e-3, 3e-4, 5e-3, 0.07, -0.4, 0.3, 2.0, p, gap_state;  // Γ̃ = 0.3 m/s²: must not enter x1r
   return z;
 }
 
@@ -127,6 +130,7 @@ TEST(PlayInverse, SampledFormAppliesTheExactOperatorThenEuler) {
     EXPECT_DOUBLE_EQ(s.u, e.u);
     for (int i = 0; i < 8; ++i) EXPECT_DOUBLE_EQ(s.next(i), z(i) + ts * e.zdot(i)) << i;
     EXPECT_DOUBLE_EQ(disc.signals(25.0, z, y, kRef).values[6], p);
+    EXPECT_DOUBLE_EQ(s.next(9), 0.0);  // the gap estimate is off by default
   }
 }
 
@@ -174,6 +178,114 @@ TEST(PlayInverse, BadParametersAreNamed) {
     EXPECT_NE(std::string(e.what()).find("kappa"), std::string::npos);
   }
   EXPECT_THROW(make().discretize(0.0), adrc::invalid_argument);
+  EXPECT_THROW(make(0.1, 700.0, {}, -1.0), adrc::invalid_argument);
+  EXPECT_THROW(make(0.1, 700.0, {}, std::nan("")), adrc::invalid_argument);
+  EXPECT_THROW(make(0.1, 700.0, {}, 1.0, 0.0), adrc::invalid_argument);
+  try {
+    make(0.1, 700.0, {}, 1.0, 1.0);
+    FAIL();
+  } catch (const adrc::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("gap_bound"), std::string::npos) << e.what();
+  }
+}
+
+// The estimate's input q = m2/k2·Γ̂ + b2/k2·x̂4 of the asymmetric nominal plant (m2 = 0.42,
+// k2 = 69.5, b2 = 2.13), written out by hand: Γ̂ = z6, x̂4 = z3 in the paper's layout.
+double q_of(const adrc::PlayInverseAdrc<double>::State& z) { return 0.42 / 69.5 * z(6) + 2.13 / 69.5 * z(3); }
+
+// A state whose q is `target` [m]: Γ̂ chosen for the fixed x̂4 of state().
+adrc::PlayInverseAdrc<double>::State with_q(double target, double gap_state = 0.0) {
+  auto z = state(0.0004, gap_state);
+  z(6) = (target - 2.13 / 69.5 * z(3)) * 69.5 / 0.42;
+  return z;
+}
+
+TEST(PlayInverseGap, RateIsTheHandComputedWindowedErrorAndZeroOutsideTheWindow) {
+  const double gamma = 2.5, h = adrc_test::asymmetric_nominal().d / 2;
+  const auto c = make(0.1, 700.0, {}, gamma);
+  const adrc::Measurement<double> y{0.0002, 0.0009};
+  for (double ratio : {1.05, 0.97, -1.02, 1.0}) {  // |q|/ĥ inside the ±10 % window (sign of q does not matter)
+    const auto z = with_q(ratio * h);
+    ASSERT_NEAR(q_of(z), ratio * h, 1e-15);
+    const double dev = (std::abs(ratio) - 1.0) * h, s = dev / (0.1 * h);
+    EXPECT_NEAR(c.evaluate(5.0, z, y, kRef).zdot(9), gamma * (1.0 - s * s) * dev, 1e-12 * h) << ratio;
+  }
+  for (double ratio : {1.12, 0.85, 0.0, -1.3})  // outside: no contact, no update
+    EXPECT_EQ(c.evaluate(5.0, with_q(ratio * h), y, kRef).zdot(9), 0.0) << ratio;
+  // Around a moved estimate ĥ = 1.1·d/2 the window moves with it.
+  const double h1 = 1.1 * h, dev = 0.04 * h1, s = 0.4;
+  EXPECT_NEAR(c.evaluate(5.0, with_q(1.04 * h1, 0.1 * h), y, kRef).zdot(9), gamma * (1 - s * s) * dev, 1e-12 * h);
+  // Off by default: zero rate even in contact.
+  EXPECT_EQ(make().evaluate(5.0, with_q(1.05 * h), y, kRef).zdot(9), 0.0);
+}
+
+TEST(PlayInverseGap, HeldFromGapUntilInBothFormsAndAnEventForTheIntegrator) {
+  const adrc::ClosedLoopConfig<double> cfg = adrc_test::asymmetric_config({adrc::Switching::Tanh, 1e-4});
+  adrc::PlayInverseParameters p{0.1, 700.0, 1.0, 0.2};
+  p.gap_until = 7.5;
+  const adrc::PlayInverseAdrc<double> c(cfg.nominal, cfg.gains, cfg.observer, cfg.filter, cfg.phi, {}, p);
+  const double h = adrc_test::asymmetric_nominal().d / 2;
+  const auto z = with_q(1.05 * h, 0.01 * h);
+  const adrc::Measurement<double> y{0.0002, 0.0009};
+  EXPECT_GT(c.evaluate(7.4, z, y, kRef).zdot(9), 0.0);
+  EXPECT_EQ(c.evaluate(7.5, z, y, kRef).zdot(9), 0.0);
+  EXPECT_EQ(c.discretize(1e-3).step(9.0, z, y, kRef).next(9), 0.01 * h);  // held
+  const auto ev = c.events(0.0, 100.0);
+  EXPECT_NE(std::find(ev.begin(), ev.end(), 7.5), ev.end());
+  p.gap_until = -1.0;
+  EXPECT_THROW(p.validate(), adrc::invalid_argument);
+}
+
+TEST(PlayInverseGap, BoundsProjectTheRateAndClampTheSampledStep) {
+  const double h = adrc_test::asymmetric_nominal().d / 2, beta = 0.15;
+  const auto c = make(0.1, 700.0, {}, 1.0, beta);
+  const adrc::Measurement<double> y{0.0002, 0.0009};
+  // At the upper bound, a q that asks for more is ignored, one that asks for less is not.
+  const double top = beta * h;
+  EXPECT_EQ(c.evaluate(5.0, with_q(1.05 * (1 + beta) * h, top), y, kRef).zdot(9), 0.0);
+  EXPECT_LT(c.evaluate(5.0, with_q(0.95 * (1 + beta) * h, top), y, kRef).zdot(9), 0.0);
+  EXPECT_EQ(c.evaluate(5.0, with_q(0.95 * (1 - beta) * h, -top), y, kRef).zdot(9), 0.0);
+  // A state beyond the bound is read as the bound.
+  EXPECT_DOUBLE_EQ(c.half_gap_hat(state(0.0, 5 * h)), (1 + beta) * h);
+  // Sampled: one Euler step of the rate, then the clamp.
+  const double ts = 1e-3;
+  const auto z = with_q(1.05 * h, 0.02 * h);
+  const double rate = c.evaluate(5.0, z, y, kRef).zdot(9);
+  ASSERT_GT(rate, 0.0);
+  EXPECT_NEAR(c.discretize(ts).step(5.0, z, y, kRef).next(9), 0.02 * h + ts * rate, 1e-18);
+  EXPECT_DOUBLE_EQ(c.discretize(1e6).step(5.0, z, y, kRef).next(9), top);  // a huge step is clamped
+}
+
+TEST(PlayInverseGap, EstimateScalesTheInverseAndThePlayModel) {
+  const double d = adrc_test::asymmetric_nominal().d, h = d / 2, w = d / 10, scale = 1.13;
+  const auto c = make(0.1, 700.0, {}, 1.0);
+  const auto z = state(0.0003, (scale - 1.0) * h);
+  const adrc::Measurement<double> y{0.0009, 0.0031};
+  const double x1r0 = unshifted(c, z, y);
+  EXPECT_NEAR(c.signals(30.0, z, y, kRef).x1r, x1r0 + scale * h * std::tanh((x1r0 - y.y2 + z(8)) / w), 1e-15);
+  EXPECT_NEAR(c.signals(30.0, z, y, kRef).values[7], scale * d, 1e-18);  // recorded d̂
+  // The sampled play operator has width 2·ĥ: Δx = p + 1.1·h is inside it, so p̂ holds.
+  const adrc::Measurement<double> y2{0.0, 0.0003 + 1.1 * h};
+  EXPECT_DOUBLE_EQ(c.discretize(1e-4).step(30.0, z, y2, kRef).next(8), 0.0003);
+  // With the nominal width it would have moved.
+  EXPECT_NE(make().discretize(1e-4).step(30.0, state(0.0003), y2, kRef).next(8), 0.0003);
+  // Continuous: the relaxation uses the estimated band.
+  EXPECT_EQ(c.evaluate(30.0, z, y2, kRef).zdot(8), 0.0);
+}
+
+TEST(PlayInverseGap, SampledEstimateConvergesToAConstantContactSignal) {
+  // A contact cluster at |q| = 1.08·d/2 (inside the window of the start): the Euler iteration
+  // of dĥ/dt = γ·ω·(|q| − ĥ) must converge to it, and the recorded d̂ to 1.08·d.
+  const double d = adrc_test::asymmetric_nominal().d, h = d / 2, ts = 1e-3;
+  const auto c = make(0.1, 700.0, {}, 4.0);
+  const auto disc = c.discretize(ts);
+  const adrc::Measurement<double> y{0.0002, 0.0009};
+  auto z = with_q(1.08 * h);
+  for (int k = 0; k < 20000; ++k) {  // 20 s at γ = 4 1/s
+    const double g = disc.step(5.0, z, y, kRef).next(9);
+    z = with_q(1.08 * h, g);  // hold q fixed, keep the estimate
+  }
+  EXPECT_NEAR(c.half_gap_hat(z), 1.08 * h, 1e-6 * h);
 }
 
 }  // namespace

@@ -78,6 +78,9 @@ struct ControllerInput {
   /// Held spring-2 deflection estimate p̂ [m] of a hysteresis-aware inverse (adrc/play_inverse_adrc.hpp);
   /// 0 = the memoryless dead-zone inverse of adrc/backlash_inverse.hpp.
   Scalar deflection_hat = Scalar(0);
+  /// d̂/d of an inverse with an online gap estimate (adrc/play_inverse_adrc.hpp) [–]; 1 = the
+  /// nominal gap.
+  Scalar gap_scale = Scalar(1);
 };
 
 template <typename Scalar = double>
@@ -131,7 +134,7 @@ class CascadedController {
     out.x1r = virtual_reference(in.ref, out.e1, out.e2_hat, comp.gamma ? in.gamma_hat : Scalar(0));
     if (inverse_.enabled() && comp.inverse) {
       using std::tanh;
-      out.x1r += p_.d / Scalar(2) * tanh((out.x1r - in.y2 + in.deflection_hat) / Scalar(inverse_.width));
+      out.x1r += p_.d * in.gap_scale / Scalar(2) * tanh((out.x1r - in.y2 + in.deflection_hat) / Scalar(inverse_.width));
     }
     out.e3 = in.y1 - out.x1r;
     out.u = detail::clamp_limit(control(in.y2, out.x1r, out.e3, in.e4_hat, comp.psi ? in.psi_hat : Scalar(0)),

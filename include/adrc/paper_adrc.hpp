@@ -144,11 +144,12 @@ class PaperAdrc {
   double gamma_scale() const { return gamma_scale_; }
 
   /// Every intermediate signal of the evaluation at (t, z, y, ref).
-  /// `deflection_hat`: p̂ [m] for a hysteresis-aware inverse (ControllerInput), else 0.
+  /// `deflection_hat`: p̂ [m] for a hysteresis-aware inverse (ControllerInput), else 0;
+  /// `gap_scale`: d̂/d of an inverse with a gap estimate (ControllerInput), else 1.
   PaperAdrcEval<Scalar> evaluate_all(const Scalar& t, const State& z, const Measurement<Scalar>& y,
-                                     const ReferenceSample<Scalar>& ref,
-                                     const Scalar& deflection_hat = Scalar(0)) const {
-    const PaperAdrcLaw<Scalar> l = law(t, z, y, ref, deflection_hat);
+                                     const ReferenceSample<Scalar>& ref, const Scalar& deflection_hat = Scalar(0),
+                                     const Scalar& gap_scale = Scalar(1)) const {
+    const PaperAdrcLaw<Scalar> l = law(t, z, y, ref, deflection_hat, gap_scale);
     PaperAdrcEval<Scalar> s;
     s.ctrl = l.ctrl;
     s.comp = l.comp;
@@ -165,7 +166,8 @@ class PaperAdrc {
 
   /// The laws and the observers' drifts at (t, z, y, ref) (PaperAdrcLaw).
   PaperAdrcLaw<Scalar> law(const Scalar& t, const State& z, const Measurement<Scalar>& y,
-                           const ReferenceSample<Scalar>& ref, const Scalar& deflection_hat = Scalar(0)) const {
+                           const ReferenceSample<Scalar>& ref, const Scalar& deflection_hat = Scalar(0),
+                           const Scalar& gap_scale = Scalar(1)) const {
     PaperAdrcLaw<Scalar> l;
     l.comp = schedule_.at(detail::value_of(t));
     ControllerInput<Scalar> in;
@@ -177,6 +179,7 @@ class PaperAdrc {
     in.gamma_hat = z(kGamma);
     in.psi_hat = z(kPsi);
     in.deflection_hat = deflection_hat;
+    in.gap_scale = gap_scale;
     l.ctrl = controller_.compute(in, l.comp);
     const Scalar u = l.ctrl.u;
     l.drift_e = -k12_m1_ * l.ctrl.e3 + k2_m1_ * y.y2 - k12_m1_ * l.ctrl.x1r + ka_m1_ * u;

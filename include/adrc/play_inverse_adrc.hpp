@@ -20,7 +20,8 @@
 // Compensation schedule: the inverse switches on at the run's Γ̃ time (it is this design's
 // backlash stage), Ψ̃ at its time; Γ̃ itself is never fed forward.
 //
-// State z (9): z0..z7 the paper's controller (adrc/paper_adrc.hpp), z8 = p̂ [m].
+// State z (10): z0..z7 the paper's controller (adrc/paper_adrc.hpp), z8 = p̂ [m], z9 = ĥ − d/2 [m]
+// (0 at the zero initial state: the estimate starts at the nominal gap).
 // Continuous form: p̂ follows the play operator as a relaxation,
 //   dp̂/dt = κ·DZ(Δx − p̂),  DZ(v) = v − clamp(v, −d/2, d/2),  κ [1/s] > 0,
 // continuous in the state (what CVODE needs) and equal to P_d up to a lag of |Δẋ|/κ in Δx.
@@ -31,6 +32,22 @@
 // millisecond sample times (docs/sample_rate.md).
 // Tuning rule (stated before any run): w = d/10 (width_ratio 0.1) as for the baseline inverse; κ = 1000 1/s,
 // ≈ 11× the inner loop's ωn2 = 89 rad/s, so that p̂'s lag is outside the loop's bandwidth.
+//
+// Online gap estimate (optional, gap_rate γ > 0; off by default). Observer (28)'s drift is
+// k2/m2·(x1 − x3), so with m2·ẍ3 = −k2·p − b2·ẋ3 its filtered injection is
+// Γ̂ ≈ k2/m2·(Δx − p) − b2/m2·ẋ3, and
+//   q = m2/k2·Γ̂ + b2/k2·x̂4 ≈ Δx − p   [m]   (nominal m2, k2, b2),
+// which is ±d/2 while the gap is in contact (the play operator) and smaller otherwise. The
+// half-gap estimate ĥ [m] follows the contact cluster of |q|, the samples within ±10 % of ĥ:
+//   dĥ/dt = γ·ω·(|q| − ĥ),  ω = max(0, 1 − ((|q| − ĥ)/(0.1·ĥ))²)   (continuous in the state),
+// projected onto [(1 − β), (1 + β)]·d/2, β = gap_bound; sampled: one explicit Euler step per
+// sample, then the clamp. d̂ = 2ĥ replaces d in the play model and in the inverse's amplitude
+// (the width w stays (w/d)·d). scripts/gap_observability.py is the offline form of the same
+// estimate (docs/improved.md). Rule (stated before any run): γ = 1 1/s (ĥ settles within a few
+// seconds of contact, slow against the loop), β = 0.2 (twice the ±10 % of the Monte Carlo).
+// gap_until > 0 [s] holds ĥ from that time on (learn, then compensate with a fixed d̂): on the
+// smooth model (4) the contact cluster of |q| = |sat(Δx)| lies below d/2 and an estimate that
+// keeps adapting drifts down with it (measured in docs/improved.md, "Online gap estimate").
 #pragma once
 
 #include <Eigen/Core>
@@ -53,10 +70,18 @@ namespace adrc {
 struct PlayInverseParameters {
   double width_ratio = 0.1;  ///< smoothing width w/d [–], > 0 (rule: 0.1)
   double kappa = 1000.0;     ///< relaxation rate κ of the continuous play model [1/s], > 0
+  double gap_rate = 0.0;     ///< adaptation rate γ of the online gap estimate [1/s], >= 0; 0 = off (rule: 1)
+  double gap_bound = 0.2;    ///< β: the estimate stays within (1 ± β)·d [–], in (0, 1) (rule: 0.2)
+  /// The estimate adapts for t < gap_until [s] and is held from then on, >= 0; 0 = always adapts.
+  double gap_until = 0.0;
 
   void validate() const {
     detail::require_positive("PlayInverseParameters", "width_ratio", width_ratio, "inverse smoothing width w/d [-]");
     detail::require_positive("PlayInverseParameters", "kappa", kappa, "play-model relaxation rate kappa [1/s]");
+    detail::require_nonnegative("PlayInverseParameters", "gap_rate", gap_rate, "gap-estimate adaptation rate [1/s]");
+    if (!(gap_bound > 0.0 && gap_bound < 1.0))
+      detail::fail("PlayInverseParameters", "gap_bound", gap_bound, "gap-estimate bound beta [-]", "in (0, 1)");
+    detail::require_nonnegative("PlayInverseParameters", "gap_until", gap_until, "gap-estimate freeze time [s], 0 = none");
   }
   /// w [m] for a nominal gap d [m].
   double width(double d) const { return width_ratio * d; }
@@ -66,13 +91,14 @@ template <typename Scalar_ = double>
 class PlayInverseAdrc {
  public:
   using Scalar = Scalar_;
-  static constexpr int kStates = 9;
-  using State = Eigen::Matrix<Scalar, 9, 1>;
+  static constexpr int kStates = 10;
+  using State = Eigen::Matrix<Scalar, 10, 1>;
   static constexpr int kDeflection = 8;
+  static constexpr int kGapHat = 9;
 
   static std::vector<std::string> signal_names() {
     return {"x3_hat [m]", "x4_hat [m/s]", "e3_hat [m]", "e4_hat [m/s]", "Gamma_hat [m/s^2]", "Psi_hat [m/s^2]",
-            "deflection_hat [m]"};
+            "deflection_hat [m]", "gap_hat [m]"};
   }
 
   /// `schedule`: the run's; its gamma_on becomes the inverse's switch-on time.
@@ -84,33 +110,67 @@ class PlayInverseAdrc {
         schedule_(schedule),
         adrc_(nominal, gains, observer, filter, phi, inner_schedule(schedule),
               BacklashInverse{p.width(detail::value_of(nominal.d))}, 1.0),
-        gap_(nominal.d),
-        half_gap_(nominal.d / Scalar(2)) {}
+        half_gap_(nominal.d / Scalar(2)),
+        m2_k2_(nominal.m2 / nominal.k2),
+        b2_k2_(nominal.b2 / nominal.k2) {}
 
   const PaperAdrc<Scalar>& paper() const { return adrc_; }
   const PlayInverseParameters& parameters() const { return p_; }
 
-  ControllerEval<Scalar, 9> evaluate(const Scalar& t, const State& z, const Measurement<Scalar>& y,
-                                     const ReferenceSample<Scalar>& ref) const {
+  ControllerEval<Scalar, 10> evaluate(const Scalar& t, const State& z, const Measurement<Scalar>& y,
+                                      const ReferenceSample<Scalar>& ref) const {
     const Scalar p = z(kDeflection);
-    const PaperAdrcEval<Scalar> e = adrc_.evaluate_all(t, z.template head<8>(), y, ref, p);
-    ControllerEval<Scalar, 9> out;
+    const Scalar h = half_gap_hat(z);
+    const PaperAdrcEval<Scalar> e = adrc_.evaluate_all(t, z.template head<8>(), y, ref, p, Scalar(h / half_gap_));
+    ControllerEval<Scalar, 10> out;
     out.u = e.ctrl.u;
     out.zdot.template head<8>() = e.zdot;
-    out.zdot(kDeflection) = Scalar(p_.kappa) * exact_dead_zone(Scalar(y.y2 - y.y1 - p), gap_);
+    out.zdot(kDeflection) = Scalar(p_.kappa) * exact_dead_zone(Scalar(y.y2 - y.y1 - p), Scalar(Scalar(2) * h));
+    out.zdot(kGapHat) = gap_rate(t, z);
     return out;
   }
 
-  RecordedSignals<7> signals(const Scalar& t, const State& z, const Measurement<Scalar>& y,
+  RecordedSignals<8> signals(const Scalar& t, const State& z, const Measurement<Scalar>& y,
                              const ReferenceSample<Scalar>& ref) const {
-    return record(adrc_.law(t, z.template head<8>(), y, ref, z(kDeflection)), z, z(kDeflection));
+    const Scalar h = half_gap_hat(z);
+    return record(adrc_.law(t, z.template head<8>(), y, ref, z(kDeflection), Scalar(h / half_gap_)), z, z(kDeflection), h);
   }
 
-  std::vector<double> events(double t0, double t1) const { return adrc_.events(t0, t1); }
+  /// The half-gap estimate ĥ [m] in state z: d/2 + z9, clamped to (1 ± β)·d/2 (header comment).
+  Scalar half_gap_hat(const State& z) const {
+    const Scalar lo = Scalar(1.0 - p_.gap_bound) * half_gap_, hi = Scalar(1.0 + p_.gap_bound) * half_gap_;
+    return std::min(hi, std::max(lo, Scalar(half_gap_ + z(kGapHat))));
+  }
+  /// q = m2/k2·Γ̂ + b2/k2·x̂4 [m], the deflection beyond the held one (header comment).
+  Scalar contact_deflection(const State& z) const {
+    using A = PaperAdrc<Scalar>;
+    return m2_k2_ * z(A::kGamma) + b2_k2_ * z(A::kX4Hat);
+  }
+  /// dĥ/dt [m/s] at time t [s] (header comment), 0 when the estimate is off, frozen
+  /// (t >= gap_until) or would leave its bounds.
+  Scalar gap_rate(const Scalar& t, const State& z) const {
+    if (!(p_.gap_rate > 0.0) || (p_.gap_until > 0.0 && detail::value_of(t) >= p_.gap_until)) return Scalar(0);
+    using std::abs;
+    const Scalar h = half_gap_hat(z);
+    const Scalar dev = abs(contact_deflection(z)) - h;
+    const Scalar s = dev / (Scalar(0.1) * h);
+    const Scalar rate = Scalar(p_.gap_rate) * std::max(Scalar(0), Scalar(Scalar(1) - s * s)) * dev;
+    const Scalar bound = Scalar(p_.gap_bound) * half_gap_;  // on z9 = ĥ − d/2, as next_gap_state clamps it
+    if ((z(kGapHat) >= bound && rate > Scalar(0)) || (z(kGapHat) <= -bound && rate < Scalar(0)))
+      return Scalar(0);
+    return rate;
+  }
+
+  std::vector<double> events(double t0, double t1) const {
+    std::vector<double> e = adrc_.events(t0, t1);
+    if (p_.gap_rate > 0.0 && p_.gap_until > 0.0 && p_.gap_until > t0 && p_.gap_until < t1)
+      e.push_back(p_.gap_until);  // the freeze
+    return e;
+  }
   double position_tolerance() const { return adrc_.position_tolerance(); }
-  Eigen::Matrix<double, 9, 1> absolute_tolerance() const {
-    Eigen::Matrix<double, 9, 1> a;
-    a << adrc_.absolute_tolerance(), adrc_.position_tolerance();
+  Eigen::Matrix<double, 10, 1> absolute_tolerance() const {
+    Eigen::Matrix<double, 10, 1> a;
+    a << adrc_.absolute_tolerance(), adrc_.position_tolerance(), adrc_.position_tolerance();
     return a;
   }
   void require_continuous(const char* who) const { adrc_.require_continuous(who); }
@@ -136,22 +196,25 @@ class PlayInverseAdrc {
                 ts)) {
       require_discretizable("PlayInverseAdrc::discretize", method, c.adrc_.phi());
     }
-    SampledEval<Scalar, 9> step(const Scalar& t, const State& z, const Measurement<Scalar>& y,
-                                const ReferenceSample<Scalar>& ref) const {
-      const Scalar p = c_.play_update(z(kDeflection), y);
+    SampledEval<Scalar, 10> step(const Scalar& t, const State& z, const Measurement<Scalar>& y,
+                                 const ReferenceSample<Scalar>& ref) const {
+      const Scalar h = c_.half_gap_hat(z);
+      const Scalar p = c_.play_update(z(kDeflection), y, h);
       Eigen::Matrix<Scalar, 8, 1> z8 = z.template head<8>();
-      const SampledStep<Scalar> e = sampled_update(c_.adrc_, zoh_, method_, ts_, t, z8, y, ref, p);
-      SampledEval<Scalar, 9> s;
+      const SampledStep<Scalar> e = sampled_update(c_.adrc_, zoh_, method_, ts_, t, z8, y, ref, p, Scalar(h / c_.half_gap_));
+      SampledEval<Scalar, 10> s;
       s.u = e.ctrl.u;
       s.next.template head<8>() = z8;
       s.next(kDeflection) = p;
+      s.next(kGapHat) = c_.next_gap_state(t, z, ts_);
       return s;
     }
     /// The signals step() computes at t_k from z_k and y_k (p̂ after this sample's update).
-    RecordedSignals<7> signals(const Scalar& t, const State& z, const Measurement<Scalar>& y,
+    RecordedSignals<8> signals(const Scalar& t, const State& z, const Measurement<Scalar>& y,
                                const ReferenceSample<Scalar>& ref) const {
-      const Scalar p = c_.play_update(z(kDeflection), y);
-      return c_.record(c_.adrc_.law(t, z.template head<8>(), y, ref, p), z, p);
+      const Scalar h = c_.half_gap_hat(z);
+      const Scalar p = c_.play_update(z(kDeflection), y, h);
+      return c_.record(c_.adrc_.law(t, z.template head<8>(), y, ref, p, Scalar(h / c_.half_gap_)), z, p, h);
     }
     SampledDiscretization discretization() const { return method_; }
 
@@ -165,10 +228,18 @@ class PlayInverseAdrc {
     return Discrete(*this, ts, method);
   }
 
-  /// The exact play operator of width d on Δx = y2 − y1, from the held value p [m].
-  Scalar play_update(const Scalar& p, const Measurement<Scalar>& y) const {
+  /// The exact play operator of width 2h on Δx = y2 − y1, from the held value p [m]; h = d/2
+  /// unless a gap estimate is given.
+  Scalar play_update(const Scalar& p, const Measurement<Scalar>& y) const { return play_update(p, y, half_gap_); }
+  Scalar play_update(const Scalar& p, const Measurement<Scalar>& y, const Scalar& h) const {
     const Scalar dx = y.y2 - y.y1;
-    return std::min(dx + half_gap_, std::max(dx - half_gap_, p));
+    return std::min(dx + h, std::max(dx - h, p));
+  }
+  /// z9 one sample of ts [s] after t [s]: an explicit Euler step of dĥ/dt, clamped (header comment).
+  Scalar next_gap_state(const Scalar& t, const State& z, const Scalar& ts) const {
+    if (!(p_.gap_rate > 0.0)) return z(kGapHat);
+    const Scalar lo = -Scalar(p_.gap_bound) * half_gap_, hi = Scalar(p_.gap_bound) * half_gap_;
+    return std::min(hi, std::max(lo, Scalar(z(kGapHat) + Scalar(ts * gap_rate(t, z)))));
   }
 
  private:
@@ -179,20 +250,22 @@ class PlayInverseAdrc {
     in.gamma_on = std::numeric_limits<double>::infinity();
     return in;
   }
-  RecordedSignals<7> record(const PaperAdrcLaw<Scalar>& l, const State& z, const Scalar& p) const {
-    RecordedSignals<7> r;
+  RecordedSignals<8> record(const PaperAdrcLaw<Scalar>& l, const State& z, const Scalar& p, const Scalar& h) const {
+    RecordedSignals<8> r;
     r.x1r = detail::value_of(l.ctrl.x1r);
     using A = PaperAdrc<Scalar>;
     constexpr int order[6] = {A::kX3Hat, A::kX4Hat, A::kE3Hat, A::kE4Hat, A::kGamma, A::kPsi};  // signal_names()
     for (std::size_t i = 0; i < 6; ++i) r.values[i] = detail::value_of(z(order[i]));
     r.values[6] = detail::value_of(p);
+    r.values[7] = detail::value_of(Scalar(2) * h);
     return r;
   }
 
   PlayInverseParameters p_;
   CompensationSchedule schedule_;
   PaperAdrc<Scalar> adrc_;
-  Scalar gap_, half_gap_;  // nominal d [m] and d/2
+  Scalar half_gap_;       // nominal d/2 [m]
+  Scalar m2_k2_, b2_k2_;  // nominal m2/k2 [s²], b2/k2 [s] of q
 };
 
 }  // namespace adrc

@@ -140,6 +140,9 @@ check 0 "wrote out/fig12_tracking_d0.01_exp.csv" -- play.json "${short[@]}" --se
 rm -f out/*
 check 2 "gains.u_limit = -1: commanded-voltage limit of (36)" -- play.json "${short[@]}" --set gains.u_limit=-1 --out out
 check 2 "play_inverse.kappa = 0: relaxation rate" -- play.json "${short[@]}" --set play_inverse.kappa=0 --out out
+check 2 "PlayInverseParameters.gap_bound = 1: gap-estimate bound beta" -- play.json "${short[@]}" --set play_inverse.gap_bound=1 --out out
+check 2 "play_inverse.gap_rate = -1" -- play.json "${short[@]}" --set play_inverse.gap_rate=-1 --out out
+check 2 "play_inverse.gap_rate is set but has no effect" -- fig08.json "${short[@]}" --set play_inverse.gap_rate=1 --out out
 check 2 "play_inverse.width_ratio is set but has no effect" -- fig08.json "${short[@]}" --set play_inverse.width_ratio=0.2 --out out
 check 2 "LadrcParameters.omega_o" -- ladrc.json "${short[@]}" --set ladrc.omega_o=1 --out out
 check 2 "ladrc.omega_ci is set but has no effect" -- fig08.json "${short[@]}" --set ladrc.omega_ci=50 --out out

@@ -376,6 +376,8 @@ inline void baseline_parameter_fields(JsonWriter& w, const ControllerSpec& c, co
     w.field("inverse_width", c.play_inverse.width(nominal.d));
     w.field("inverse_width_ratio", c.play_inverse.width_ratio);
     w.field("play_kappa", c.play_inverse.kappa).field("gamma_compensation", false);
+    w.field("gap_rate", c.play_inverse.gap_rate).field("gap_bound", c.play_inverse.gap_bound);
+    w.field("gap_until", c.play_inverse.gap_until);
   }
   if (c.kind == ControllerKind::BacklashInverse)
     w.field("inverse_width", c.inverse_width_ratio * nominal.d)
