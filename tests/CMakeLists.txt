@@ -88,6 +88,12 @@ add_test(NAME cli.gap_observability
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/gap_observability_test.sh ${PROJECT_SOURCE_DIR}/scripts/gap_observability.py
           ${CMAKE_CURRENT_BINARY_DIR}/cli-gap-observability)
 set_tests_properties(cli.gap_observability PROPERTIES LABELS cli)
+if(TARGET adrc-sim)
+  add_test(NAME cli.gap_estimate
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/gap_estimate_test.sh $<TARGET_FILE:adrc-sim>
+            ${CMAKE_CURRENT_BINARY_DIR}/cli-gap-estimate)
+  set_tests_properties(cli.gap_estimate PROPERTIES LABELS cli)
+endif()
 if(TARGET adrc-montecarlo)
   add_test(NAME cli.montecarlo
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/montecarlo_cli_test.sh
