@@ -40,6 +40,9 @@
 #                 ladrc: ladrc.omega_o [40, 400] rad/s, the outer ESO's bandwidth (its rule's
 #                 5·ωc spans [40, 200] over ωc's box); pid: pid.n_filter [2, 40], the
 #                 derivative filter's ratio N (its rule's 10); writes <out>_p3/
+#   --model-gap  as --third-param, except that the two play-inverse rows tune the model gap
+#               play_inverse.gap_scale σ [0.8, 1.3] (their gap model σ·d, adrc/play_inverse_adrc.hpp)
+#               instead of kd1; writes <out>_p3gap/
 #   --only C,…  only these rows (a subset of the controllers below), e.g. `--only play_inverse`
 # Each controller's adrc-tune outputs and history.png go to <out>/<controller>/, the round's
 # table to <out>/table.md, every tuned setting on every run of the round to <out>/per_run.md.
@@ -59,6 +62,7 @@ u_override=
 command_limit=
 robust=0
 third=0
+model_gap=0
 only=
 algorithm=cobyla
 while [ $# -gt 0 ]; do
@@ -66,6 +70,7 @@ while [ $# -gt 0 ]; do
     --no-build) build=0 ;;
     --all-runs) all=1 ;;
     --third-param) third=1 ;;
+    --model-gap) third=1; model_gap=1 ;;
     --u-max)
       u_override=$(voltage_arg "$@")
       shift
@@ -91,7 +96,7 @@ while [ $# -gt 0 ]; do
       only=$2
       shift
       ;;
-    *) echo "tune_round.sh: unknown option $1 (use --no-build, --all-runs, --u-max V, --command-limit V, --robust N, --third-param, --algorithm A, --only C,...)" >&2; exit 2 ;;
+    *) echo "tune_round.sh: unknown option $1 (use --no-build, --all-runs, --u-max V, --command-limit V, --robust N, --third-param, --model-gap, --algorithm A, --only C,...)" >&2; exit 2 ;;
   esac
   shift
 done
@@ -116,6 +121,7 @@ if [ -n "$u_override" ]; then
 fi
 [ -z "$command_limit" ] || out=${out}_cmd${command_limit}
 [ "$third" = 0 ] || out=${out}_p3
+[ "$model_gap" = 0 ] || out=${out}gap
 robust_args=()
 if [ "$robust" != 0 ]; then
   robust_args=(--robust "$robust" --seed 1)
@@ -144,7 +150,11 @@ declare -A params=(
 )
 if [ "$third" = 1 ]; then
   for c in paper_adrc backlash_inverse paper_alpha play_inverse play_inverse_st; do
-    params[$c]+=" --param gains.kd1=1:40"
+    if [ "$model_gap" = 1 ] && [[ $c == play_inverse* ]]; then
+      params[$c]+=" --param play_inverse.gap_scale=0.8:1.3"
+    else
+      params[$c]+=" --param gains.kd1=1:40"
+    fi
   done
   params[ladrc]+=" --param ladrc.omega_o=40:400"
   params[pid]+=" --param pid.n_filter=2:40"

@@ -273,6 +273,33 @@ TEST(PlayInverseGap, EstimateScalesTheInverseAndThePlayModel) {
   EXPECT_EQ(c.evaluate(30.0, z, y2, kRef).zdot(8), 0.0);
 }
 
+TEST(PlayInverseGap, ModelGapScaleIsTheSameControllerToldAWiderGap) {
+  // σ·d in the controller's model must be what a controller whose nominal d is σ·d does: the
+  // inverse, the play model (both forms) and the estimate's centre; the rest of the model alike.
+  const double sigma = 1.13;
+  const adrc::ClosedLoopConfig<double> cfg = adrc_test::asymmetric_config({adrc::Switching::Tanh, 1e-4});
+  adrc::PlayInverseParameters p{0.1, 700.0, 1.0};
+  p.gap_scale = sigma;
+  const adrc::PlayInverseAdrc<double> scaled(cfg.nominal, cfg.gains, cfg.observer, cfg.filter, cfg.phi, {}, p);
+  adrc::PlantParameters<double> wide = cfg.nominal;
+  wide.d = sigma * cfg.nominal.d;
+  const adrc::PlayInverseAdrc<double> told(wide, cfg.gains, cfg.observer, cfg.filter, cfg.phi, {},
+                                           adrc::PlayInverseParameters{0.1, 700.0, 1.0});
+  const double h = sigma * cfg.nominal.d / 2;
+  for (double x3 : {-0.004, 0.0003, 0.0003 + 1.05 * h, 0.002}) {
+    const auto z = with_q(1.04 * h, 0.01 * h);
+    const adrc::Measurement<double> y{0.0011, x3};
+    const auto a = scaled.evaluate(30.0, z, y, kRef), b = told.evaluate(30.0, z, y, kRef);
+    EXPECT_NEAR(a.u, b.u, 1e-9 * std::abs(b.u)) << x3;
+    for (int i = 0; i < 10; ++i) EXPECT_NEAR(a.zdot(i), b.zdot(i), 1e-9 * std::abs(b.zdot(i)) + 1e-15) << i;
+    const auto sa = scaled.discretize(1e-4).step(30.0, z, y, kRef), sb = told.discretize(1e-4).step(30.0, z, y, kRef);
+    for (int i = 0; i < 10; ++i) EXPECT_NEAR(sa.next(i), sb.next(i), 1e-9 * std::abs(sb.next(i)) + 1e-18) << i;
+  }
+  EXPECT_DOUBLE_EQ(scaled.half_gap_hat(state(0.0)), h);  // the estimate starts at σ·d/2
+  p.gap_scale = 0.0;
+  EXPECT_THROW(p.validate(), adrc::invalid_argument);
+}
+
 TEST(PlayInverseGap, SampledEstimateConvergesToAConstantContactSignal) {
   // A contact cluster at |q| = 1.08·d/2 (inside the window of the start): the Euler iteration
   // of dĥ/dt = γ·ω·(|q| − ĥ) must converge to it, and the recorded d̂ to 1.08·d.

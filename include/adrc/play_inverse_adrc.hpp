@@ -20,8 +20,8 @@
 // Compensation schedule: the inverse switches on at the run's Γ̃ time (it is this design's
 // backlash stage), Ψ̃ at its time; Γ̃ itself is never fed forward.
 //
-// State z (10): z0..z7 the paper's controller (adrc/paper_adrc.hpp), z8 = p̂ [m], z9 = ĥ − d/2 [m]
-// (0 at the zero initial state: the estimate starts at the nominal gap).
+// State z (10): z0..z7 the paper's controller (adrc/paper_adrc.hpp), z8 = p̂ [m], z9 = ĥ − σ·d/2 [m]
+// (0 at the zero initial state: the estimate starts at the model gap σ·d).
 // Continuous form: p̂ follows the play operator as a relaxation,
 //   dp̂/dt = κ·DZ(Δx − p̂),  DZ(v) = v − clamp(v, −d/2, d/2),  κ [1/s] > 0,
 // continuous in the state (what CVODE needs) and equal to P_d up to a lag of |Δẋ|/κ in Δx.
@@ -32,6 +32,9 @@
 // millisecond sample times (docs/sample_rate.md).
 // Tuning rule (stated before any run): w = d/10 (width_ratio 0.1) as for the baseline inverse; κ = 1000 1/s,
 // ≈ 11× the inner loop's ωn2 = 89 rad/s, so that p̂'s lag is outside the loop's bandwidth.
+// Model gap σ·d (gap_scale σ, default 1): everything above with d replaced by σ·d, w = (w/d)·σ·d.
+// σ > 1 over-compensates: the smoothed inverse stops d/2·(1 − tanh(|δ* − p̂|/w)) short of the far
+// side, and a wider model gap makes up for it (measured in docs/improved.md, "Model gap").
 //
 // Online gap estimate (optional, gap_rate γ > 0; off by default). Observer (28)'s drift is
 // k2/m2·(x1 − x3), so with m2·ẍ3 = −k2·p − b2·ẋ3 its filtered injection is
@@ -40,9 +43,9 @@
 // which is ±d/2 while the gap is in contact (the play operator) and smaller otherwise. The
 // half-gap estimate ĥ [m] follows the contact cluster of |q|, the samples within ±10 % of ĥ:
 //   dĥ/dt = γ·ω·(|q| − ĥ),  ω = max(0, 1 − ((|q| − ĥ)/(0.1·ĥ))²)   (continuous in the state),
-// projected onto [(1 − β), (1 + β)]·d/2, β = gap_bound; sampled: one explicit Euler step per
-// sample, then the clamp. d̂ = 2ĥ replaces d in the play model and in the inverse's amplitude
-// (the width w stays (w/d)·d). scripts/gap_observability.py is the offline form of the same
+// projected onto [(1 − β), (1 + β)]·σ·d/2, β = gap_bound; sampled: one explicit Euler step per
+// sample, then the clamp. d̂ = 2ĥ replaces σ·d in the play model and in the inverse's amplitude
+// (the width w stays (w/d)·σ·d). scripts/gap_observability.py is the offline form of the same
 // estimate (docs/improved.md). Rule (stated before any run): γ = 1 1/s (ĥ settles within a few
 // seconds of contact, slow against the loop), β = 0.2 (twice the ±10 % of the Monte Carlo).
 // gap_until > 0 [s] holds ĥ from that time on (learn, then compensate with a fixed d̂): on the
@@ -71,19 +74,23 @@ struct PlayInverseParameters {
   double width_ratio = 0.1;  ///< smoothing width w/d [–], > 0 (rule: 0.1)
   double kappa = 1000.0;     ///< relaxation rate κ of the continuous play model [1/s], > 0
   double gap_rate = 0.0;     ///< adaptation rate γ of the online gap estimate [1/s], >= 0; 0 = off (rule: 1)
-  double gap_bound = 0.2;    ///< β: the estimate stays within (1 ± β)·d [–], in (0, 1) (rule: 0.2)
+  double gap_bound = 0.2;    ///< β: the estimate stays within (1 ± β)·σ·d [–], in (0, 1) (rule: 0.2)
   /// The estimate adapts for t < gap_until [s] and is held from then on, >= 0; 0 = always adapts.
   double gap_until = 0.0;
+  /// σ: the controller's gap model is σ·d (play model, inverse amplitude and width, the
+  /// estimate's centre) [–], > 0; 1 = the nominal gap (header comment).
+  double gap_scale = 1.0;
 
   void validate() const {
     detail::require_positive("PlayInverseParameters", "width_ratio", width_ratio, "inverse smoothing width w/d [-]");
     detail::require_positive("PlayInverseParameters", "kappa", kappa, "play-model relaxation rate kappa [1/s]");
+    detail::require_positive("PlayInverseParameters", "gap_scale", gap_scale, "model gap over nominal gap sigma [-]");
     detail::require_nonnegative("PlayInverseParameters", "gap_rate", gap_rate, "gap-estimate adaptation rate [1/s]");
     if (!(gap_bound > 0.0 && gap_bound < 1.0))
       detail::fail("PlayInverseParameters", "gap_bound", gap_bound, "gap-estimate bound beta [-]", "in (0, 1)");
     detail::require_nonnegative("PlayInverseParameters", "gap_until", gap_until, "gap-estimate freeze time [s], 0 = none");
   }
-  /// w [m] for a nominal gap d [m].
+  /// w [m] for a model gap d [m].
   double width(double d) const { return width_ratio * d; }
 };
 
@@ -109,8 +116,9 @@ class PlayInverseAdrc {
       : p_((p.validate(), p)),
         schedule_(schedule),
         adrc_(nominal, gains, observer, filter, phi, inner_schedule(schedule),
-              BacklashInverse{p.width(detail::value_of(nominal.d))}, 1.0),
-        half_gap_(nominal.d / Scalar(2)),
+              BacklashInverse{p.width(p.gap_scale * detail::value_of(nominal.d))}, 1.0),
+        half_gap_(Scalar(p.gap_scale) * nominal.d / Scalar(2)),
+        nominal_half_gap_(nominal.d / Scalar(2)),
         m2_k2_(nominal.m2 / nominal.k2),
         b2_k2_(nominal.b2 / nominal.k2) {}
 
@@ -121,7 +129,7 @@ class PlayInverseAdrc {
                                       const ReferenceSample<Scalar>& ref) const {
     const Scalar p = z(kDeflection);
     const Scalar h = half_gap_hat(z);
-    const PaperAdrcEval<Scalar> e = adrc_.evaluate_all(t, z.template head<8>(), y, ref, p, Scalar(h / half_gap_));
+    const PaperAdrcEval<Scalar> e = adrc_.evaluate_all(t, z.template head<8>(), y, ref, p, Scalar(h / nominal_half_gap_));
     ControllerEval<Scalar, 10> out;
     out.u = e.ctrl.u;
     out.zdot.template head<8>() = e.zdot;
@@ -133,10 +141,10 @@ class PlayInverseAdrc {
   RecordedSignals<8> signals(const Scalar& t, const State& z, const Measurement<Scalar>& y,
                              const ReferenceSample<Scalar>& ref) const {
     const Scalar h = half_gap_hat(z);
-    return record(adrc_.law(t, z.template head<8>(), y, ref, z(kDeflection), Scalar(h / half_gap_)), z, z(kDeflection), h);
+    return record(adrc_.law(t, z.template head<8>(), y, ref, z(kDeflection), Scalar(h / nominal_half_gap_)), z, z(kDeflection), h);
   }
 
-  /// The half-gap estimate ĥ [m] in state z: d/2 + z9, clamped to (1 ± β)·d/2 (header comment).
+  /// The half-gap estimate ĥ [m] in state z: σ·d/2 + z9, clamped to (1 ± β)·σ·d/2 (header comment).
   Scalar half_gap_hat(const State& z) const {
     const Scalar lo = Scalar(1.0 - p_.gap_bound) * half_gap_, hi = Scalar(1.0 + p_.gap_bound) * half_gap_;
     return std::min(hi, std::max(lo, Scalar(half_gap_ + z(kGapHat))));
@@ -155,7 +163,7 @@ class PlayInverseAdrc {
     const Scalar dev = abs(contact_deflection(z)) - h;
     const Scalar s = dev / (Scalar(0.1) * h);
     const Scalar rate = Scalar(p_.gap_rate) * std::max(Scalar(0), Scalar(Scalar(1) - s * s)) * dev;
-    const Scalar bound = Scalar(p_.gap_bound) * half_gap_;  // on z9 = ĥ − d/2, as next_gap_state clamps it
+    const Scalar bound = Scalar(p_.gap_bound) * half_gap_;  // on z9 = ĥ − σ·d/2, as next_gap_state clamps it
     if ((z(kGapHat) >= bound && rate > Scalar(0)) || (z(kGapHat) <= -bound && rate < Scalar(0)))
       return Scalar(0);
     return rate;
@@ -201,7 +209,7 @@ class PlayInverseAdrc {
       const Scalar h = c_.half_gap_hat(z);
       const Scalar p = c_.play_update(z(kDeflection), y, h);
       Eigen::Matrix<Scalar, 8, 1> z8 = z.template head<8>();
-      const SampledStep<Scalar> e = sampled_update(c_.adrc_, zoh_, method_, ts_, t, z8, y, ref, p, Scalar(h / c_.half_gap_));
+      const SampledStep<Scalar> e = sampled_update(c_.adrc_, zoh_, method_, ts_, t, z8, y, ref, p, Scalar(h / c_.nominal_half_gap_));
       SampledEval<Scalar, 10> s;
       s.u = e.ctrl.u;
       s.next.template head<8>() = z8;
@@ -214,7 +222,7 @@ class PlayInverseAdrc {
                                const ReferenceSample<Scalar>& ref) const {
       const Scalar h = c_.half_gap_hat(z);
       const Scalar p = c_.play_update(z(kDeflection), y, h);
-      return c_.record(c_.adrc_.law(t, z.template head<8>(), y, ref, p, Scalar(h / c_.half_gap_)), z, p, h);
+      return c_.record(c_.adrc_.law(t, z.template head<8>(), y, ref, p, Scalar(h / c_.nominal_half_gap_)), z, p, h);
     }
     SampledDiscretization discretization() const { return method_; }
 
@@ -264,7 +272,8 @@ class PlayInverseAdrc {
   PlayInverseParameters p_;
   CompensationSchedule schedule_;
   PaperAdrc<Scalar> adrc_;
-  Scalar half_gap_;       // nominal d/2 [m]
+  Scalar half_gap_;          // the model's half gap σ·d/2 [m] (the estimate's centre)
+  Scalar nominal_half_gap_;  // d/2 [m]
   Scalar m2_k2_, b2_k2_;  // nominal m2/k2 [s²], b2/k2 [s] of q
 };
 

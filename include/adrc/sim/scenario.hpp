@@ -559,6 +559,8 @@ const std::vector<ScenarioKey>& scenario_keys() {
                       C::Positive, [](Scenario& s) -> double& { return s.controller.play_inverse.width_ratio; }));
       play_key(number("play_inverse.kappa", "1/s", "relaxation rate of the continuous play model of x3 - x1 (sampled: exact operator)",
                       C::Positive, [](Scenario& s) -> double& { return s.controller.play_inverse.kappa; }));
+      play_key(number("play_inverse.gap_scale", "-", "the controller's gap model is gap_scale*d (play model, inverse amplitude and width); 1 = the nominal gap",
+                      C::Positive, [](Scenario& s) -> double& { return s.controller.play_inverse.gap_scale; }));
       play_key(number("play_inverse.gap_rate", "1/s", "adaptation rate of the online gap estimate from q = m2/k2*Gamma_hat + b2/k2*x4_hat; 0 = off (rule 1)",
                       C::NonNegative, [](Scenario& s) -> double& { return s.controller.play_inverse.gap_rate; }));
       play_key(number("play_inverse.gap_bound", "-", "the gap estimate stays within (1 +- bound)*d, in (0, 1) (rule 0.2)",
