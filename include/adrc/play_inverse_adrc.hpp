@@ -90,8 +90,8 @@ struct PlayInverseParameters {
       detail::fail("PlayInverseParameters", "gap_bound", gap_bound, "gap-estimate bound beta [-]", "in (0, 1)");
     detail::require_nonnegative("PlayInverseParameters", "gap_until", gap_until, "gap-estimate freeze time [s], 0 = none");
   }
-  /// w [m] for a model gap d [m].
-  double width(double d) const { return width_ratio * d; }
+  /// w = (w/d)·σ·d [m] for a nominal gap d [m].
+  double width(double d) const { return width_ratio * (gap_scale * d); }
 };
 
 template <typename Scalar_ = double>
@@ -116,7 +116,7 @@ class PlayInverseAdrc {
       : p_((p.validate(), p)),
         schedule_(schedule),
         adrc_(nominal, gains, observer, filter, phi, inner_schedule(schedule),
-              BacklashInverse{p.width(p.gap_scale * detail::value_of(nominal.d))}, 1.0),
+              BacklashInverse{p.width(detail::value_of(nominal.d))}, 1.0),
         half_gap_(Scalar(p.gap_scale) * nominal.d / Scalar(2)),
         nominal_half_gap_(nominal.d / Scalar(2)),
         m2_k2_(nominal.m2 / nominal.k2),
@@ -129,7 +129,7 @@ class PlayInverseAdrc {
                                       const ReferenceSample<Scalar>& ref) const {
     const Scalar p = z(kDeflection);
     const Scalar h = half_gap_hat(z);
-    const PaperAdrcEval<Scalar> e = adrc_.evaluate_all(t, z.template head<8>(), y, ref, p, Scalar(h / nominal_half_gap_));
+    const PaperAdrcEval<Scalar> e = adrc_.evaluate_all(t, z.template head<8>(), y, ref, p, gap_ratio(h));
     ControllerEval<Scalar, 10> out;
     out.u = e.ctrl.u;
     out.zdot.template head<8>() = e.zdot;
@@ -141,14 +141,11 @@ class PlayInverseAdrc {
   RecordedSignals<8> signals(const Scalar& t, const State& z, const Measurement<Scalar>& y,
                              const ReferenceSample<Scalar>& ref) const {
     const Scalar h = half_gap_hat(z);
-    return record(adrc_.law(t, z.template head<8>(), y, ref, z(kDeflection), Scalar(h / nominal_half_gap_)), z, z(kDeflection), h);
+    return record(adrc_.law(t, z.template head<8>(), y, ref, z(kDeflection), gap_ratio(h)), z, z(kDeflection), h);
   }
 
-  /// The half-gap estimate ĥ [m] in state z: σ·d/2 + z9, clamped to (1 ± β)·σ·d/2 (header comment).
-  Scalar half_gap_hat(const State& z) const {
-    const Scalar lo = Scalar(1.0 - p_.gap_bound) * half_gap_, hi = Scalar(1.0 + p_.gap_bound) * half_gap_;
-    return std::min(hi, std::max(lo, Scalar(half_gap_ + z(kGapHat))));
-  }
+  /// The half-gap estimate ĥ [m] in state z: σ·d/2 + z9, z9 clamped to ±β·σ·d/2 (header comment).
+  Scalar half_gap_hat(const State& z) const { return half_gap_ + clamp_gap_state(z(kGapHat)); }
   /// q = m2/k2·Γ̂ + b2/k2·x̂4 [m], the deflection beyond the held one (header comment).
   Scalar contact_deflection(const State& z) const {
     using A = PaperAdrc<Scalar>;
@@ -163,7 +160,7 @@ class PlayInverseAdrc {
     const Scalar dev = abs(contact_deflection(z)) - h;
     const Scalar s = dev / (Scalar(0.1) * h);
     const Scalar rate = Scalar(p_.gap_rate) * std::max(Scalar(0), Scalar(Scalar(1) - s * s)) * dev;
-    const Scalar bound = Scalar(p_.gap_bound) * half_gap_;  // on z9 = ĥ − σ·d/2, as next_gap_state clamps it
+    const Scalar bound = gap_state_bound();
     if ((z(kGapHat) >= bound && rate > Scalar(0)) || (z(kGapHat) <= -bound && rate < Scalar(0)))
       return Scalar(0);
     return rate;
@@ -209,7 +206,7 @@ class PlayInverseAdrc {
       const Scalar h = c_.half_gap_hat(z);
       const Scalar p = c_.play_update(z(kDeflection), y, h);
       Eigen::Matrix<Scalar, 8, 1> z8 = z.template head<8>();
-      const SampledStep<Scalar> e = sampled_update(c_.adrc_, zoh_, method_, ts_, t, z8, y, ref, p, Scalar(h / c_.nominal_half_gap_));
+      const SampledStep<Scalar> e = sampled_update(c_.adrc_, zoh_, method_, ts_, t, z8, y, ref, p, c_.gap_ratio(h));
       SampledEval<Scalar, 10> s;
       s.u = e.ctrl.u;
       s.next.template head<8>() = z8;
@@ -222,7 +219,7 @@ class PlayInverseAdrc {
                                const ReferenceSample<Scalar>& ref) const {
       const Scalar h = c_.half_gap_hat(z);
       const Scalar p = c_.play_update(z(kDeflection), y, h);
-      return c_.record(c_.adrc_.law(t, z.template head<8>(), y, ref, p, Scalar(h / c_.nominal_half_gap_)), z, p, h);
+      return c_.record(c_.adrc_.law(t, z.template head<8>(), y, ref, p, c_.gap_ratio(h)), z, p, h);
     }
     SampledDiscretization discretization() const { return method_; }
 
@@ -236,9 +233,8 @@ class PlayInverseAdrc {
     return Discrete(*this, ts, method);
   }
 
-  /// The exact play operator of width 2h on Δx = y2 − y1, from the held value p [m]; h = d/2
-  /// unless a gap estimate is given.
-  Scalar play_update(const Scalar& p, const Measurement<Scalar>& y) const { return play_update(p, y, half_gap_); }
+  /// The exact play operator of width 2h on Δx = y2 − y1, from the held value p [m] (h: the
+  /// half-gap estimate, σ·d/2 when it is off).
   Scalar play_update(const Scalar& p, const Measurement<Scalar>& y, const Scalar& h) const {
     const Scalar dx = y.y2 - y.y1;
     return std::min(dx + h, std::max(dx - h, p));
@@ -246,8 +242,7 @@ class PlayInverseAdrc {
   /// z9 one sample of ts [s] after t [s]: an explicit Euler step of dĥ/dt, clamped (header comment).
   Scalar next_gap_state(const Scalar& t, const State& z, const Scalar& ts) const {
     if (!(p_.gap_rate > 0.0)) return z(kGapHat);
-    const Scalar lo = -Scalar(p_.gap_bound) * half_gap_, hi = Scalar(p_.gap_bound) * half_gap_;
-    return std::min(hi, std::max(lo, Scalar(z(kGapHat) + Scalar(ts * gap_rate(t, z)))));
+    return clamp_gap_state(Scalar(z(kGapHat) + Scalar(ts * gap_rate(t, z))));
   }
 
  private:
@@ -257,6 +252,14 @@ class PlayInverseAdrc {
     in.inverse_on = s.gamma_on;
     in.gamma_on = std::numeric_limits<double>::infinity();
     return in;
+  }
+  /// d̂/d for the cascade's inverse amplitude (ControllerInput::gap_scale), from ĥ [m].
+  Scalar gap_ratio(const Scalar& h) const { return h / nominal_half_gap_; }
+  /// β·σ·d/2 [m]: the bound on z9 = ĥ − σ·d/2.
+  Scalar gap_state_bound() const { return Scalar(p_.gap_bound) * half_gap_; }
+  Scalar clamp_gap_state(const Scalar& v) const {
+    const Scalar b = gap_state_bound();
+    return std::min(b, std::max(Scalar(-b), v));
   }
   RecordedSignals<8> record(const PaperAdrcLaw<Scalar>& l, const State& z, const Scalar& p, const Scalar& h) const {
     RecordedSignals<8> r;

@@ -373,7 +373,7 @@ RunResult run_paper(const PaperRun& run, const SolverSettings& s,
 /// nothing for the paper's controller, whose parameters live in the ClosedLoopConfig.
 inline void baseline_parameter_fields(JsonWriter& w, const ControllerSpec& c, const PlantParameters<double>& nominal) {
   if (c.kind == ControllerKind::PlayInverse) {
-    w.field("inverse_width", c.play_inverse.width(c.play_inverse.gap_scale * nominal.d));
+    w.field("inverse_width", c.play_inverse.width(nominal.d));
     w.field("gap_scale", c.play_inverse.gap_scale);
     w.field("inverse_width_ratio", c.play_inverse.width_ratio);
     w.field("play_kappa", c.play_inverse.kappa).field("gamma_compensation", false);

@@ -563,7 +563,7 @@ const std::vector<ScenarioKey>& scenario_keys() {
                       C::Positive, [](Scenario& s) -> double& { return s.controller.play_inverse.gap_scale; }));
       play_key(number("play_inverse.gap_rate", "1/s", "adaptation rate of the online gap estimate from q = m2/k2*Gamma_hat + b2/k2*x4_hat; 0 = off (rule 1)",
                       C::NonNegative, [](Scenario& s) -> double& { return s.controller.play_inverse.gap_rate; }));
-      play_key(number("play_inverse.gap_bound", "-", "the gap estimate stays within (1 +- bound)*d, in (0, 1) (rule 0.2)",
+      play_key(number("play_inverse.gap_bound", "-", "the gap estimate stays within (1 +- bound)*gap_scale*d, in (0, 1) (rule 0.2)",
                       C::Positive, [](Scenario& s) -> double& { return s.controller.play_inverse.gap_bound; }));
       play_key(number("play_inverse.gap_until", "s", "the gap estimate adapts before this time and is held after it; 0 = always adapts",
                       C::NonNegative, [](Scenario& s) -> double& { return s.controller.play_inverse.gap_until; }));
