@@ -41,7 +41,7 @@ run options (defaults in brackets):
                     tuning rule's defaults (LADRC and PID told the +-10 V limit with
                     --model sampled) [paper_adrc]
   --improved        the improved design at its one setting (docs/improved.md): play_inverse
-                    with its tuned w/d and kp1 and super-twisting observers (not with
+                    with its tuned w/d, kp1 and kd1 and super-twisting observers (not with
                     --controller, the gain flags or --lambda-e/--lambda-x)
   --lambda-e --lambda-x L     super-twisting gains of observers (27), (28) [m^0.5/s], >= 0
                     [0: the paper's observers] (not with ladrc or pid)
@@ -207,7 +207,7 @@ int run_command(const std::vector<std::string>& args) {
     if (improved) {
       if (controller_set || gains_set || lambda_set)
         throw adrc::invalid_argument(
-            "--improved sets the controller, kp1 and the super-twisting gains itself: drop --controller, "
+            "--improved sets the controller, kp1, kd1 and the super-twisting gains itself: drop --controller, "
             "--kp1/--kd1/--kp2/--kd2 and --lambda-e/--lambda-x");
       adrc::ObserverGains<double> observer;
       adrc::sim::apply_improved(spec.controller, spec.gains, observer);

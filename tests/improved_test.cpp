@@ -5,11 +5,12 @@
 //
 // Regression: every phase's max|e1| against the values stored below, produced by this code
 // (`build/examples/<run> --improved`). Tolerances from a measured sensitivity, not chosen to
-// pass: perturbing kp1 by ±1e-9, ±2e-9 (relative) moves the CVODE bands by < 0.5 % (fig11's
-// uncompensated 4.0e-5 m band by 1.4 %) but the compensated bands of the experiment emulations
-// by up to 20 % (fig10_exp's last phase; exact sign, play-operator truth, 6e6 samples: the
-// compensated loop is sensitive at the rounding level). Hence 1 % on the simulations (5 % on
-// fig11's uncompensated band), 1 % on the emulations' uncompensated phase and 35 % on their
+// pass: perturbing kp1 by ±1e-9, ±2e-9 (relative) at the stored setting (2026-12-18) moves the
+// CVODE bands by < 0.7 %, except fig11's last phase (3.7 %), and the experiment emulations'
+// uncompensated bands by up to 2.2 % (fig10_exp) and their compensated ones by up to 26 %
+// (fig10_exp's inverse phase; exact sign, play-operator truth, 6e6 samples: the compensated
+// loop is sensitive at the rounding level). Hence 1 % on the simulations (5 % on fig11's
+// uncompensated and last phases), 5 % on the emulations' uncompensated phase and 35 % on their
 // compensated ones.
 //
 // Properties on the d = 0.01 m runs (independent of the values stored below): the inverse stage
@@ -39,14 +40,14 @@ struct Stored {
 };
 
 const Stored kStored[] = {
-    {"fig08_tracking_d0.001", {2.06019e-04, 8.14106e-05, 8.17957e-05}, {0, 0, 0}},
-    {"fig09_tracking_d0.01", {1.61134e-03, 2.45863e-04, 2.44307e-04}, {2.54027e-3, 3.48720e-3, 2.90695e-3}},
-    {"fig11_regulation_d0.001", {4.01588e-05, 6.39789e-06, 1.64964e-05}, {0, 0, 0}},
-    {"fig13_regulation_d0.01", {5.96780e-04, 2.39377e-04, 1.88110e-04}, {1.02826e-3, 3.45353e-3, 2.86897e-3}},
-    {"fig10_tracking_d0.001_exp", {5.03056e-04, 9.65009e-05, 7.87727e-05}, {0, 0, 0}},
-    {"fig11_regulation_d0.001_exp", {4.70176e-04, 1.09125e-04, 1.06058e-04}, {0, 0, 0}},
-    {"fig12_tracking_d0.01_exp", {4.63744e-03, 4.72251e-04, 4.37013e-04}, {5.44243e-3, 2.90665e-3, 2.51150e-3}},
-    {"fig13_regulation_d0.01_exp", {4.62446e-03, 4.53245e-04, 3.98119e-04}, {5.42271e-3, 2.90929e-3, 2.50946e-3}},
+    {"fig08_tracking_d0.001", {2.04145e-04, 8.32646e-05, 8.34234e-05}, {0, 0, 0}},
+    {"fig09_tracking_d0.01", {1.67141e-03, 1.13254e-04, 1.16280e-04}, {2.54027e-3, 3.48720e-3, 2.90695e-3}},
+    {"fig11_regulation_d0.001", {6.75847e-05, 8.30289e-05, 9.54123e-05}, {0, 0, 0}},
+    {"fig13_regulation_d0.01", {3.42558e-04, 6.41728e-05, 2.94874e-04}, {1.02826e-3, 3.45353e-3, 2.86897e-3}},
+    {"fig10_tracking_d0.001_exp", {3.48174e-04, 8.38361e-05, 1.00865e-04}, {0, 0, 0}},
+    {"fig11_regulation_d0.001_exp", {3.14226e-04, 1.06958e-04, 1.33911e-04}, {0, 0, 0}},
+    {"fig12_tracking_d0.01_exp", {2.92028e-03, 1.63248e-04, 1.97927e-04}, {5.44243e-3, 2.90665e-3, 2.51150e-3}},
+    {"fig13_regulation_d0.01_exp", {2.90422e-03, 2.21905e-04, 1.95766e-04}, {5.42271e-3, 2.90929e-3, 2.50946e-3}},
 };
 
 class Improved : public ::testing::TestWithParam<Stored> {};
@@ -64,11 +65,11 @@ TEST_P(Improved, PhaseBandsAndTheCompensationStage) {
   const std::string name = s.run;
   for (int k = 0; k < 3; ++k) {
     double tol = 0.01;
-    if (meta.experiment && k > 0) tol = 0.35;
-    // fig11's uncompensated band is the least converged CVODE band (1.4 % above; at the
-    // previous setting it moved by 4 % over five equally valid solver variants,
-    // tests/regression_test.cpp).
-    if (name == "fig11_regulation_d0.001" && k == 0) tol = 0.05;
+    if (meta.experiment) tol = k > 0 ? 0.35 : 0.05;
+    // fig11's uncompensated band is the least converged CVODE band (at an earlier setting it
+    // moved by 4 % over five equally valid solver variants, tests/regression_test.cpp); its
+    // last phase moves by 3.7 % with kp1 (above).
+    if (name == "fig11_regulation_d0.001" && k != 1) tol = 0.05;
     EXPECT_NEAR(res.phases[k].max_abs_e1, s.e1[k], tol * s.e1[k]) << s.run << " " << res.phases[k].name;
   }
   if (meta.d != 0.01) return;
@@ -80,7 +81,7 @@ TEST_P(Improved, PhaseBandsAndTheCompensationStage) {
   for (int k = 1; k < 3; ++k)
     EXPECT_LT(res.phases[k].max_abs_e1, 0.5 * s.paper[k]) << name << " phase " << res.phases[k].name;
   // The stage lowers the band; 5× where the gap's hysteresis or the tracking motion matters
-  // (fig13's smooth-model regulation: 2.5×, docs/improved.md).
+  // (fig13's smooth-model regulation: 2×; measured 5.3× at the stored setting, 2.5× at the previous one).
   EXPECT_LT(res.phases[1].max_abs_e1, (name == "fig13_regulation_d0.01" ? 0.5 : 0.2) * res.phases[0].max_abs_e1) << name;
 }
 

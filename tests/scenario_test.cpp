@@ -39,6 +39,7 @@ TEST(Scenario, ImprovedScenariosAreTheImprovedRuns) {
     EXPECT_EQ(s.name, std::string(name) + "_improved");
     EXPECT_EQ(s.controller.kind, ControllerKind::PlayInverse);
     EXPECT_EQ(s.gains.kp1, kImprovedSetting.kp1);
+    EXPECT_EQ(s.gains.kd1, kImprovedSetting.kd1);
     EXPECT_EQ(s.controller.play_inverse.width_ratio, kImprovedSetting.width_ratio);
     EXPECT_EQ(s.observer.lambda_e, kImprovedSetting.lambda_e);
     EXPECT_EQ(s.observer.lambda_x, kImprovedSetting.lambda_x);

@@ -44,11 +44,11 @@ cmp -s pid.csv whole.csv && { echo "FAIL: the PID study equals the paper control
 check 2 "apply to paper_adrc, backlash_inverse and play_inverse, not to --controller ladrc" bad.csv -- run --controller ladrc --kp1 100 --out bad.csv
 check 2 "--controller must be paper_adrc, ladrc, pid, backlash_inverse or play_inverse, got 'lqr'" bad.csv -- run --controller lqr --out bad.csv
 # The improved design: its setting in the spec line, and no second controller or gain with it.
-check 0 "controller=play_inverse width_ratio=0.0643127505680855" "" -- run "${common[@]}" --improved --out imp.csv
-head -1 imp.csv | grep -q 'kp1=346.989352115994 .*controller=play_inverse width_ratio=0.0643127505680855 kappa=1000 lambda_e=4.522999.* lambda_x=3.19' || { echo "FAIL: imp.csv spec line"; fails=$((fails + 1)); }
-check 2 "--improved sets the controller, kp1 and the super-twisting gains itself" bad.csv -- run --improved --controller pid --out bad.csv
-check 2 "--improved sets the controller, kp1 and the super-twisting gains itself" bad.csv -- run --improved --kp1 100 --out bad.csv
-check 2 "--improved sets the controller, kp1 and the super-twisting gains itself" bad.csv -- run --improved --lambda-x 1 --out bad.csv
+check 0 "controller=play_inverse width_ratio=0.02201968395" "" -- run "${common[@]}" --improved --out imp.csv
+head -1 imp.csv | grep -q 'kp1=318.9873985 kd1=8.608743401 .*controller=play_inverse width_ratio=0.02201968395 kappa=1000 lambda_e=4.522999.* lambda_x=3.19' || { echo "FAIL: imp.csv spec line"; fails=$((fails + 1)); }
+check 2 "--improved sets the controller, kp1, kd1 and the super-twisting gains itself" bad.csv -- run --improved --controller pid --out bad.csv
+check 2 "--improved sets the controller, kp1, kd1 and the super-twisting gains itself" bad.csv -- run --improved --kp1 100 --out bad.csv
+check 2 "--improved sets the controller, kp1, kd1 and the super-twisting gains itself" bad.csv -- run --improved --lambda-x 1 --out bad.csv
 # Super-twisting observers and the inverse's width: in the spec line, applied (the study
 # differs), and refused where they do not apply.
 check 0 "lambda_e=4.5229999999999997 lambda_x=3.198" "" -- run "${common[@]}" --controller play_inverse --width-ratio 0.02 \

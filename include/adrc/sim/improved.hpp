@@ -1,10 +1,11 @@
 // adrc/sim/improved.hpp — the improved design's one setting for all 8 runs (docs/improved.md):
 // the paper's cascade with the hysteresis-aware inverse (adrc/play_inverse_adrc.hpp,
 // controller.kind = play_inverse) and super-twisting observers (27), (28) (design 4,
-// adrc/sliding_mode_observer.hpp), at the values found by the robust all-runs round,
-// `./scripts/tune_round.sh --all-runs --robust 20 --only play_inverse_st` (COBYLA, 40
-// evaluations; objective the p90 over 20 seeded ±10 % plants of the worst last-phase band over
-// the 8 runs, p90 max|u| ≤ 10 V). λ is not tuned: Levant's rule λ = 1.5·sqrt(c/1.1) from each
+// adrc/sliding_mode_observer.hpp), at the values found by the three-parameter robust all-runs
+// round, `./scripts/tune_round.sh --all-runs --robust 20 --third-param --only play_inverse_st`
+// (kp1, w/d and the outer damping kd1 of (35); COBYLA, 40 evaluations; objective the p90 over
+// 20 seeded ±10 % plants of the worst last-phase band over the 8 runs, p90 max|u| ≤ 10 V), the
+// round every baseline had too (docs/improved.md, "Against every baseline"). λ is not tuned: Levant's rule λ = 1.5·sqrt(c/1.1) from each
 // observer's own c, stated before any result. Every other parameter is the paper run's. Kept
 // apart from adrc/sim/scenario.hpp so that tools which only run the design do not compile the
 // scenario-file machinery.
@@ -16,19 +17,22 @@ namespace adrc::sim {
 
 struct ImprovedSetting {
   double kp1;          ///< outer gain kp1 of (35) [1/s²]
+  double kd1;          ///< outer damping kd1 of (35) [1/s] (the paper's 3.76 until 2026-12-18)
   double width_ratio;  ///< inverse smoothing width w/d [–]
   double lambda_e;     ///< super-twisting gain of observer (27) [m^0.5/s]: 1.5·sqrt(c3/1.1), c3 = 10
   double lambda_x;     ///< super-twisting gain of observer (28) [m^0.5/s]: 1.5·sqrt(c6/1.1), c6 = 5
 };
-inline constexpr ImprovedSetting kImprovedSetting{346.9893521159944, 0.06431275056808552, 4.523, 3.198};
+//                                               kp1          kd1          w/d            λe     λx
+inline constexpr ImprovedSetting kImprovedSetting{318.9873985, 8.608743401, 0.02201968395, 4.523, 3.198};
 
-/// The improved controller (its kind and width), gains (the paper's `gains` with kp1 set) and
+/// The improved controller (its kind and width), gains (the paper's `gains` with kp1, kd1 set) and
 /// observers (the paper's `observer` with λe, λx set).
 inline void apply_improved(ControllerSpec& controller, ControllerGains<double>& gains, ObserverGains<double>& observer) {
   controller = ControllerSpec{};
   controller.kind = ControllerKind::PlayInverse;
   controller.play_inverse.width_ratio = kImprovedSetting.width_ratio;
   gains.kp1 = kImprovedSetting.kp1;
+  gains.kd1 = kImprovedSetting.kd1;
   observer.lambda_e = kImprovedSetting.lambda_e;
   observer.lambda_x = kImprovedSetting.lambda_x;
 }
