@@ -5,10 +5,10 @@
 // round, `./scripts/tune_round.sh --all-runs --robust 20 --third-param --only play_inverse_st`
 // (kp1, w/d and the outer damping kd1 of (35); COBYLA, 40 evaluations; objective the p90 over
 // 20 seeded ±10 % plants of the worst last-phase band over the 8 runs, p90 max|u| ≤ 10 V), the
-// round every baseline had too (docs/improved.md, "Against every baseline"). λ is not tuned: Levant's rule λ = 1.5·sqrt(c/1.1) from each
-// observer's own c, stated before any result. Every other parameter is the paper run's. Kept
-// apart from adrc/sim/scenario.hpp so that tools which only run the design do not compile the
-// scenario-file machinery.
+// round every baseline had too (docs/improved.md, "Against every baseline"). λ is not tuned:
+// Levant's rule λ = 1.5·sqrt(c/1.1) from each observer's own c, stated before any result. Every
+// other parameter is the paper run's. Kept apart from adrc/sim/scenario.hpp so that tools which
+// only run the design do not compile the scenario-file machinery.
 #pragma once
 
 #include "adrc/sim/paper_runs.hpp"
