@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "adrc/play_operator.hpp"
@@ -164,6 +165,71 @@ TEST(PlayInverse, ImplicitSampledFormIsConsistentWithEulerAndKeepsTheOperator) {
   } catch (const adrc::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("phi.kind"), std::string::npos) << e.what();
   }
+}
+
+// The play model's two optional force terms, by hand on the asymmetric nominal plant (m1 = 0.55,
+// m2 = 0.42, k2 = 69.5, ka = 1.31, d = 0.002): q = clamp(Δx − p̂, −d/2, d/2),
+// ψm = −k2/m1·q into observer (27)'s drift always and into (36) with Ψ̃; Γm = k2/m2·q into
+// observer (28)'s drift always, and Γ̃ (then the rest Γ − Γm) into (35) from the Ψ̃ time.
+adrc::PlayInverseAdrc<double> make_model(bool spring, bool residual, adrc::CompensationSchedule sched = {}) {
+  const adrc::ClosedLoopConfig<double> c = adrc_test::asymmetric_config({adrc::Switching::Tanh, 1e-4});
+  adrc::PlayInverseParameters p{0.1, 700.0};
+  p.spring_model = spring;
+  p.gamma_residual = residual;
+  return adrc::PlayInverseAdrc<double>(c.nominal, c.gains, c.observer, c.filter, c.phi, sched, p);
+}
+
+TEST(PlayInverseModel, SpringForceEntersObserver27AlwaysAndTheInnerLawWithPsi) {
+  const auto off = make_model(false, false), on = make_model(true, false);  // Ψ̃ at 40 s
+  const double h = 0.002 / 2, p = 0.0004, y1 = 0.0002;
+  const auto z = state(p);
+  for (double v : {-1.7, -0.4, 0.0, 0.8, 2.5}) {  // (Δx − p̂)/h; beyond ±1 the exact operator clamps
+    const adrc::Measurement<double> y{y1, y1 + p + v * h};
+    const double psi_m = -69.5 / 0.55 * std::clamp(v, -1.0, 1.0) * h;
+    for (double t : {5.0, 30.0, 45.0}) {  // no compensation, the inverse, the inverse + Ψ̃
+      const auto a = off.evaluate(t, z, y, kRef), b = on.evaluate(t, z, y, kRef);
+      const double du = t >= 40.0 ? -0.55 / 1.31 * psi_m : 0.0;  // (36): −m1/ka·ψm
+      EXPECT_NEAR(b.u - a.u, du, 1e-11) << v << " t " << t;
+      // ẽ4's rate: the drift gains ψm and ka/m1·Δu (which cancels it once Ψ̃ is on).
+      EXPECT_NEAR(b.zdot(1) - a.zdot(1), psi_m + 1.31 / 0.55 * du, 1e-9) << v << " t " << t;
+      for (int i : {0, 2, 3, 4, 5, 6, 7, 8, 9}) EXPECT_DOUBLE_EQ(b.zdot(i), a.zdot(i)) << i;
+      EXPECT_DOUBLE_EQ(on.signals(t, z, y, kRef).x1r, off.signals(t, z, y, kRef).x1r);
+    }
+    // The sampled form computes the same u from the updated p̂ (here p̂ is already inside the band
+    // for |v| ≤ 1; outside it the operator moves p̂ to the edge and q = ±h again).
+    const auto s_on = on.discretize(1e-4).step(45.0, z, y, kRef), s_off = off.discretize(1e-4).step(45.0, z, y, kRef);
+    EXPECT_NEAR(s_on.u - s_off.u, -0.55 / 1.31 * psi_m, 1e-11) << v;
+  }
+}
+
+TEST(PlayInverseModel, GammaResidualEntersObserver28AlwaysAndTheOuterLawFromPsiTime) {
+  adrc::CompensationSchedule sched;
+  sched.gamma_on = 12.0;
+  sched.psi_on = 31.0;
+  const auto off = make_model(false, false, sched), on = make_model(false, true, sched);
+  const double d = 0.002, h = d / 2, p = 0.0004, y1 = 0.0002;
+  const auto z = state(p);  // Γ̃ = z6 = 0.3 m/s²
+  const auto& casc = on.paper().cascade();
+  for (double v : {-2.5, -0.6, 0.3, 1.4}) {
+    const adrc::Measurement<double> y{y1, y1 + p + v * h};
+    const double gamma_m = 69.5 / 0.42 * std::clamp(v, -1.0, 1.0) * h;
+    for (double t : {5.0, 20.0, 35.0}) {
+      const auto a = off.evaluate(t, z, y, kRef), b = on.evaluate(t, z, y, kRef);
+      EXPECT_NEAR(b.zdot(3) - a.zdot(3), gamma_m, 1e-9) << v << " t " << t;  // x̃4's rate (28)
+      const double x1r = on.signals(t, z, y, kRef).x1r;
+      if (t < 31.0) {
+        EXPECT_DOUBLE_EQ(b.u, a.u);
+        EXPECT_DOUBLE_EQ(x1r, off.signals(t, z, y, kRef).x1r);
+      } else {  // (35) with Γ̃, then the inverse (width d/10) on it
+        const double x1r0 = casc.virtual_reference(kRef, y.y2 - kRef.r, z(3) - kRef.rd, z(6));
+        EXPECT_NEAR(x1r, x1r0 + d / 2 * std::tanh((x1r0 - y.y2 + p) / (d / 10)), 1e-15) << v;
+        EXPECT_NE(x1r, off.signals(t, z, y, kRef).x1r);
+      }
+    }
+  }
+  const auto ev = on.events(0.0, 100.0);  // the inverse's and Γ̃ + Ψ̃'s switch times
+  EXPECT_NE(std::find(ev.begin(), ev.end(), 12.0), ev.end());
+  EXPECT_NE(std::find(ev.begin(), ev.end(), 31.0), ev.end());
 }
 
 TEST(PlayInverse, BadParametersAreNamed) {

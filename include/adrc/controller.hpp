@@ -14,6 +14,9 @@
 // 3 V of docs/improved.md) instead of leaving it to the amplifier's clip.
 // Γ̃, Ψ̃ [m/s²] are the filtered injections of (28), (27) (eqs. (32)–(34)); each enters only
 // when its compensation switch is on (the paper: Γ̃ from t = 20 s, Ψ̃ from t = 40 s).
+// Modelled part of Ψ (ours, adrc/play_inverse_adrc.hpp; 0 by default): with a play model of the
+// gap, (36) uses Ψ̃ + ψm in place of Ψ̃, ψm = PlayModelInput::spring_correction [m/s²], under the
+// same switch.
 // All model coefficients are the nominal plant parameters.
 //
 // With exact Γ, Ψ, x4 and e4 these laws give the error dynamics
@@ -65,6 +68,24 @@ struct Compensation {
   bool inverse = true; ///< apply the backlash inverse, when the controller has one
 };
 
+/// What the play model of a hysteresis-aware inverse (adrc/play_inverse_adrc.hpp) adds to one
+/// evaluation of the cascade; the defaults leave the cascade as it is.
+template <typename Scalar = double>
+struct PlayModelInput {
+  /// Held spring-2 deflection estimate p̂ [m]; 0 = the memoryless dead-zone inverse of
+  /// adrc/backlash_inverse.hpp.
+  Scalar deflection_hat = Scalar(0);
+  /// d̂/d of an inverse with an online gap estimate [–]; 1 = the nominal gap.
+  Scalar gap_scale = Scalar(1);
+  /// ψm [m/s²]: the modelled part of Ψ, the spring-2 force the linear model of (36) and (27)
+  /// misses, −k2/m1·(Δx − p̂) (adrc/play_inverse_adrc.hpp); 0 = none (the paper).
+  Scalar spring_correction = Scalar(0);
+  /// Γm [m/s²]: the modelled part of Γ, k2/m2·(Δx − p̂), which observer (28)'s drift takes in so
+  /// that Γ̃ estimates the rest (adrc/play_inverse_adrc.hpp); 0 = none (the paper). Not fed
+  /// forward: the inverse realizes the modelled deflection.
+  Scalar gap_correction = Scalar(0);
+};
+
 /// What the controller reads in one evaluation.
 template <typename Scalar = double>
 struct ControllerInput {
@@ -75,12 +96,7 @@ struct ControllerInput {
   Scalar e4_hat = Scalar(0);      ///< ẽ4 from (27) [m/s]
   Scalar gamma_hat = Scalar(0);   ///< Γ̃ [m/s²]
   Scalar psi_hat = Scalar(0);     ///< Ψ̃ [m/s²]
-  /// Held spring-2 deflection estimate p̂ [m] of a hysteresis-aware inverse (adrc/play_inverse_adrc.hpp);
-  /// 0 = the memoryless dead-zone inverse of adrc/backlash_inverse.hpp.
-  Scalar deflection_hat = Scalar(0);
-  /// d̂/d of an inverse with an online gap estimate (adrc/play_inverse_adrc.hpp) [–]; 1 = the
-  /// nominal gap.
-  Scalar gap_scale = Scalar(1);
+  PlayModelInput<Scalar> play{};  ///< the play model's part (defaults: none)
 };
 
 template <typename Scalar = double>
@@ -134,11 +150,12 @@ class CascadedController {
     out.x1r = virtual_reference(in.ref, out.e1, out.e2_hat, comp.gamma ? in.gamma_hat : Scalar(0));
     if (inverse_.enabled() && comp.inverse) {
       using std::tanh;
-      out.x1r += p_.d * in.gap_scale / Scalar(2) * tanh((out.x1r - in.y2 + in.deflection_hat) / Scalar(inverse_.width));
+      out.x1r += p_.d * in.play.gap_scale / Scalar(2) *
+                 tanh((out.x1r - in.y2 + in.play.deflection_hat) / Scalar(inverse_.width));
     }
     out.e3 = in.y1 - out.x1r;
-    out.u = detail::clamp_limit(control(in.y2, out.x1r, out.e3, in.e4_hat, comp.psi ? in.psi_hat : Scalar(0)),
-                                g_.u_limit);
+    const Scalar psi = comp.psi ? Scalar(in.psi_hat + in.play.spring_correction) : Scalar(0);
+    out.u = detail::clamp_limit(control(in.y2, out.x1r, out.e3, in.e4_hat, psi), g_.u_limit);
     return out;
   }
 

@@ -90,7 +90,7 @@ template <typename Scalar>
 struct PaperAdrcLaw {
   ControllerOutput<Scalar> ctrl;  ///< x1r, e1, ẽ2, e3, u
   Compensation comp;
-  Scalar drift_e;  ///< −(k1+k2)/m1·e3 + k2/m1·x3 − (k1+k2)/m1·x1r + ka/m1·u, input of (27)
+  Scalar drift_e;  ///< −(k1+k2)/m1·e3 + k2/m1·x3 − (k1+k2)/m1·x1r + ka/m1·u (+ ψm), input of (27)
   Scalar drift_x;  ///< k2/m2·(x1 − x3), input of (28)
 };
 
@@ -144,12 +144,12 @@ class PaperAdrc {
   double gamma_scale() const { return gamma_scale_; }
 
   /// Every intermediate signal of the evaluation at (t, z, y, ref).
-  /// `deflection_hat`: p̂ [m] for a hysteresis-aware inverse (ControllerInput), else 0;
-  /// `gap_scale`: d̂/d of an inverse with a gap estimate (ControllerInput), else 1.
+  /// `play`: what a hysteresis-aware inverse's play model adds (PlayModelInput of
+  /// adrc/controller.hpp; the default is none, the paper's controller).
   PaperAdrcEval<Scalar> evaluate_all(const Scalar& t, const State& z, const Measurement<Scalar>& y,
-                                     const ReferenceSample<Scalar>& ref, const Scalar& deflection_hat = Scalar(0),
-                                     const Scalar& gap_scale = Scalar(1)) const {
-    const PaperAdrcLaw<Scalar> l = law(t, z, y, ref, deflection_hat, gap_scale);
+                                     const ReferenceSample<Scalar>& ref,
+                                     const PlayModelInput<Scalar>& play = {}) const {
+    const PaperAdrcLaw<Scalar> l = law(t, z, y, ref, play);
     PaperAdrcEval<Scalar> s;
     s.ctrl = l.ctrl;
     s.comp = l.comp;
@@ -164,10 +164,11 @@ class PaperAdrc {
     return s;
   }
 
-  /// The laws and the observers' drifts at (t, z, y, ref) (PaperAdrcLaw).
+  /// The laws and the observers' drifts at (t, z, y, ref) (PaperAdrcLaw). The modelled part
+  /// ψm of Ψ (play.spring_correction) enters observer (27)'s drift at all times, so that Ψ̃
+  /// estimates the remainder Ψ − ψm, and (36) with Ψ̃ when the Ψ̃ switch is on.
   PaperAdrcLaw<Scalar> law(const Scalar& t, const State& z, const Measurement<Scalar>& y,
-                           const ReferenceSample<Scalar>& ref, const Scalar& deflection_hat = Scalar(0),
-                           const Scalar& gap_scale = Scalar(1)) const {
+                           const ReferenceSample<Scalar>& ref, const PlayModelInput<Scalar>& play = {}) const {
     PaperAdrcLaw<Scalar> l;
     l.comp = schedule_.at(detail::value_of(t));
     ControllerInput<Scalar> in;
@@ -178,12 +179,11 @@ class PaperAdrc {
     in.e4_hat = z(kE4Hat);
     in.gamma_hat = z(kGamma);
     in.psi_hat = z(kPsi);
-    in.deflection_hat = deflection_hat;
-    in.gap_scale = gap_scale;
+    in.play = play;
     l.ctrl = controller_.compute(in, l.comp);
     const Scalar u = l.ctrl.u;
-    l.drift_e = -k12_m1_ * l.ctrl.e3 + k2_m1_ * y.y2 - k12_m1_ * l.ctrl.x1r + ka_m1_ * u;
-    l.drift_x = k2_m2_ * (y.y1 - y.y2);
+    l.drift_e = -k12_m1_ * l.ctrl.e3 + k2_m1_ * y.y2 - k12_m1_ * l.ctrl.x1r + ka_m1_ * u + play.spring_correction;
+    l.drift_x = k2_m2_ * (y.y1 - y.y2) + play.gap_correction;
     return l;
   }
 

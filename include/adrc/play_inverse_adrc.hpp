@@ -36,6 +36,17 @@
 // σ > 1 over-compensates: the smoothed inverse stops d/2·(1 − tanh(|δ* − p̂|/w)) short of the far
 // side, and a wider model gap makes up for it (measured in docs/improved.md, "Model gap").
 //
+// Modelled part of Ψ (optional, spring_model; off by default). The linear model in (36) and in
+// observer (27)'s drift takes spring 2's force on m1 as k2·Δx; with the gap it is k2·p, p the
+// held deflection (adrc/plant.hpp, adrc/emulated_plant.hpp). Their difference, known from the
+// play model,
+//   ψm = −k2/m1·q̂,  q̂ = clamp(Δx − p̂, −d̂/2, d̂/2)   [m/s²]   (nominal k2, m1),
+// is a part of Ψ that jumps by k2·d/m1 (1.6 m/s² at d = 0.01 m) each time m1 crosses the gap.
+// Ψ̃ reaches it only through the filter (34), late by its lag, and it is fed forward late. With
+// spring_model, ψm enters observer (27)'s drift at all times, so Ψ̃ estimates only the rest
+// Ψ − ψm, and (36) uses Ψ̃ + ψm when the Ψ̃ switch is on: the Ψ stage (adrc/controller.hpp).
+// The clamp is the exact operator's output from the relaxed p̂ of the continuous form.
+//
 // Online gap estimate (optional, gap_rate γ > 0; off by default). Observer (28)'s drift is
 // k2/m2·(x1 − x3), so with m2·ẍ3 = −k2·p − b2·ẋ3 its filtered injection is
 // Γ̂ ≈ k2/m2·(Δx − p) − b2/m2·ẋ3, and
@@ -80,6 +91,10 @@ struct PlayInverseParameters {
   /// σ: the controller's gap model is σ·d (play model, inverse amplitude and width, the
   /// estimate's centre) [–], > 0; 1 = the nominal gap (header comment).
   double gap_scale = 1.0;
+  /// Feed the modelled spring-2 force forward with Ψ̃ (ψm, header comment); false = Ψ̃ alone.
+  bool spring_model = false;
+  /// Observer (28) takes in the modelled Γm, and its Γ̃ (the rest) enters (35) from the Ψ̃ time.
+  bool gamma_residual = false;
 
   void validate() const {
     detail::require_positive("PlayInverseParameters", "width_ratio", width_ratio, "inverse smoothing width w/d [-]");
@@ -115,11 +130,13 @@ class PlayInverseAdrc {
                   const PlayInverseParameters& p = {})
       : p_((p.validate(), p)),
         schedule_(schedule),
-        adrc_(nominal, gains, observer, filter, phi, inner_schedule(schedule),
+        adrc_(nominal, gains, observer, filter, phi, inner_schedule(schedule, p),
               BacklashInverse{p.width(detail::value_of(nominal.d))}, 1.0),
         half_gap_(Scalar(p.gap_scale) * nominal.d / Scalar(2)),
         nominal_half_gap_(nominal.d / Scalar(2)),
         m2_k2_(nominal.m2 / nominal.k2),
+        k2_m1_(nominal.k2 / nominal.m1),
+        k2_m2_(nominal.k2 / nominal.m2),
         b2_k2_(nominal.b2 / nominal.k2) {}
 
   const PaperAdrc<Scalar>& paper() const { return adrc_; }
@@ -129,7 +146,7 @@ class PlayInverseAdrc {
                                       const ReferenceSample<Scalar>& ref) const {
     const Scalar p = z(kDeflection);
     const Scalar h = half_gap_hat(z);
-    const PaperAdrcEval<Scalar> e = adrc_.evaluate_all(t, z.template head<8>(), y, ref, p, gap_ratio(h));
+    const PaperAdrcEval<Scalar> e = adrc_.evaluate_all(t, z.template head<8>(), y, ref, model_input(p, y, h));
     ControllerEval<Scalar, 10> out;
     out.u = e.ctrl.u;
     out.zdot.template head<8>() = e.zdot;
@@ -141,7 +158,7 @@ class PlayInverseAdrc {
   RecordedSignals<8> signals(const Scalar& t, const State& z, const Measurement<Scalar>& y,
                              const ReferenceSample<Scalar>& ref) const {
     const Scalar h = half_gap_hat(z);
-    return record(adrc_.law(t, z.template head<8>(), y, ref, z(kDeflection), gap_ratio(h)), z, z(kDeflection), h);
+    return record(adrc_.law(t, z.template head<8>(), y, ref, model_input(z(kDeflection), y, h)), z, z(kDeflection), h);
   }
 
   /// The half-gap estimate ĥ [m] in state z: σ·d/2 + z9, z9 clamped to ±β·σ·d/2 (header comment).
@@ -206,7 +223,7 @@ class PlayInverseAdrc {
       const Scalar h = c_.half_gap_hat(z);
       const Scalar p = c_.play_update(z(kDeflection), y, h);
       Eigen::Matrix<Scalar, 8, 1> z8 = z.template head<8>();
-      const SampledStep<Scalar> e = sampled_update(c_.adrc_, zoh_, method_, ts_, t, z8, y, ref, p, c_.gap_ratio(h));
+      const SampledStep<Scalar> e = sampled_update(c_.adrc_, zoh_, method_, ts_, t, z8, y, ref, c_.model_input(p, y, h));
       SampledEval<Scalar, 10> s;
       s.u = e.ctrl.u;
       s.next.template head<8>() = z8;
@@ -219,7 +236,7 @@ class PlayInverseAdrc {
                                const ReferenceSample<Scalar>& ref) const {
       const Scalar h = c_.half_gap_hat(z);
       const Scalar p = c_.play_update(z(kDeflection), y, h);
-      return c_.record(c_.adrc_.law(t, z.template head<8>(), y, ref, p, c_.gap_ratio(h)), z, p, h);
+      return c_.record(c_.adrc_.law(t, z.template head<8>(), y, ref, c_.model_input(p, y, h)), z, p, h);
     }
     SampledDiscretization discretization() const { return method_; }
 
@@ -239,6 +256,19 @@ class PlayInverseAdrc {
     const Scalar dx = y.y2 - y.y1;
     return std::min(dx + h, std::max(dx - h, p));
   }
+  /// What the play model adds to the cascade at p̂ = p [m], measurements y and half gap h [m]:
+  /// p̂, d̂/d and, with spring_model, ψm = −k2/m1·clamp(Δx − p̂, −h, h) [m/s²] (header comment).
+  PlayModelInput<Scalar> model_input(const Scalar& p, const Measurement<Scalar>& y, const Scalar& h) const {
+    PlayModelInput<Scalar> m;
+    m.deflection_hat = p;
+    m.gap_scale = gap_ratio(h);
+    if (p_.spring_model || p_.gamma_residual) {
+      const Scalar q = std::min(h, std::max(Scalar(-h), Scalar(y.y2 - y.y1 - p)));
+      if (p_.spring_model) m.spring_correction = -k2_m1_ * q;
+      if (p_.gamma_residual) m.gap_correction = k2_m2_ * q;
+    }
+    return m;
+  }
   /// z9 one sample of ts [s] after t [s]: an explicit Euler step of dĥ/dt, clamped (header comment).
   Scalar next_gap_state(const Scalar& t, const State& z, const Scalar& ts) const {
     if (!(p_.gap_rate > 0.0)) return z(kGapHat);
@@ -246,11 +276,11 @@ class PlayInverseAdrc {
   }
 
  private:
-  static CompensationSchedule inner_schedule(const CompensationSchedule& s) {
+  static CompensationSchedule inner_schedule(const CompensationSchedule& s, const PlayInverseParameters& p) {
     s.validate();
     CompensationSchedule in = s;
     in.inverse_on = s.gamma_on;
-    in.gamma_on = std::numeric_limits<double>::infinity();
+    in.gamma_on = p.gamma_residual ? s.psi_on : std::numeric_limits<double>::infinity();
     return in;
   }
   /// d̂/d for the cascade's inverse amplitude (ControllerInput::gap_scale), from ĥ [m].
@@ -277,7 +307,7 @@ class PlayInverseAdrc {
   PaperAdrc<Scalar> adrc_;
   Scalar half_gap_;          // the model's half gap σ·d/2 [m] (the estimate's centre)
   Scalar nominal_half_gap_;  // d/2 [m]
-  Scalar m2_k2_, b2_k2_;  // nominal m2/k2 [s²], b2/k2 [s] of q
+  Scalar m2_k2_, k2_m1_, k2_m2_, b2_k2_;  // nominal m2/k2 [s²] and b2/k2 [s] of q, k2/m1 [1/s²] of ψm
 };
 
 }  // namespace adrc

@@ -77,20 +77,19 @@ void require_discretizable(const char* who, SampledDiscretization method, const 
 
 /// One sample of the paper's controller (steps 2 and 3 of the header comment): the signals at
 /// t_k from z_k, and z advanced to z_{k+1} by `method`. `zoh` is the filters' ZOH form at the
-/// same ts. `deflection_hat` is the play model's p̂ of adrc/play_inverse_adrc.hpp, which shares
-/// these observers and filters (0 for the paper's controller), `gap_scale` its d̂/d (1 otherwise).
+/// same ts. `play` is what the play model of adrc/play_inverse_adrc.hpp adds (PlayModelInput of
+/// adrc/controller.hpp; that controller shares these observers and filters); none by default.
 template <typename Scalar>
 SampledStep<Scalar> sampled_update(const PaperAdrc<Scalar>& adrc, const DiscreteButterworthLowPass2<Scalar>& zoh,
                                    SampledDiscretization method, const Scalar& ts, const Scalar& t,
                                    Eigen::Matrix<Scalar, 8, 1>& z, const Measurement<Scalar>& y,
-                                   const ReferenceSample<Scalar>& ref, const Scalar& deflection_hat = Scalar(0),
-                                   const Scalar& gap_scale = Scalar(1)) {
+                                   const ReferenceSample<Scalar>& ref, const PlayModelInput<Scalar>& play = {}) {
   using A = PaperAdrc<Scalar>;
   SampledStep<Scalar> s;
   const auto& filter = adrc.filter();
   if (method == SampledDiscretization::Implicit) {
     // The laws of the continuous controller, then the observers' implicit step.
-    const PaperAdrcLaw<Scalar> l = adrc.law(t, z, y, ref, deflection_hat, gap_scale);
+    const PaperAdrcLaw<Scalar> l = adrc.law(t, z, y, ref, play);
     s.ctrl = l.ctrl;
     const typename SlidingModeObserver<Scalar>::State se(z(A::kE3Hat), z(A::kE4Hat));
     const typename SlidingModeObserver<Scalar>::State sx(z(A::kX3Hat), z(A::kX4Hat));
@@ -109,7 +108,7 @@ SampledStep<Scalar> sampled_update(const PaperAdrc<Scalar>& adrc, const Discrete
     return s;
   }
   // Explicit observers: the continuous controller's rates at z_k, times Ts (or ZOH filters).
-  const PaperAdrcEval<Scalar> e = adrc.evaluate_all(t, z, y, ref, deflection_hat, gap_scale);
+  const PaperAdrcEval<Scalar> e = adrc.evaluate_all(t, z, y, ref, play);
   s.ctrl = e.ctrl;
   s.psi_injection = e.psi_injection;
   s.gamma_injection = e.gamma_injection;

@@ -561,6 +561,22 @@ const std::vector<ScenarioKey>& scenario_keys() {
                       C::Positive, [](Scenario& s) -> double& { return s.controller.play_inverse.kappa; }));
       play_key(number("play_inverse.gap_scale", "-", "the controller's gap model is gap_scale*d (play model, inverse amplitude and width); 1 = the nominal gap",
                       C::Positive, [](Scenario& s) -> double& { return s.controller.play_inverse.gap_scale; }));
+      {
+        ScenarioKey k{"play_inverse.spring_model", ScenarioKey::Type::Boolean, "",
+                      "feed the play model's spring-2 force -k2/m1*clamp(x3 - x1 - p_hat) forward with Psi_hat (from psi_on), and into observer (27)",
+                      ScenarioKey::Constraint::None, {}, {}, {}};
+        k.get = [](const Scenario& s) -> std::optional<ScenarioValue> { return s.controller.play_inverse.spring_model; };
+        k.set = [](Scenario& s, const ScenarioValue& x) { s.controller.play_inverse.spring_model = std::get<bool>(x); };
+        play_key(k);
+      }
+      {
+        ScenarioKey k{"play_inverse.gamma_residual", ScenarioKey::Type::Boolean, "",
+                      "observer (28) takes in the play model's k2/m2*clamp(x3 - x1 - p_hat) and its Gamma_hat (the rest) enters (35) from psi_on",
+                      ScenarioKey::Constraint::None, {}, {}, {}};
+        k.get = [](const Scenario& s) -> std::optional<ScenarioValue> { return s.controller.play_inverse.gamma_residual; };
+        k.set = [](Scenario& s, const ScenarioValue& x) { s.controller.play_inverse.gamma_residual = std::get<bool>(x); };
+        play_key(k);
+      }
       play_key(number("play_inverse.gap_rate", "1/s", "adaptation rate of the online gap estimate from q = m2/k2*Gamma_hat + b2/k2*x4_hat; 0 = off (rule 1)",
                       C::NonNegative, [](Scenario& s) -> double& { return s.controller.play_inverse.gap_rate; }));
       play_key(number("play_inverse.gap_bound", "-", "the gap estimate stays within (1 +- bound)*gap_scale*d, in (0, 1) (rule 0.2)",
