@@ -20,9 +20,12 @@
 // them (x1r, its derivative in the recorder, the sampled form) sees the scaled estimate with no
 // second code path. The recorded Γ̃ column is therefore α·Γ̃. α = 1 leaves every value as before
 // (1·x = x in IEEE arithmetic).
+// Γ̃ filter ratio r (gamma_filter_ratio, default 1 = the paper): the Γ̃ filter runs at r·ωc, the
+// Ψ̃ filter at ωc (used by the play inverse's residual Γ̃, adrc/play_inverse_adrc.hpp).
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <limits>
 #include <vector>
 
@@ -115,17 +118,21 @@ class PaperAdrc {
   PaperAdrc(const PlantParameters<Scalar>& nominal, const ControllerGains<Scalar>& gains,
             const ObserverGains<Scalar>& observer, const ButterworthParameters<Scalar>& filter,
             const SwitchingFunction<Scalar>& phi, const CompensationSchedule& schedule,
-            const BacklashInverse& inverse = {}, double gamma_scale = 1.0)
+            const BacklashInverse& inverse = {}, double gamma_scale = 1.0, double gamma_filter_ratio = 1.0)
       : nominal_(nominal),
         observer_gains_(observer),
         filter_parameters_(filter),
         phi_(phi),
         schedule_((schedule.validate(), schedule)),
         gamma_scale_(gamma_scale),
+        gamma_filter_ratio_(gamma_filter_ratio),
         controller_(nominal, gains, inverse),
         obs_e_(make_error_observer(nominal, observer, phi)),
         obs_x_(make_position_observer(nominal, observer, phi)),
-        filter_(filter) {
+        filter_(filter),
+        gamma_filter_((detail::require_positive("PaperAdrc", "gamma_filter_ratio", gamma_filter_ratio,
+                                                "Gamma_hat filter cut-off over omega_c [-]"),
+                       ButterworthParameters<Scalar>{filter.omega_c * Scalar(gamma_filter_ratio)})) {
     if (!(gamma_scale >= 0.0 && gamma_scale <= 1.0))
       detail::fail("PaperAdrc", "gamma_scale", gamma_scale, "Gamma_hat scale alpha of (35) [-]", "in [0, 1]");
     k12_m1_ = (nominal.k1 + nominal.k2) / nominal.m1;
@@ -142,6 +149,8 @@ class PaperAdrc {
   const CompensationSchedule& schedule() const { return schedule_; }
   /// α of the Γ̃ feed-forward (header comment) [–].
   double gamma_scale() const { return gamma_scale_; }
+  /// The Γ̃ filter's cut-off over ωc [–] (1 = the paper: both filters (34) alike).
+  double gamma_filter_ratio() const { return gamma_filter_ratio_; }
 
   /// Every intermediate signal of the evaluation at (t, z, y, ref).
   /// `play`: what a hysteresis-aware inverse's play model adds (PlayModelInput of
@@ -160,7 +169,7 @@ class PaperAdrc {
     s.psi_injection = obs_e_.injection(se, l.ctrl.e3);
     s.gamma_injection = Scalar(gamma_scale_) * obs_x_.injection(sx, y.y2);
     s.zdot.template segment<2>(kPsi) = filter_.derivative(z.template segment<2>(kPsi), s.psi_injection);
-    s.zdot.template segment<2>(kGamma) = filter_.derivative(z.template segment<2>(kGamma), s.gamma_injection);
+    s.zdot.template segment<2>(kGamma) = gamma_filter_.derivative(z.template segment<2>(kGamma), s.gamma_injection);
     return s;
   }
 
@@ -189,7 +198,8 @@ class PaperAdrc {
 
   const SlidingModeObserver<Scalar>& error_observer() const { return obs_e_; }     ///< (27)
   const SlidingModeObserver<Scalar>& position_observer() const { return obs_x_; }  ///< (28)
-  const ButterworthLowPass2<Scalar>& filter() const { return filter_; }            ///< (34)
+  const ButterworthLowPass2<Scalar>& filter() const { return filter_; }            ///< (34), Ψ̃
+  const ButterworthLowPass2<Scalar>& gamma_filter() const { return gamma_filter_; }  ///< (34), Γ̃
 
   ControllerEval<Scalar, 8> evaluate(const Scalar& t, const State& z, const Measurement<Scalar>& y,
                                      const ReferenceSample<Scalar>& ref) const {
@@ -226,7 +236,7 @@ class PaperAdrc {
   PaperAdrc<T> cast() const {
     return PaperAdrc<T>(nominal_.template cast<T>(), controller_.gains().template cast<T>(),
                         observer_gains_.template cast<T>(), ButterworthParameters<T>{T(detail::value_of(filter_parameters_.omega_c))},
-                        phi_.template cast<T>(), schedule_, controller_.inverse(), gamma_scale_);
+                        phi_.template cast<T>(), schedule_, controller_.inverse(), gamma_scale_, gamma_filter_ratio_);
   }
 
  private:
@@ -236,9 +246,10 @@ class PaperAdrc {
   SwitchingFunction<Scalar> phi_;
   CompensationSchedule schedule_;
   double gamma_scale_;
+  double gamma_filter_ratio_;
   CascadedController<Scalar> controller_;
   SlidingModeObserver<Scalar> obs_e_, obs_x_;
-  ButterworthLowPass2<Scalar> filter_;
+  ButterworthLowPass2<Scalar> filter_, gamma_filter_;
   Scalar k12_m1_, k2_m1_, ka_m1_, k2_m2_;  // nominal coefficients, computed once
 };
 

@@ -46,6 +46,11 @@
 // spring_model, ψm enters observer (27)'s drift at all times, so Ψ̃ estimates only the rest
 // Ψ − ψm, and (36) uses Ψ̃ + ψm when the Ψ̃ switch is on: the Ψ stage (adrc/controller.hpp).
 // The clamp is the exact operator's output from the relaxed p̂ of the continuous form.
+// gamma_residual (off by default): observer (28)'s drift takes in Γm = k2/m2·q̂ at all times, so
+// Γ̃ estimates the rest Γ − Γm (parameter errors, the play model's mismatch with the plant), and
+// that rest enters (35) from the Ψ̃ time; Γm is not fed forward (the inverse realizes the
+// modelled deflection). Its filter (34) runs at residual_filter_ratio·ωc (rule 0.1: a slow
+// residual, below the outer loop's ωn ≈ 22 rad/s). Not with the gap estimate, which reads Γ̃.
 //
 // Online gap estimate (optional, gap_rate γ > 0; off by default). Observer (28)'s drift is
 // k2/m2·(x1 − x3), so with m2·ẍ3 = −k2·p − b2·ẋ3 its filtered injection is
@@ -95,6 +100,8 @@ struct PlayInverseParameters {
   bool spring_model = false;
   /// Observer (28) takes in the modelled Γm, and its Γ̃ (the rest) enters (35) from the Ψ̃ time.
   bool gamma_residual = false;
+  /// With gamma_residual: the Γ̃ filter's cut-off over ωc [–], > 0 (rule 0.1; 1 = the Ψ̃ filter's).
+  double residual_filter_ratio = 1.0;
 
   void validate() const {
     detail::require_positive("PlayInverseParameters", "width_ratio", width_ratio, "inverse smoothing width w/d [-]");
@@ -104,6 +111,14 @@ struct PlayInverseParameters {
     if (!(gap_bound > 0.0 && gap_bound < 1.0))
       detail::fail("PlayInverseParameters", "gap_bound", gap_bound, "gap-estimate bound beta [-]", "in (0, 1)");
     detail::require_nonnegative("PlayInverseParameters", "gap_until", gap_until, "gap-estimate freeze time [s], 0 = none");
+    detail::require_positive("PlayInverseParameters", "residual_filter_ratio", residual_filter_ratio,
+                             "residual Gamma_hat filter cut-off over omega_c [-]");
+    if (residual_filter_ratio != 1.0 && !gamma_residual)
+      detail::fail("PlayInverseParameters", "residual_filter_ratio", residual_filter_ratio,
+                   "residual Gamma_hat filter cut-off over omega_c [-]", "1 unless gamma_residual is on (it has no effect)");
+    if (gamma_residual && gap_rate > 0.0)
+      detail::fail("PlayInverseParameters", "gap_rate", gap_rate, "gap-estimate adaptation rate [1/s]",
+                   "0 with gamma_residual: the estimate reads the full Gamma_hat, which the residual replaces");
   }
   /// w = (w/d)·σ·d [m] for a nominal gap d [m].
   double width(double d) const { return width_ratio * (gap_scale * d); }
@@ -131,7 +146,8 @@ class PlayInverseAdrc {
       : p_((p.validate(), p)),
         schedule_(schedule),
         adrc_(nominal, gains, observer, filter, phi, inner_schedule(schedule, p),
-              BacklashInverse{p.width(detail::value_of(nominal.d))}, 1.0),
+              BacklashInverse{p.width(detail::value_of(nominal.d))}, 1.0,
+              p.gamma_residual ? p.residual_filter_ratio : 1.0),
         half_gap_(Scalar(p.gap_scale) * nominal.d / Scalar(2)),
         nominal_half_gap_(nominal.d / Scalar(2)),
         m2_k2_(nominal.m2 / nominal.k2),
@@ -215,7 +231,9 @@ class PlayInverseAdrc {
           method_(method),
           zoh_(c.adrc_.filter_parameters(),
                (detail::require_positive("PlayInverseAdrc::discretize", "ts", detail::value_of(ts), "sample time [s]"),
-                ts)) {
+                ts)),
+          zoh_gamma_(ButterworthParameters<Scalar>{c.adrc_.filter_parameters().omega_c * Scalar(c.adrc_.gamma_filter_ratio())},
+                     ts) {
       require_discretizable("PlayInverseAdrc::discretize", method, c.adrc_.phi());
     }
     SampledEval<Scalar, 10> step(const Scalar& t, const State& z, const Measurement<Scalar>& y,
@@ -223,7 +241,7 @@ class PlayInverseAdrc {
       const Scalar h = c_.half_gap_hat(z);
       const Scalar p = c_.play_update(z(kDeflection), y, h);
       Eigen::Matrix<Scalar, 8, 1> z8 = z.template head<8>();
-      const SampledStep<Scalar> e = sampled_update(c_.adrc_, zoh_, method_, ts_, t, z8, y, ref, c_.model_input(p, y, h));
+      const SampledStep<Scalar> e = sampled_update(c_.adrc_, zoh_, method_, ts_, t, z8, y, ref, c_.model_input(p, y, h), &zoh_gamma_);
       SampledEval<Scalar, 10> s;
       s.u = e.ctrl.u;
       s.next.template head<8>() = z8;
@@ -244,7 +262,7 @@ class PlayInverseAdrc {
     PlayInverseAdrc c_;
     Scalar ts_;
     SampledDiscretization method_;
-    DiscreteButterworthLowPass2<Scalar> zoh_;
+    DiscreteButterworthLowPass2<Scalar> zoh_, zoh_gamma_;  // the Ψ̃ filter's ZOH form, the Γ̃ filter's
   };
   Discrete discretize(Scalar ts, SampledDiscretization method = SampledDiscretization::Euler) const {
     return Discrete(*this, ts, method);

@@ -79,11 +79,15 @@ void require_discretizable(const char* who, SampledDiscretization method, const 
 /// t_k from z_k, and z advanced to z_{k+1} by `method`. `zoh` is the filters' ZOH form at the
 /// same ts. `play` is what the play model of adrc/play_inverse_adrc.hpp adds (PlayModelInput of
 /// adrc/controller.hpp; that controller shares these observers and filters); none by default.
+/// `zoh_gamma`: the Γ̃ filter's ZOH form when its cut-off differs (PaperAdrc::gamma_filter_ratio);
+/// nullptr = `zoh`.
 template <typename Scalar>
 SampledStep<Scalar> sampled_update(const PaperAdrc<Scalar>& adrc, const DiscreteButterworthLowPass2<Scalar>& zoh,
                                    SampledDiscretization method, const Scalar& ts, const Scalar& t,
                                    Eigen::Matrix<Scalar, 8, 1>& z, const Measurement<Scalar>& y,
-                                   const ReferenceSample<Scalar>& ref, const PlayModelInput<Scalar>& play = {}) {
+                                   const ReferenceSample<Scalar>& ref, const PlayModelInput<Scalar>& play = {},
+                                   const DiscreteButterworthLowPass2<Scalar>* zoh_gamma = nullptr) {
+  const DiscreteButterworthLowPass2<Scalar>& zg = zoh_gamma ? *zoh_gamma : zoh;
   using A = PaperAdrc<Scalar>;
   SampledStep<Scalar> s;
   const auto& filter = adrc.filter();
@@ -100,11 +104,12 @@ SampledStep<Scalar> sampled_update(const PaperAdrc<Scalar>& adrc, const Discrete
     s.zdot.template segment<2>(A::kE3Hat) = (ie.next - se) / ts;
     s.zdot.template segment<2>(A::kX3Hat) = (ix.next - sx) / ts;
     s.zdot.template segment<2>(A::kPsi) = filter.derivative(z.template segment<2>(A::kPsi), s.psi_injection);
-    s.zdot.template segment<2>(A::kGamma) = filter.derivative(z.template segment<2>(A::kGamma), s.gamma_injection);
+    s.zdot.template segment<2>(A::kGamma) =
+        adrc.gamma_filter().derivative(z.template segment<2>(A::kGamma), s.gamma_injection);
     z.template segment<2>(A::kE3Hat) = ie.next;
     z.template segment<2>(A::kX3Hat) = ix.next;
     z.template segment<2>(A::kPsi) = zoh.next(z.template segment<2>(A::kPsi), s.psi_injection);
-    z.template segment<2>(A::kGamma) = zoh.next(z.template segment<2>(A::kGamma), s.gamma_injection);
+    z.template segment<2>(A::kGamma) = zg.next(z.template segment<2>(A::kGamma), s.gamma_injection);
     return s;
   }
   // Explicit observers: the continuous controller's rates at z_k, times Ts (or ZOH filters).
@@ -118,7 +123,7 @@ SampledStep<Scalar> sampled_update(const PaperAdrc<Scalar>& adrc, const Discrete
   } else {
     z.template head<4>() += ts * s.zdot.template head<4>();
     z.template segment<2>(A::kPsi) = zoh.next(z.template segment<2>(A::kPsi), s.psi_injection);
-    z.template segment<2>(A::kGamma) = zoh.next(z.template segment<2>(A::kGamma), s.gamma_injection);
+    z.template segment<2>(A::kGamma) = zg.next(z.template segment<2>(A::kGamma), s.gamma_injection);
   }
   return s;
 }
