@@ -28,6 +28,7 @@
 #include <string>
 
 #include "adrc/sim/improved.hpp"
+#include "adrc/sim/scenario.hpp"
 
 namespace {
 
@@ -86,5 +87,22 @@ TEST_P(Improved, PhaseBandsAndTheCompensationStage) {
 }
 
 INSTANTIATE_TEST_SUITE_P(PaperRuns, Improved, ::testing::ValuesIn(kStored), adrc_test::RunParamName{});
+
+// The slow Γ residual (play_inverse.gamma_residual with residual_filter_ratio 0.1; docs/improved.md,
+// "Model-based estimation"), an option outside the stored setting, on fig13's smooth-model
+// regulation: its last stage lowers the band far below the inverse phase's (measured 7.7e-7
+// against 8.2e-5 m), where the stored design's Ψ̃ stage raises it 4.6× (above). A property of
+// the phases, not a stored value: 10× is asserted.
+TEST(ImprovedOptions, SlowGammaResidualMakesFig13sLastStageLowerTheBand) {
+  adrc::sim::Scenario s = adrc::sim::named_scenario("fig13_regulation_d0.01_improved");
+  s.controller.play_inverse.gamma_residual = true;
+  s.controller.play_inverse.residual_filter_ratio = 0.1;
+  adrc::sim::RunOutput out;
+  out.keep_rows = false;
+  const auto r = adrc::sim::run_scenario(s, out);
+  ASSERT_EQ(r.phases.size(), 3u);
+  EXPECT_LT(r.phases[2].max_abs_e1, 0.1 * r.phases[1].max_abs_e1);
+  EXPECT_LT(r.phases[2].max_abs_e1, 0.1 * r.phases[0].max_abs_e1);
+}
 
 }  // namespace

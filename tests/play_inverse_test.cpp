@@ -232,6 +232,61 @@ TEST(PlayInverseModel, GammaResidualEntersObserver28AlwaysAndTheOuterLawFromPsiT
   EXPECT_NE(std::find(ev.begin(), ev.end(), 31.0), ev.end());
 }
 
+TEST(PlayInverseModel, SlowResidualFilterRunsTheGammaFilterAtItsRatioAndLeavesPsi) {
+  const adrc::ClosedLoopConfig<double> cfg = adrc_test::asymmetric_config({adrc::Switching::Tanh, 1e-4});
+  adrc::PlayInverseParameters p{0.1, 700.0};
+  p.gamma_residual = true;
+  p.residual_filter_ratio = 0.1;
+  const adrc::PlayInverseAdrc<double> slow(cfg.nominal, cfg.gains, cfg.observer, cfg.filter, cfg.phi, {}, p);
+  p.residual_filter_ratio = 1.0;
+  const adrc::PlayInverseAdrc<double> fast(cfg.nominal, cfg.gains, cfg.observer, cfg.filter, cfg.phi, {}, p);
+  const double wc = cfg.filter.omega_c, wr = 0.1 * wc;
+  const auto z = state(0.0004);
+  const adrc::Measurement<double> y{0.0002, 0.0011};
+  const auto a = slow.evaluate(45.0, z, y, kRef), b = fast.evaluate(45.0, z, y, kRef);
+  // Both see the same injection w into the Γ̃ filter: recover it from the fast one (ωc), then
+  // the slow one's rates by hand, q̈ = ωr²·(w − q) − √2·ωr·q̇.
+  const double w = z(6) + (b.zdot(7) + std::sqrt(2.0) * wc * z(7)) / (wc * wc);
+  EXPECT_DOUBLE_EQ(a.zdot(6), z(7));
+  EXPECT_NEAR(a.zdot(7), wr * wr * (w - z(6)) - std::sqrt(2.0) * wr * z(7), 1e-9);
+  for (int i : {0, 1, 2, 3, 4, 5, 8, 9}) EXPECT_DOUBLE_EQ(a.zdot(i), b.zdot(i)) << i;  // Ψ̃ filter at ωc
+  // The sampled form's ZOH step of the Γ̃ filter at ωr, the Ψ̃ filter's at ωc.
+  const double ts = 1e-3;
+  const auto sa = slow.discretize(ts, adrc::SampledDiscretization::ZohFilters).step(45.0, z, y, kRef);
+  const auto sb = fast.discretize(ts, adrc::SampledDiscretization::ZohFilters).step(45.0, z, y, kRef);
+  const adrc::DiscreteButterworthLowPass2<double> zoh_r(adrc::ButterworthParameters<double>{wr}, ts);
+  const Eigen::Vector2d g = zoh_r.next(z.segment<2>(6), w);
+  EXPECT_NEAR(sa.next(6), g(0), 1e-12);
+  EXPECT_NEAR(sa.next(7), g(1), 1e-10);
+  EXPECT_DOUBLE_EQ(sa.next(4), sb.next(4));
+  EXPECT_DOUBLE_EQ(sa.next(5), sb.next(5));
+}
+
+TEST(PlayInverseModel, OptionsThatCannotWorkTogetherAreNamed) {
+  const adrc::ClosedLoopConfig<double> cfg = adrc_test::asymmetric_config({adrc::Switching::Tanh, 1e-4});
+  auto build = [&](adrc::PlayInverseParameters p) {
+    return adrc::PlayInverseAdrc<double>(cfg.nominal, cfg.gains, cfg.observer, cfg.filter, cfg.phi, {}, p);
+  };
+  auto expect_named = [&](adrc::PlayInverseParameters p, const std::string& key) {
+    try {
+      build(p);
+      FAIL() << key;
+    } catch (const adrc::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  };
+  adrc::PlayInverseParameters p{0.1, 700.0};
+  p.residual_filter_ratio = 0.1;  // without gamma_residual it would do nothing
+  expect_named(p, "residual_filter_ratio");
+  p.gamma_residual = true;
+  EXPECT_NO_THROW(build(p));
+  p.residual_filter_ratio = 0.0;
+  expect_named(p, "residual_filter_ratio");
+  p.residual_filter_ratio = 1.0;
+  p.gap_rate = 1.0;  // the gap estimate reads the full Γ̃, which the residual replaces
+  expect_named(p, "gap_rate");
+}
+
 TEST(PlayInverse, BadParametersAreNamed) {
   EXPECT_THROW(make(-0.1), adrc::invalid_argument);
   EXPECT_THROW(make(0.0), adrc::invalid_argument);
