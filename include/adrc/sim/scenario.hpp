@@ -287,6 +287,15 @@ inline K number(std::string key, std::string unit, std::string help, K::Constrai
   return k;
 }
 
+inline K boolean(std::string key, std::string help, std::function<bool&(Scenario&)> ref) {
+  K k{std::move(key), K::Type::Boolean, "", std::move(help), K::Constraint::None, {}, {}, {}};
+  k.get = [ref](const Scenario& s) -> std::optional<ScenarioValue> {
+    return ref(const_cast<Scenario&>(s));
+  };
+  k.set = [ref](Scenario& s, const ScenarioValue& v) { ref(s) = std::get<bool>(v); };
+  return k;
+}
+
 inline K integer(std::string key, std::string unit, std::string help, long lo, long hi,
                  std::function<long(const Scenario&)> get, std::function<void(Scenario&, long)> set) {
   K k{std::move(key), K::Type::Integer, std::move(unit), std::move(help), K::Constraint::None, {}, {}, {}};
@@ -489,17 +498,9 @@ const std::vector<ScenarioKey>& scenario_keys() {
     v.push_back(only_for(integer("sampled.dac_bits", "bit", "DAC resolution over [-u_max, u_max]; 0 = off", 0, 32,
                         [](const Scenario& s) { return long(s.solver.sampled.actuator.dac_bits); },
                         [](Scenario& s, long x) { s.solver.sampled.actuator.dac_bits = static_cast<int>(x); }), {SolverKind::Sampled}, "solver.kind = sampled"));
-    {
-      ScenarioKey k{"sampled.delay", ScenarioKey::Type::Boolean, "", "one-sample computation delay",
-                    ScenarioKey::Constraint::None, {}, {}, {}};
-      k.get = [](const Scenario& s) -> std::optional<ScenarioValue> {
-        return s.solver.sampled.actuator.one_sample_delay;
-      };
-      k.set = [](Scenario& s, const ScenarioValue& x) {
-        s.solver.sampled.actuator.one_sample_delay = std::get<bool>(x);
-      };
-      v.push_back(only_for(k, {SolverKind::Sampled}, "solver.kind = sampled"));
-    }
+    v.push_back(only_for(boolean("sampled.delay", "one-sample computation delay",
+                                 [](Scenario& s) -> bool& { return s.solver.sampled.actuator.one_sample_delay; }),
+                         {SolverKind::Sampled}, "solver.kind = sampled"));
     v.push_back(choice<ControllerKind>(
         "controller.kind", "paper_adrc (observers (27)/(28), filters (34), cascade (35)/(36)), ladrc (cascaded linear ADRC), pid (cascaded PID: PID on x3, PD on x1), backlash_inverse (the cascade without Gamma_hat plus a smooth backlash inverse on x1r) or play_inverse (the improved design: the cascade with a hysteresis-aware inverse on a play model of x3 - x1 instead of Gamma_hat)",
         {{"paper_adrc", ControllerKind::PaperAdrc}, {"ladrc", ControllerKind::Ladrc}, {"pid", ControllerKind::Pid},
@@ -561,22 +562,12 @@ const std::vector<ScenarioKey>& scenario_keys() {
                       C::Positive, [](Scenario& s) -> double& { return s.controller.play_inverse.kappa; }));
       play_key(number("play_inverse.gap_scale", "-", "the controller's gap model is gap_scale*d (play model, inverse amplitude and width); 1 = the nominal gap",
                       C::Positive, [](Scenario& s) -> double& { return s.controller.play_inverse.gap_scale; }));
-      {
-        ScenarioKey k{"play_inverse.spring_model", ScenarioKey::Type::Boolean, "",
-                      "feed the play model's spring-2 force -k2/m1*clamp(x3 - x1 - p_hat) forward with Psi_hat (from psi_on), and into observer (27)",
-                      ScenarioKey::Constraint::None, {}, {}, {}};
-        k.get = [](const Scenario& s) -> std::optional<ScenarioValue> { return s.controller.play_inverse.spring_model; };
-        k.set = [](Scenario& s, const ScenarioValue& x) { s.controller.play_inverse.spring_model = std::get<bool>(x); };
-        play_key(k);
-      }
-      {
-        ScenarioKey k{"play_inverse.gamma_residual", ScenarioKey::Type::Boolean, "",
-                      "observer (28) takes in the play model's k2/m2*clamp(x3 - x1 - p_hat) and its Gamma_hat (the rest) enters (35) from psi_on",
-                      ScenarioKey::Constraint::None, {}, {}, {}};
-        k.get = [](const Scenario& s) -> std::optional<ScenarioValue> { return s.controller.play_inverse.gamma_residual; };
-        k.set = [](Scenario& s, const ScenarioValue& x) { s.controller.play_inverse.gamma_residual = std::get<bool>(x); };
-        play_key(k);
-      }
+      play_key(boolean("play_inverse.spring_model",
+                       "feed the play model's spring-2 force -k2/m1*clamp(x3 - x1 - p_hat) forward with Psi_hat (from psi_on), and into observer (27)",
+                       [](Scenario& s) -> bool& { return s.controller.play_inverse.spring_model; }));
+      play_key(boolean("play_inverse.gamma_residual",
+                       "observer (28) takes in the play model's k2/m2*clamp(x3 - x1 - p_hat) and its Gamma_hat (the rest) enters (35) from psi_on",
+                       [](Scenario& s) -> bool& { return s.controller.play_inverse.gamma_residual; }));
       play_key(number("play_inverse.residual_filter_ratio", "-", "with gamma_residual: the Gamma_hat filter's cut-off over omega_c (rule 0.1); 1 = the Psi_hat filter's",
                       C::Positive, [](Scenario& s) -> double& { return s.controller.play_inverse.residual_filter_ratio; }));
       play_key(number("play_inverse.gap_rate", "1/s", "adaptation rate of the online gap estimate from q = m2/k2*Gamma_hat + b2/k2*x4_hat; 0 = off (rule 1)",
