@@ -204,12 +204,14 @@ inline void apply_override(Scenario& s, const std::string& assignment) {
   set_json(s, k, v, "--set");
 }
 
-/// The scenario as a JSON file that parse_scenario() reads back to the same scenario: every key
+/// The scenario as a JSON file that parse_scenario() reads back to the same scenario: its base
+/// paper run, if any (so that the summary keeps the figure and the paper's claim), then every key
 /// that takes effect with the scenario's solver, with its value (keys the solver would ignore
 /// are left out, so the file never shows a setting that does nothing).
 inline std::string scenario_json(const Scenario& s) {
   nlohmann::ordered_json j;
   j["name"] = s.name;
+  if (!s.base.empty()) j["base"] = s.base;  // the paper run's figure and claim (every key follows)
   for (const ScenarioKey& k : adrc::sim::scenario_keys()) {
     const auto v = k.get(s);
     if (!v || !adrc::sim::key_applies(k, s)) continue;  // only keys that take effect

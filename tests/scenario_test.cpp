@@ -102,6 +102,25 @@ TEST(Scenario, EveryKeyReadsBackWhatItSet) {
   }
 }
 
+// A printed paper run (adrc-sim --print-scenario) read back keeps the paper's figure and claim,
+// so adrc-sim's summary of it is not left with an empty figure and a claimed error of 0.
+TEST(Scenario, PrintedPaperRunsKeepTheirFigureAndClaim) {
+  for (const char* name : {"fig09_tracking_d0.01", "fig13_regulation_d0.01_exp_improved"}) {
+    const Scenario s = named_scenario(name);
+    const Scenario r = adrc_cli::parse_scenario(adrc_cli::scenario_json(s), "test");
+    EXPECT_EQ(r.name, name);
+    EXPECT_FALSE(r.figure.empty()) << name;
+    EXPECT_EQ(r.figure, s.figure) << name;
+    EXPECT_GT(r.paper_error, 0.0) << name;
+    EXPECT_EQ(r.paper_error, s.paper_error) << name;
+    EXPECT_EQ(r.paper_claim, s.paper_claim) << name;
+    EXPECT_EQ(adrc_cli::scenario_json(r), adrc_cli::scenario_json(s)) << name;
+  }
+  EXPECT_EQ(paper_run("fig09_tracking_d0.01").figure, "Fig. 9");  // the table the claim comes from
+  const Scenario custom;
+  EXPECT_EQ(adrc_cli::scenario_json(custom).find("\"base\""), std::string::npos);  // no base, none printed
+}
+
 TEST(Scenario, BaseAndOverridesCompose) {
   const Scenario s = adrc_cli::parse_scenario(
       R"({"base": "fig09_tracking_d0.01", "name": "mine", "gains": {"kp2": 5000}, "truth": {"b2": 2.5}})",

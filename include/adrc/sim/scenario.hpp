@@ -61,6 +61,9 @@ struct ReferenceSpec {
 
 struct Scenario {
   std::string name = "custom";
+  /// The built-in paper run the scenario starts from ("" = the library defaults): it carries the
+  /// figure and the paper's claim below into a scenario file ("base").
+  std::string base;
   std::string figure;           ///< the paper's figure, if any
   double paper_error = 0.0;     ///< the paper's error after compensation [m], 0 if none
   std::string paper_claim;
@@ -149,6 +152,7 @@ struct Scenario {
 inline Scenario paper_scenario(const PaperRun& run) {
   Scenario s;
   s.name = run.name;
+  s.base = run.name;
   s.figure = run.figure;
   s.paper_error = run.paper_error;
   s.paper_claim = run.paper_claim;
