@@ -275,7 +275,8 @@ class PlayInverseAdrc {
     return std::min(dx + h, std::max(dx - h, p));
   }
   /// What the play model adds to the cascade at p̂ = p [m], measurements y and half gap h [m]:
-  /// p̂, d̂/d and, with spring_model, ψm = −k2/m1·clamp(Δx − p̂, −h, h) [m/s²] (header comment).
+  /// p̂, d̂/d and, with spring_model, ψm = −k2/m1·q̂, with gamma_residual, Γm = k2/m2·q̂ [m/s²],
+  /// q̂ = clamp(Δx − p̂, −h, h) (header comment).
   PlayModelInput<Scalar> model_input(const Scalar& p, const Measurement<Scalar>& y, const Scalar& h) const {
     PlayModelInput<Scalar> m;
     m.deflection_hat = p;
