@@ -132,7 +132,7 @@ class PaperAdrc {
         filter_(filter),
         gamma_filter_((detail::require_positive("PaperAdrc", "gamma_filter_ratio", gamma_filter_ratio,
                                                 "Gamma_hat filter cut-off over omega_c [-]"),
-                       ButterworthParameters<Scalar>{filter.omega_c * Scalar(gamma_filter_ratio)})) {
+                       gamma_filter_parameters())) {
     if (!(gamma_scale >= 0.0 && gamma_scale <= 1.0))
       detail::fail("PaperAdrc", "gamma_scale", gamma_scale, "Gamma_hat scale alpha of (35) [-]", "in [0, 1]");
     k12_m1_ = (nominal.k1 + nominal.k2) / nominal.m1;
@@ -151,6 +151,10 @@ class PaperAdrc {
   double gamma_scale() const { return gamma_scale_; }
   /// The Γ̃ filter's cut-off over ωc [–] (1 = the paper: both filters (34) alike).
   double gamma_filter_ratio() const { return gamma_filter_ratio_; }
+  /// The Γ̃ filter's parameters: cut-off gamma_filter_ratio()·ωc [rad/s].
+  ButterworthParameters<Scalar> gamma_filter_parameters() const {
+    return {filter_parameters_.omega_c * Scalar(gamma_filter_ratio_)};
+  }
 
   /// Every intermediate signal of the evaluation at (t, z, y, ref).
   /// `play`: what a hysteresis-aware inverse's play model adds (PlayModelInput of

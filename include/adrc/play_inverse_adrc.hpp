@@ -232,8 +232,7 @@ class PlayInverseAdrc {
           zoh_(c.adrc_.filter_parameters(),
                (detail::require_positive("PlayInverseAdrc::discretize", "ts", detail::value_of(ts), "sample time [s]"),
                 ts)),
-          zoh_gamma_(ButterworthParameters<Scalar>{c.adrc_.filter_parameters().omega_c * Scalar(c.adrc_.gamma_filter_ratio())},
-                     ts) {
+          zoh_gamma_(c.adrc_.gamma_filter_parameters(), ts) {
       require_discretizable("PlayInverseAdrc::discretize", method, c.adrc_.phi());
     }
     SampledEval<Scalar, 10> step(const Scalar& t, const State& z, const Measurement<Scalar>& y,
