@@ -43,7 +43,15 @@
 #   --model-gap  as --third-param, except that the two play-inverse rows tune the model gap
 #               play_inverse.gap_scale σ [0.8, 1.3] (their gap model σ·d, adrc/play_inverse_adrc.hpp)
 #               instead of kd1; writes <out>_p3gap/
-#   --only C,…  only these rows (a subset of the controllers below), e.g. `--only play_inverse`
+#   --only C,…  only these rows (a subset of the controllers below, or the variant rows), e.g.
+#               `--only play_inverse`
+#   --out DIR   write the round to DIR instead of the name built from the options (which each
+#               invocation replaces)
+# Variant rows (only with --only; not part of the default rounds): the improved design with one
+# of its model-based estimation options fixed on (docs/improved.md, "Model-based estimation"),
+# tuned over play_inverse_st's keys and boxes:
+#   play_inverse_st_spring   play_inverse.spring_model = true
+#   play_inverse_st_slowres  play_inverse.gamma_residual = true, residual_filter_ratio = 0.1
 # Each controller's adrc-tune outputs and history.png go to <out>/<controller>/, the round's
 # table to <out>/table.md, every tuned setting on every run of the round to <out>/per_run.md.
 # A few minutes on 2 cores (the all-runs round ≈ 8 min).
@@ -64,6 +72,7 @@ robust=0
 third=0
 model_gap=0
 only=
+out_override=
 algorithm=cobyla
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -96,7 +105,12 @@ while [ $# -gt 0 ]; do
       only=$2
       shift
       ;;
-    *) echo "tune_round.sh: unknown option $1 (use --no-build, --all-runs, --u-max V, --command-limit V, --robust N, --third-param, --model-gap, --algorithm A, --only C,...)" >&2; exit 2 ;;
+    --out)
+      [ $# -ge 2 ] && [ -n "$2" ] || { echo "tune_round.sh: --out needs a directory" >&2; exit 2; }
+      out_override=$2
+      shift
+      ;;
+    *) echo "tune_round.sh: unknown option $1 (use --no-build, --all-runs, --u-max V, --command-limit V, --robust N, --third-param, --model-gap, --algorithm A, --only C,..., --out DIR)" >&2; exit 2 ;;
   esac
   shift
 done
@@ -128,10 +142,12 @@ if [ "$robust" != 0 ]; then
   out=${out}_robust${robust}
 fi
 [ "$algorithm" = cobyla ] || out=${out}_${algorithm}
+[ -z "$out_override" ] || out=$out_override
 controllers="paper_adrc ladrc pid backlash_inverse paper_alpha play_inverse play_inverse_st"
+variants="play_inverse_st_spring play_inverse_st_slowres"
 if [ -n "$only" ]; then
   for c in ${only//,/ }; do
-    [[ " $controllers " == *" $c "* ]] || { echo "tune_round.sh: --only: unknown row '$c' (rows: $controllers)" >&2; exit 2; }
+    [[ " $controllers $variants " == *" $c "* ]] || { echo "tune_round.sh: --only: unknown row '$c' (rows: $controllers; variant rows: $variants)" >&2; exit 2; }
   done
   controllers=${only//,/ }
 fi
@@ -148,8 +164,9 @@ declare -A params=(
   [play_inverse]="--param gains.kp1=50:400 --param play_inverse.width_ratio=0.01:0.5"
   [play_inverse_st]="--param gains.kp1=50:400 --param play_inverse.width_ratio=0.01:0.5"
 )
+for c in $variants; do params[$c]=${params[play_inverse_st]}; done
 if [ "$third" = 1 ]; then
-  for c in paper_adrc backlash_inverse paper_alpha play_inverse play_inverse_st; do
+  for c in paper_adrc backlash_inverse paper_alpha play_inverse play_inverse_st $variants; do
     if [ "$model_gap" = 1 ] && [[ $c == play_inverse* ]]; then
       params[$c]+=" --param play_inverse.gap_scale=0.8:1.3"
     else
@@ -160,8 +177,11 @@ if [ "$third" = 1 ]; then
   params[pid]+=" --param pid.n_filter=2:40"
 fi
 # Scenario edits of a row beyond its controller's rule (printed into its scenario files).
+st_edits="--set observer.lambda_e=4.523 --set observer.lambda_x=3.198"
 declare -A edits=(
-  [play_inverse_st]="--set observer.lambda_e=4.523 --set observer.lambda_x=3.198"
+  [play_inverse_st]="$st_edits"
+  [play_inverse_st_spring]="$st_edits --set play_inverse.spring_model=true"
+  [play_inverse_st_slowres]="$st_edits --set play_inverse.gamma_residual=true --set play_inverse.residual_filter_ratio=0.1"
 )
 {
   q=; [ "$robust" != 0 ] && q="p90 over $robust draws of "
@@ -173,7 +193,7 @@ for c in $controllers; do
   mkdir -p "$d"
   kind=$c
   [ "$c" = paper_alpha ] && kind=paper_adrc
-  [ "$c" = play_inverse_st ] && kind=play_inverse
+  [[ $c == play_inverse_st* ]] && kind=play_inverse
   limit_edit=
   if [ -n "$command_limit" ]; then
     case "$kind" in
