@@ -5,17 +5,18 @@
 //
 // Regression: every phase's max|e1| against the values stored below, produced by this code
 // (`build/examples/<run> --improved`). Tolerances from a measured sensitivity, not chosen to
-// pass: perturbing kp1 by ±1e-9, ±2e-9 (relative) at the stored setting (2026-12-18) moves the
-// CVODE bands by < 0.7 %, except fig11's last phase (3.7 %), and the experiment emulations'
-// uncompensated bands by up to 2.2 % (fig10_exp) and their compensated ones by up to 26 %
-// (fig10_exp's inverse phase; exact sign, play-operator truth, 6e6 samples: the compensated
-// loop is sensitive at the rounding level). Hence 1 % on the simulations (5 % on fig11's
-// uncompensated and last phases), 5 % on the emulations' uncompensated phase and 35 % on their
-// compensated ones.
+// pass: perturbing kp1 by ±1e-9, ±2e-9 (relative) at the stored setting (measured 2026-12-18 at
+// the spring-model setting) moves the CVODE bands by ≤ 0.2 %, except fig11's inverse and last
+// phases (1.7 %, 6.0 %), and the experiment emulations' uncompensated bands by ≤ 0.4 % and their
+// compensated ones by up to 42 % (fig12_exp's last phase; fig10_exp 24 %, 36 %; exact sign,
+// play-operator truth, 6e6 samples: the compensated loop is sensitive at the rounding level).
+// Hence 1 % on the simulations (10 % on fig11), 5 % on the emulations' uncompensated phase and
+// 50 % on their compensated ones.
 //
 // Properties on the d = 0.01 m runs (independent of the values stored below): the inverse stage
-// lowers the band from no compensation, at least 5× where the gap's hysteresis or the tracking
-// motion matters (fig09, fig12_exp, fig13_exp); and on all four the improved design's
+// lowers the band from no compensation, at least 4× where the gap's hysteresis or the tracking
+// motion matters (fig09, fig12_exp, fig13_exp; measured 21×, 5.1–6.0× over the perturbations
+// above, 9.5×), at least 2× on fig13 (2.3×); and on all four the improved design's
 // compensated bands are below half the paper's controller's in the same phases — the Γ̃ stage
 // that raised the error (docs/limit_cycle.md). The paper's bands are the reproduction's, as
 // stored by tests/regression_test.cpp (simulations) and measured by the same code for the
@@ -41,14 +42,14 @@ struct Stored {
 };
 
 const Stored kStored[] = {
-    {"fig08_tracking_d0.001", {2.04145e-04, 8.32646e-05, 8.34234e-05}, {0, 0, 0}},
-    {"fig09_tracking_d0.01", {1.67141e-03, 1.13254e-04, 1.16280e-04}, {2.54027e-3, 3.48720e-3, 2.90695e-3}},
-    {"fig11_regulation_d0.001", {6.75847e-05, 8.30289e-05, 9.54123e-05}, {0, 0, 0}},
-    {"fig13_regulation_d0.01", {3.42558e-04, 6.41728e-05, 2.94874e-04}, {1.02826e-3, 3.45353e-3, 2.86897e-3}},
-    {"fig10_tracking_d0.001_exp", {3.48174e-04, 8.38361e-05, 1.00865e-04}, {0, 0, 0}},
-    {"fig11_regulation_d0.001_exp", {3.14226e-04, 1.06958e-04, 1.33911e-04}, {0, 0, 0}},
-    {"fig12_tracking_d0.01_exp", {2.92028e-03, 1.63248e-04, 1.97927e-04}, {5.44243e-3, 2.90665e-3, 2.51150e-3}},
-    {"fig13_regulation_d0.01_exp", {2.90422e-03, 2.21905e-04, 1.95766e-04}, {5.42271e-3, 2.90929e-3, 2.50946e-3}},
+    {"fig08_tracking_d0.001", {1.67199e-04, 7.08183e-05, 7.08942e-05}, {0, 0, 0}},
+    {"fig09_tracking_d0.01", {1.41757e-03, 6.74542e-05, 6.94921e-05}, {2.54027e-3, 3.48720e-3, 2.90695e-3}},
+    {"fig11_regulation_d0.001", {4.78866e-05, 1.84446e-05, 2.43077e-05}, {0, 0, 0}},
+    {"fig13_regulation_d0.01", {4.86541e-04, 2.10213e-04, 1.90091e-04}, {1.02826e-3, 3.45353e-3, 2.86897e-3}},
+    {"fig10_tracking_d0.001_exp", {2.72655e-04, 1.09754e-04, 9.61096e-05}, {0, 0, 0}},
+    {"fig11_regulation_d0.001_exp", {2.41154e-04, 1.29446e-04, 1.43756e-04}, {0, 0, 0}},
+    {"fig12_tracking_d0.01_exp", {2.06779e-03, 3.47492e-04, 3.61138e-04}, {5.44243e-3, 2.90665e-3, 2.51150e-3}},
+    {"fig13_regulation_d0.01_exp", {2.05819e-03, 2.17387e-04, 1.25682e-04}, {5.42271e-3, 2.90929e-3, 2.50946e-3}},
 };
 
 class Improved : public ::testing::TestWithParam<Stored> {};
@@ -66,11 +67,11 @@ TEST_P(Improved, PhaseBandsAndTheCompensationStage) {
   const std::string name = s.run;
   for (int k = 0; k < 3; ++k) {
     double tol = 0.01;
-    if (meta.experiment) tol = k > 0 ? 0.35 : 0.05;
+    if (meta.experiment) tol = k > 0 ? 0.50 : 0.05;
     // fig11's uncompensated band is the least converged CVODE band (at an earlier setting it
     // moved by 4 % over five equally valid solver variants, tests/regression_test.cpp); its
-    // last phase moves by 3.7 % with kp1 (above).
-    if (name == "fig11_regulation_d0.001" && k != 1) tol = 0.05;
+    // compensated phases move by up to 6 % with kp1 (above).
+    if (name == "fig11_regulation_d0.001") tol = 0.10;
     EXPECT_NEAR(res.phases[k].max_abs_e1, s.e1[k], tol * s.e1[k]) << s.run << " " << res.phases[k].name;
   }
   if (meta.d != 0.01) return;
@@ -81,18 +82,18 @@ TEST_P(Improved, PhaseBandsAndTheCompensationStage) {
   // ... the improved design's compensated phases are below half the paper's.
   for (int k = 1; k < 3; ++k)
     EXPECT_LT(res.phases[k].max_abs_e1, 0.5 * s.paper[k]) << name << " phase " << res.phases[k].name;
-  // The stage lowers the band; 5× where the gap's hysteresis or the tracking motion matters
-  // (fig13's smooth-model regulation: 2×; measured 5.3× at the stored setting, 2.5× at the previous one).
-  EXPECT_LT(res.phases[1].max_abs_e1, (name == "fig13_regulation_d0.01" ? 0.5 : 0.2) * res.phases[0].max_abs_e1) << name;
+  // The stage lowers the band; 4× where the gap's hysteresis or the tracking motion matters
+  // (fig13's smooth-model regulation: 2×; measured 2.3× at the stored setting, 5.3× at the previous one).
+  EXPECT_LT(res.phases[1].max_abs_e1, (name == "fig13_regulation_d0.01" ? 0.5 : 0.25) * res.phases[0].max_abs_e1) << name;
 }
 
 INSTANTIATE_TEST_SUITE_P(PaperRuns, Improved, ::testing::ValuesIn(kStored), adrc_test::RunParamName{});
 
 // The slow Γ residual (play_inverse.gamma_residual with residual_filter_ratio 0.1; docs/improved.md,
 // "Model-based estimation"), an option outside the stored setting, on fig13's smooth-model
-// regulation: its last stage lowers the band far below the inverse phase's (measured 7.7e-7
-// against 8.2e-5 m), where the stored design's Ψ̃ stage raises it 4.6× (above). A property of
-// the phases, not a stored value: 10× is asserted.
+// regulation: its last stage lowers the band far below the inverse phase's (measured 6.7e-6
+// against 2.4e-4 m at the stored setting; 7.7e-7 against 8.2e-5 m at the earlier one, whose Ψ̃
+// stage raised the band 4.6×). A property of the phases, not a stored value: 10× is asserted.
 TEST(ImprovedOptions, SlowGammaResidualMakesFig13sLastStageLowerTheBand) {
   adrc::sim::Scenario s = adrc::sim::named_scenario("fig13_regulation_d0.01_improved");
   s.controller.play_inverse.gamma_residual = true;

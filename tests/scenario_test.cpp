@@ -41,6 +41,7 @@ TEST(Scenario, ImprovedScenariosAreTheImprovedRuns) {
     EXPECT_EQ(s.gains.kp1, kImprovedSetting.kp1);
     EXPECT_EQ(s.gains.kd1, kImprovedSetting.kd1);
     EXPECT_EQ(s.controller.play_inverse.width_ratio, kImprovedSetting.width_ratio);
+    EXPECT_EQ(s.controller.play_inverse.spring_model, kImprovedSetting.spring_model);
     EXPECT_EQ(s.observer.lambda_e, kImprovedSetting.lambda_e);
     EXPECT_EQ(s.observer.lambda_x, kImprovedSetting.lambda_x);
     s.simulation.t_final = 0.3;

@@ -1,11 +1,14 @@
 // adrc/sim/improved.hpp — the improved design's one setting for all 8 runs (docs/improved.md):
 // the paper's cascade with the hysteresis-aware inverse (adrc/play_inverse_adrc.hpp,
-// controller.kind = play_inverse) and super-twisting observers (27), (28) (design 4,
-// adrc/sliding_mode_observer.hpp), at the values found by the three-parameter robust all-runs
-// round, `./scripts/tune_round.sh --all-runs --robust 20 --third-param --only play_inverse_st`
+// controller.kind = play_inverse), super-twisting observers (27), (28) (design 4,
+// adrc/sliding_mode_observer.hpp) and the play model's spring force in observer (27) and in (36)
+// (play_inverse.spring_model, ψm = −k2/m1·clamp(Δx − p̂, ±d/2) [m/s²]; design 6), at the values
+// found by the three-parameter robust all-runs round with that option on,
+// `./scripts/tune_round.sh --all-runs --robust 20 --third-param --only play_inverse_st_spring`
 // (kp1, w/d and the outer damping kd1 of (35); COBYLA, 40 evaluations; objective the p90 over
 // 20 seeded ±10 % plants of the worst last-phase band over the 8 runs, p90 max|u| ≤ 10 V), the
-// round every baseline had too (docs/improved.md, "Against every baseline"). λ is not tuned:
+// round every baseline had too (docs/improved.md, "Against every baseline"), adopted by the rule
+// written before it ran ("The two options tuned by the stored setting's round"). λ is not tuned:
 // Levant's rule λ = 1.5·sqrt(c/1.1) from each observer's own c, stated before any result. Every
 // other parameter is the paper run's. Kept apart from adrc/sim/scenario.hpp so that tools which
 // only run the design do not compile the scenario-file machinery.
@@ -21,16 +24,19 @@ struct ImprovedSetting {
   double width_ratio;  ///< inverse smoothing width w/d [–]
   double lambda_e;     ///< super-twisting gain of observer (27) [m^0.5/s]: 1.5·sqrt(c3/1.1), c3 = 10
   double lambda_x;     ///< super-twisting gain of observer (28) [m^0.5/s]: 1.5·sqrt(c6/1.1), c6 = 5
+  bool spring_model;   ///< the play model's spring force ψm in observer (27) and (36) (since 2026-12-18)
 };
-//                                               kp1          kd1          w/d            λe     λx
-inline constexpr ImprovedSetting kImprovedSetting{318.9873985, 8.608743401, 0.02201968395, 4.523, 3.198};
+// Until 2026-12-18 (third session): {318.9873985, 8.608743401, 0.02201968395, 4.523, 3.198, false}.
+//                                               kp1          kd1          w/d            λe     λx     ψm
+inline constexpr ImprovedSetting kImprovedSetting{397.8725991, 13.30749804, 0.01270592727, 4.523, 3.198, true};
 
-/// The improved controller (its kind and width), gains (the paper's `gains` with kp1, kd1 set) and
-/// observers (the paper's `observer` with λe, λx set).
+/// The improved controller (its kind, width and spring model), gains (the paper's `gains` with
+/// kp1, kd1 set) and observers (the paper's `observer` with λe, λx set).
 inline void apply_improved(ControllerSpec& controller, ControllerGains<double>& gains, ObserverGains<double>& observer) {
   controller = ControllerSpec{};
   controller.kind = ControllerKind::PlayInverse;
   controller.play_inverse.width_ratio = kImprovedSetting.width_ratio;
+  controller.play_inverse.spring_model = kImprovedSetting.spring_model;
   gains.kp1 = kImprovedSetting.kp1;
   gains.kd1 = kImprovedSetting.kd1;
   observer.lambda_e = kImprovedSetting.lambda_e;

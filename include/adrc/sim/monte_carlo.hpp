@@ -125,6 +125,13 @@ struct MonteCarloSpec {
       std::snprintf(buf, sizeof buf, " width_ratio=%.15g kappa=%.15g", controller.play_inverse.width_ratio,
                     controller.play_inverse.kappa);
       line += buf;
+      // The model-based estimation options, only when on (earlier studies' lines still match).
+      const PlayInverseParameters& pi = controller.play_inverse;
+      if (pi.spring_model) line += " spring_model=1";
+      if (pi.gamma_residual) {
+        std::snprintf(buf, sizeof buf, " gamma_residual=1 residual_filter_ratio=%.15g", pi.residual_filter_ratio);
+        line += buf;
+      }
     }
     if (controller.kind == ControllerKind::BacklashInverse &&
         controller.inverse_width_ratio != ControllerSpec{}.inverse_width_ratio) {  // not the rule's
