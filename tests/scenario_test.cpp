@@ -59,6 +59,24 @@ TEST(Scenario, ImprovedScenariosAreTheImprovedRuns) {
   EXPECT_THROW(named_scenario("fig99_improved"), adrc::invalid_argument);
 }
 
+// A summary names every play-inverse option that changes the run: the stored setting's spring
+// model, and the Γ residual and its filter ratio when set (they were absent from summaries
+// before 2026-12-18, so two runs differing only in them had the same controller block).
+TEST(Scenario, SummaryNamesThePlayInverseModelOptions) {
+  Scenario s = named_scenario("fig13_regulation_d0.01_improved");
+  s.simulation.t_final = 0.05;
+  const std::string on = summary_json(run_scenario(s));
+  EXPECT_NE(on.find(std::string("\"spring_model\": ") + (kImprovedSetting.spring_model ? "true" : "false")), std::string::npos) << on;
+  EXPECT_NE(on.find("\"gamma_residual\": false"), std::string::npos) << on;
+  s.controller.play_inverse.spring_model = false;
+  s.controller.play_inverse.gamma_residual = true;
+  s.controller.play_inverse.residual_filter_ratio = 0.25;
+  const std::string res = summary_json(run_scenario(s));
+  EXPECT_NE(res.find("\"spring_model\": false"), std::string::npos) << res;
+  EXPECT_NE(res.find("\"gamma_residual\": true"), std::string::npos) << res;
+  EXPECT_NE(res.find("\"residual_filter_ratio\": 0.25"), std::string::npos) << res;
+}
+
 TEST(Scenario, PrintedScenarioReadsBackUnchanged) {
   for (const PaperRun& run : paper_runs()) {
     const Scenario s = paper_scenario(run);

@@ -369,7 +369,8 @@ RunResult run_paper(const PaperRun& run, const SolverSettings& s,
 
 /// The parameters a ControllerSpec c holds, as fields of the open JSON object: LADRC's and the
 /// PID's (the PID's also with the gains its rule gives for the nominal plant, as a "gains"
-/// object), and the two inverses' width (w/d and w for the nominal gap) and their Γ̃ switch;
+/// object), the two inverses' width (w/d and w for the nominal gap) and their Γ̃ switch (the
+/// full Γ̃ of (35), never on), and the play inverse's gap estimate and model options;
 /// nothing for the paper's controller, whose parameters live in the ClosedLoopConfig.
 inline void baseline_parameter_fields(JsonWriter& w, const ControllerSpec& c, const PlantParameters<double>& nominal) {
   if (c.kind == ControllerKind::PlayInverse) {
@@ -379,6 +380,10 @@ inline void baseline_parameter_fields(JsonWriter& w, const ControllerSpec& c, co
     w.field("play_kappa", c.play_inverse.kappa).field("gamma_compensation", false);
     w.field("gap_rate", c.play_inverse.gap_rate).field("gap_bound", c.play_inverse.gap_bound);
     w.field("gap_until", c.play_inverse.gap_until);
+    // The model-based estimation options (adrc/play_inverse_adrc.hpp): ψm in (27) and (36), the
+    // Γ residual in (28) and (35), and its filter's ratio.
+    w.field("spring_model", c.play_inverse.spring_model).field("gamma_residual", c.play_inverse.gamma_residual);
+    w.field("residual_filter_ratio", c.play_inverse.residual_filter_ratio);
   }
   if (c.kind == ControllerKind::BacklashInverse)
     w.field("inverse_width", c.inverse_width_ratio * nominal.d)
