@@ -52,6 +52,11 @@
 # tuned over play_inverse_st's keys and boxes:
 #   play_inverse_st_spring   play_inverse.spring_model = true
 #   play_inverse_st_slowres  play_inverse.gamma_residual = true, residual_filter_ratio = 0.1
+#   play_inverse_st_spring_layer  the spring model on, and on the four emulations (only) the
+#                            observers' switching regularized at the encoder's resolution:
+#                            solver.switching = boundary_layer, solver.epsilon = that run's
+#                            sampled.encoder_resolution (one count; docs/improved.md, "The
+#                            observers on a quantized measurement")
 # Each controller's adrc-tune outputs and history.png go to <out>/<controller>/, the round's
 # table to <out>/table.md, every tuned setting on every run of the round to <out>/per_run.md.
 # A few minutes on 2 cores (the all-runs round ≈ 8 min).
@@ -144,7 +149,7 @@ fi
 [ "$algorithm" = cobyla ] || out=${out}_${algorithm}
 [ -z "$out_override" ] || out=$out_override
 controllers="paper_adrc ladrc pid backlash_inverse paper_alpha play_inverse play_inverse_st"
-variants="play_inverse_st_spring play_inverse_st_slowres"
+variants="play_inverse_st_spring play_inverse_st_slowres play_inverse_st_spring_layer"
 if [ -n "$only" ]; then
   for c in ${only//,/ }; do
     [[ " $controllers $variants " == *" $c "* ]] || { echo "tune_round.sh: --only: unknown row '$c' (rows: $controllers; variant rows: $variants)" >&2; exit 2; }
@@ -182,7 +187,18 @@ declare -A edits=(
   [play_inverse_st]="$st_edits"
   [play_inverse_st_spring]="$st_edits --set play_inverse.spring_model=true"
   [play_inverse_st_slowres]="$st_edits --set play_inverse.gamma_residual=true --set play_inverse.residual_filter_ratio=0.1"
+  [play_inverse_st_spring_layer]="$st_edits --set play_inverse.spring_model=true"
 )
+# Edits of one run of a row (after the row's): the one-count boundary layer on the emulations.
+run_edits() {
+  local c=$1 r=$2
+  if [ "$c" = play_inverse_st_spring_layer ] && [[ $r == *_exp ]]; then
+    local eps
+    eps=$("$sim" --print-scenario "$r" --controller play_inverse |
+      /usr/bin/python3 -c 'import json,sys; print(repr(json.load(sys.stdin)["sampled"]["encoder_resolution"]))')
+    echo "--set solver.switching=boundary_layer --set solver.epsilon=$eps"
+  fi
+}
 {
   q=; [ "$robust" != 0 ] && q="p90 over $robust draws of "
   echo "| controller | start: ${q}worst band [m] | start: ${q}max abs u band [V] | tuned: ${q}worst band [m] | tuned: ${q}max abs u band [V] | evaluations (failed) | tuned parameters |"
@@ -203,8 +219,8 @@ for c in $controllers; do
   fi
   files=()
   for r in $runs; do
-    # shellcheck disable=SC2086
-    "$sim" --print-scenario "$r" --controller "$kind" ${edits[$c]:-} $limit_edit >"$d/$r.json"
+    # shellcheck disable=SC2086,SC2046
+    "$sim" --print-scenario "$r" --controller "$kind" ${edits[$c]:-} $limit_edit $(run_edits "$c" "$r") >"$d/$r.json"
     files+=("$d/$r.json")
   done
   echo "tune_round: $c"
