@@ -43,6 +43,13 @@
 #   --model-gap  as --third-param, except that the two play-inverse rows tune the model gap
 #               play_inverse.gap_scale σ [0.8, 1.3] (their gap model σ·d, adrc/play_inverse_adrc.hpp)
 #               instead of kd1; writes <out>_p3gap/
+#   --ts TS     the four emulations at the controller sample time TS [s] instead of 1e-5 s
+#               (solver.ts = simulation.output_dt = TS), each row in the discretization
+#               docs/sample_rate.md recommends there: sampled.discretization = implicit for the
+#               rows with sliding-mode observers (paper_adrc, backlash_inverse, paper_alpha and
+#               the play-inverse rows); LADRC and the PID keep their own (they have no switching
+#               term). The simulations keep their continuous controller. Writes <out>_ts<TS>/.
+#               `--all-runs --third-param --ts 0.000884` is the round at the ECP's 0.884 ms.
 #   --only C,…  only these rows (a subset of the controllers below, or the variant rows), e.g.
 #               `--only play_inverse`
 #   --out DIR   write the round to DIR instead of the name built from the options (which each
@@ -62,13 +69,15 @@
 # A few minutes on 2 cores (the all-runs round ≈ 8 min).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-# The positive, finite voltage that option $1 takes as $2 (printed), or exit 2 naming it.
-voltage_arg() {
-  [ $# -ge 2 ] || { echo "tune_round.sh: $1 needs a voltage" >&2; exit 2; }
+# The positive, finite number (a $3: voltage, sample time) that option $1 takes as $2 (printed),
+# or exit 2 naming it.
+positive_arg() {
+  [ -n "${2-}" ] || { echo "tune_round.sh: $1 needs a $3" >&2; exit 2; }
   /usr/bin/python3 -c 'import math,sys; v=float(sys.argv[1]); sys.exit(0 if math.isfinite(v) and v > 0 else 1)' \
-    "$2" 2>/dev/null || { echo "tune_round.sh: $1 must be a positive voltage, not '$2'" >&2; exit 2; }
+    "$2" 2>/dev/null || { echo "tune_round.sh: $1 must be a positive $3, not '$2'" >&2; exit 2; }
   echo "$2"
 }
+voltage_arg() { positive_arg "$1" "${2-}" voltage; }
 build=1
 all=0
 u_override=
@@ -79,6 +88,7 @@ model_gap=0
 only=
 out_override=
 algorithm=cobyla
+ts=
 while [ $# -gt 0 ]; do
   case "$1" in
     --no-build) build=0 ;;
@@ -105,6 +115,12 @@ while [ $# -gt 0 ]; do
       shift
       case "$algorithm" in cobyla|bobyqa|neldermead|sbplx|direct) ;; *) echo "tune_round.sh: unknown algorithm '$algorithm' (cobyla, bobyqa, neldermead, sbplx, direct)" >&2; exit 2 ;; esac
       ;;
+    --ts)
+      ts=$(positive_arg "$1" "${2-}" "sample time [s]")
+      /usr/bin/python3 -c 'import sys; sys.exit(0 if float(sys.argv[1]) <= 0.1 else 1)' "$ts" ||
+        { echo "tune_round.sh: --ts must be a sample time in seconds (<= 0.1), not '$ts'" >&2; exit 2; }
+      shift
+      ;;
     --only)
       [ $# -ge 2 ] || { echo "tune_round.sh: --only needs a comma-separated list of rows" >&2; exit 2; }
       only=$2
@@ -115,7 +131,7 @@ while [ $# -gt 0 ]; do
       out_override=$2
       shift
       ;;
-    *) echo "tune_round.sh: unknown option $1 (use --no-build, --all-runs, --u-max V, --command-limit V, --robust N, --third-param, --model-gap, --algorithm A, --only C,..., --out DIR)" >&2; exit 2 ;;
+    *) echo "tune_round.sh: unknown option $1 (use --no-build, --all-runs, --u-max V, --command-limit V, --robust N, --third-param, --model-gap, --algorithm A, --ts TS, --only C,..., --out DIR)" >&2; exit 2 ;;
   esac
   shift
 done
@@ -141,6 +157,7 @@ fi
 [ -z "$command_limit" ] || out=${out}_cmd${command_limit}
 [ "$third" = 0 ] || out=${out}_p3
 [ "$model_gap" = 0 ] || out=${out}gap
+[ -z "$ts" ] || out=${out}_ts${ts}
 robust_args=()
 if [ "$robust" != 0 ]; then
   robust_args=(--robust "$robust" --seed 1)
@@ -192,6 +209,10 @@ declare -A edits=(
 # Edits of one run of a row (after the row's): the one-count boundary layer on the emulations.
 run_edits() {
   local c=$1 r=$2
+  if [ -n "$ts" ] && [[ $r == *_exp ]]; then
+    echo "--set solver.ts=$ts --set simulation.output_dt=$ts"
+    case "$c" in ladrc | pid) ;; *) echo "--set sampled.discretization=implicit" ;; esac
+  fi
   if [ "$c" = play_inverse_st_spring_layer ] && [[ $r == *_exp ]]; then
     local eps
     eps=$("$sim" --print-scenario "$r" --controller play_inverse |
