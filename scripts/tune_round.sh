@@ -157,7 +157,10 @@ fi
 [ -z "$command_limit" ] || out=${out}_cmd${command_limit}
 [ "$third" = 0 ] || out=${out}_p3
 [ "$model_gap" = 0 ] || out=${out}gap
-[ -z "$ts" ] || out=${out}_ts${ts}
+if [ -n "$ts" ]; then
+  [ "$all" = 1 ] || { echo "tune_round.sh: --ts applies only with --all-runs (the default round has no emulations)" >&2; exit 2; }
+  out=${out}_ts${ts}
+fi
 robust_args=()
 if [ "$robust" != 0 ]; then
   robust_args=(--robust "$robust" --seed 1)
@@ -206,7 +209,8 @@ declare -A edits=(
   [play_inverse_st_slowres]="$st_edits --set play_inverse.gamma_residual=true --set play_inverse.residual_filter_ratio=0.1"
   [play_inverse_st_spring_layer]="$st_edits --set play_inverse.spring_model=true"
 )
-# Edits of one run of a row (after the row's): the one-count boundary layer on the emulations.
+# Edits of one run of a row (after the row's): on the emulations, --ts's sample time and
+# discretization, and the layer variant's one-count boundary layer.
 run_edits() {
   local c=$1 r=$2
   if [ -n "$ts" ] && [[ $r == *_exp ]]; then
