@@ -129,4 +129,8 @@ if(TARGET adrc-sim)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sim_cli_test.sh
             $<TARGET_FILE:adrc-sim> ${CMAKE_CURRENT_BINARY_DIR}/cli-sim)
   set_tests_properties(cli.sim PROPERTIES LABELS cli TIMEOUT 300)
+  add_test(NAME cli.tune_round
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/tune_round_test.sh ${PROJECT_SOURCE_DIR}/scripts/tune_round.sh
+            $<TARGET_FILE:adrc-sim> ${CMAKE_CURRENT_BINARY_DIR}/cli-tune-round)
+  set_tests_properties(cli.tune_round PROPERTIES LABELS cli TIMEOUT 120)
 endif()

@@ -1,0 +1,89 @@
+#!/usr/bin/env bash
+# scripts/tune_round.sh's options, without running a tuner: bad values of --ts exit 2 naming the
+# option; the scenario files a round hands to adrc-tune carry the edits its options promise — with
+# --ts the four emulations (only) at that sample time, the rows with sliding-mode observers in
+# the implicit discretization and LADRC not; the layer variant row's emulations (only) with the
+# boundary layer at their own encoder resolution and every run with the spring model. The tuner
+# is replaced by `false`, so the script stops (exit 1) after writing the first row's files.
+# usage: tune_round_test.sh SCRIPT ADRC_SIM WORKDIR
+set -u
+script=$1
+sim=$2
+work=$3
+rm -rf "$work" && mkdir -p "$work" || exit 1
+fails=0
+fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+# expect_error MESSAGE ARGS...: exit 2 and MESSAGE on stderr.
+expect_error() {
+  local msg=$1 err rc
+  shift
+  err=$(ADRC_SIM="$sim" ADRC_TUNE=false bash "$script" --no-build "$@" 2>&1 >/dev/null)
+  rc=$?
+  [[ $rc == 2 ]] || fail "$* exited $rc, not 2"
+  [[ $err == *"$msg"* ]] || fail "$*: message '$err' lacks '$msg'"
+}
+expect_error "--ts needs a sample time [s]" --all-runs --ts
+expect_error "--ts must be a positive sample time [s], not 'abc'" --all-runs --ts abc
+expect_error "--ts must be a positive sample time [s], not '-0.001'" --all-runs --ts -0.001
+expect_error "--ts must be a sample time in seconds (<= 0.1), not '1'" --all-runs --ts 1
+expect_error "--ts applies only with --all-runs" --ts 0.001
+expect_error "--only: unknown row 'nope'" --all-runs --only nope
+# write_round ROW ARGS...: the row's scenario files under $work/<ROW><suffix>/ROW/.
+write_round() {
+  local row=$1 out=$2
+  shift 2
+  ADRC_SIM="$sim" ADRC_TUNE=false bash "$script" --no-build --all-runs --only "$row" --out "$work/$out" "$@" \
+    >/dev/null 2>&1
+  [[ $? == 1 ]] || fail "$row $*: expected the stand-in tuner's exit 1"
+}
+write_round paper_adrc ts_paper --ts 0.000884
+write_round ladrc ts_ladrc --ts 0.000884
+write_round play_inverse_st_spring_layer layer
+check=$(/usr/bin/python3 - "$work" <<'PY'
+import json, sys
+w = sys.argv[1]
+runs = ["fig08_tracking_d0.001", "fig09_tracking_d0.01", "fig11_regulation_d0.001", "fig13_regulation_d0.01",
+        "fig10_tracking_d0.001_exp", "fig11_regulation_d0.001_exp", "fig12_tracking_d0.01_exp", "fig13_regulation_d0.01_exp"]
+bad = []
+def get(f):
+    try:
+        return json.load(open(f))
+    except Exception as e:
+        bad.append(f"{f}: {e}")
+        return None
+for row, out in (("paper_adrc", "ts_paper"), ("ladrc", "ts_ladrc")):
+    for r in runs:
+        s = get(f"{w}/{out}/{row}/{r}.json")
+        if s is None:
+            continue
+        if r.endswith("_exp"):
+            if s["solver"]["ts"] != 0.000884 or s["simulation"]["output_dt"] != 0.000884:
+                bad.append(f"{row} {r}: ts {s['solver']['ts']}, output_dt {s['simulation']['output_dt']}")
+            # LADRC's files carry no discretization key (it does not apply to it).
+            want = "implicit" if row == "paper_adrc" else None
+            got = s["sampled"].get("discretization")
+            if got != want:
+                bad.append(f"{row} {r}: discretization {got}, want {want}")
+        elif s["solver"]["kind"] != "cvode" or "ts" in s["solver"]:
+            bad.append(f"{row} {r}: a simulation was changed: {s['solver']}")
+for r in runs:
+    s = get(f"{w}/layer/play_inverse_st_spring_layer/{r}.json")
+    if s is None:
+        continue
+    if s["play_inverse"]["spring_model"] is not True:
+        bad.append(f"layer {r}: spring model off")
+    sw = s["solver"]["switching"]
+    if r.endswith("_exp"):
+        eps = s["solver"].get("epsilon")
+        if sw != "boundary_layer" or eps != s["sampled"]["encoder_resolution"] or not eps:
+            bad.append(f"layer {r}: switching {sw}, epsilon {eps}, encoder {s['sampled']['encoder_resolution']}")
+        if s["solver"]["ts"] != 1e-05:
+            bad.append(f"layer {r}: ts changed without --ts")
+    elif sw != "tanh" or s["solver"]["epsilon"] != 1e-05:
+        bad.append(f"layer {r}: a simulation's switching changed: {sw}, {s['solver']['epsilon']}")
+print("\n".join(bad) if bad else "ok")
+PY
+)
+[[ $check == ok ]] || fail "scenario files: ${check:-the checker crashed}"
+[[ $fails == 0 ]] && echo "tune_round: all checks passed" || echo "$fails failure(s)"
+exit $((fails != 0))
