@@ -22,7 +22,8 @@ def main(d):
     rows = list(csv.DictReader(open(os.path.join(d, "history.csv"))))
     summary = json.load(open(os.path.join(d, "summary.json")))
     n = [int(r["evaluation"]) for r in rows]
-    f = [float(r["objective [m]"]) for r in rows]
+    col = next(c for c in rows[0] if c.startswith("objective ["))  # [m], or [band/goal] with --goal
+    f = [float(r[col]) for r in rows]
     feas = [r["feasible"] == "true" for r in rows]
     failed = [bool(r["failure"]) for r in rows]
     fig, ax = plt.subplots(figsize=(8, 4.5))
@@ -44,7 +45,7 @@ def main(d):
     if xs:
         ax.semilogy(xs, ys, "-", color="k", lw=1.2, label="best feasible so far")
     ax.set_xlabel("evaluation")
-    ax.set_ylabel("objective [m]")
+    ax.set_ylabel(col)
     ax.set_title(f"adrc-tune ({summary['algorithm']}, budget {summary['budget']}): {summary['objective']}", fontsize=8)
     ax.grid(True, which="both", lw=0.3)
     ax.legend(fontsize=8)

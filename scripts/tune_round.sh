@@ -50,6 +50,13 @@
 #               the play-inverse rows); LADRC and the PID keep their own (they have no switching
 #               term). The simulations keep their continuous controller. Writes <out>_ts<TS>/.
 #               `--all-runs --third-param --ts 0.000884` is the round at the ECP's 0.884 ms.
+#   --goals     with --all-runs: the objective is each run's band over its goal of issue 11
+#               (adrc-tune --goal; docs/improved.md), the worst ratio over the runs [1], so a run
+#               with a tight goal (1e-4 m) weighs as much as one with a loose one (5e-4 m):
+#                 fig08, fig11, fig10_exp, fig11_exp 1e-4 m; fig09, fig13 3e-4 m;
+#                 fig12_exp, fig13_exp 5e-4 m
+#               (the 3 V parts of fig09's and fig12_exp's goals are not in it: the constraint
+#               stays one u_max for all runs). Writes <out>_goals/.
 #   --only C,…  only these rows (a subset of the controllers below, or the variant rows), e.g.
 #               `--only play_inverse`
 #   --out DIR   write the round to DIR instead of the name built from the options (which each
@@ -89,11 +96,13 @@ only=
 out_override=
 algorithm=cobyla
 ts=
+goals=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --no-build) build=0 ;;
     --all-runs) all=1 ;;
     --third-param) third=1 ;;
+    --goals) goals=1 ;;
     --model-gap) third=1; model_gap=1 ;;
     --u-max)
       u_override=$(voltage_arg "$@")
@@ -131,7 +140,7 @@ while [ $# -gt 0 ]; do
       out_override=$2
       shift
       ;;
-    *) echo "tune_round.sh: unknown option $1 (use --no-build, --all-runs, --u-max V, --command-limit V, --robust N, --third-param, --model-gap, --algorithm A, --ts TS, --only C,..., --out DIR)" >&2; exit 2 ;;
+    *) echo "tune_round.sh: unknown option $1 (use --no-build, --all-runs, --u-max V, --command-limit V, --robust N, --third-param, --model-gap, --algorithm A, --ts TS, --goals, --only C,..., --out DIR)" >&2; exit 2 ;;
   esac
   shift
 done
@@ -160,6 +169,14 @@ fi
 if [ -n "$ts" ]; then
   [ "$all" = 1 ] || { echo "tune_round.sh: --ts applies only with --all-runs (the default round has no emulations)" >&2; exit 2; }
   out=${out}_ts${ts}
+fi
+goal_args=()
+if [ "$goals" = 1 ]; then
+  [ "$all" = 1 ] || { echo "tune_round.sh: --goals applies only with --all-runs (issue 11's goals are per run of the 8)" >&2; exit 2; }
+  goal_args=(--goal fig08_tracking_d0.001=1e-4 --goal fig09_tracking_d0.01=3e-4 --goal fig11_regulation_d0.001=1e-4
+    --goal fig13_regulation_d0.01=3e-4 --goal fig10_tracking_d0.001_exp=1e-4 --goal fig11_regulation_d0.001_exp=1e-4
+    --goal fig12_tracking_d0.01_exp=5e-4 --goal fig13_regulation_d0.01_exp=5e-4)
+  out=${out}_goals
 fi
 robust_args=()
 if [ "$robust" != 0 ]; then
@@ -226,7 +243,8 @@ run_edits() {
 }
 {
   q=; [ "$robust" != 0 ] && q="p90 over $robust draws of "
-  echo "| controller | start: ${q}worst band [m] | start: ${q}max abs u band [V] | tuned: ${q}worst band [m] | tuned: ${q}max abs u band [V] | evaluations (failed) | tuned parameters |"
+  f="worst band [m]"; [ "$goals" = 1 ] && f="worst band/goal [1]"
+  echo "| controller | start: ${q}$f | start: ${q}max abs u band [V] | tuned: ${q}$f | tuned: ${q}max abs u band [V] | evaluations (failed) | tuned parameters |"
   echo "|---|---|---|---|---|---|---|"
 } >"$out/table.md"
 for c in $controllers; do
@@ -251,7 +269,7 @@ for c in $controllers; do
   echo "tune_round: $c"
   rc=0
   # shellcheck disable=SC2086
-  "$tune" "${files[@]}" ${params[$c]} --u-max "$u_max" --budget "$budget" --algorithm "$algorithm" "${robust_args[@]}" --out "$d" >"$d/log.txt" || rc=$?
+  "$tune" "${files[@]}" ${params[$c]} --u-max "$u_max" --budget "$budget" --algorithm "$algorithm" "${goal_args[@]}" "${robust_args[@]}" --out "$d" >"$d/log.txt" || rc=$?
   [ "$rc" -eq 0 ] || [ "$rc" -eq 3 ] || { cat "$d/log.txt"; exit "$rc"; }
   /usr/bin/python3 scripts/tune_plot.py "$d" >/dev/null
   /usr/bin/python3 - "$d" "$c" "$u_max" >>"$out/table.md" <<'PY'

@@ -3,6 +3,7 @@
 //   adrc-tune SCENARIO.json [SCENARIO.json ...] --param KEY=LO:HI [--param ...] --out DIR
 //             [--u-max V] [--algorithm cobyla|bobyqa|neldermead|sbplx|direct] [--budget N]
 //             [--xtol X] [--robust N [--spread S]] [--seed S] [--threads K] [--set KEY=VALUE ...]
+//             [--goal NAME=BAND ...]
 //
 // Objective (stated in every output): the worst, over the given scenarios, of the last phase's
 // band max|e1| [m] (the reproduction's metric and window); with --u-max, subject to the worst
@@ -10,6 +11,9 @@
 // seeded true plants drawn within ±spread (default 10 %) of its nominal values in all 8
 // parameters (adrc/sim/monte_carlo.hpp's draws), and the objective and constraint are the p90
 // over the N draws of those worst values (a diverged draw counts as a band of 10 m).
+// --goal NAME=BAND (one for every scenario, by its name, or none): each scenario's band is divided
+// by its goal [m] before the worst is taken, so the objective is the worst band/goal ratio [1]
+// (≤ 1: every goal met) and a run with a tight goal weighs as much as one with a loose goal.
 // Each tuned key must be a number key of the scenario table (adrc-sim --list-keys) that takes
 // effect in every scenario; the search starts from the first scenario's value of each key.
 // Runs on all cores (--threads). The same scenarios, keys, bounds, budget and seed give the same
@@ -87,6 +91,42 @@ Param parse_param(const std::string& text, const std::vector<Scenario>& scenario
   return p;
 }
 
+/// The per-scenario goals of --goal NAME=BAND, in the order of the scenarios; empty without
+/// --goal. Every scenario needs one, named by its scenario name; each BAND finite and > 0 [m].
+std::vector<double> parse_goals(const std::vector<std::string>& args, const std::vector<Scenario>& scenarios,
+                                const std::vector<std::string>& files) {
+  if (args.empty()) return {};
+  std::vector<double> goals(scenarios.size(), 0.0);
+  for (const auto& text : args) {
+    const auto eq = text.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw adrc::invalid_argument("--goal " + text + ": expected NAME=BAND, e.g. fig09_tracking_d0.01=3e-4");
+    const std::string name = text.substr(0, eq), value = text.substr(eq + 1);
+    char* end = nullptr;
+    const double g = std::strtod(value.c_str(), &end);
+    if (value.empty() || *end != '\0' || !std::isfinite(g) || !(g > 0))
+      throw adrc::invalid_argument("--goal " + text + ": the band goal '" + value + "' is not a finite number > 0 [m]");
+    std::size_t hits = 0;
+    for (std::size_t i = 0; i < scenarios.size(); ++i) {
+      if (scenarios[i].name != name) continue;
+      if (goals[i] > 0) throw adrc::invalid_argument("--goal " + name + " is given twice");
+      goals[i] = g;
+      ++hits;
+    }
+    if (hits == 0) {
+      std::string names;
+      for (const auto& s : scenarios) names += (names.empty() ? "" : ", ") + (s.name.empty() ? "(unnamed)" : s.name);
+      throw adrc::invalid_argument("--goal " + text + ": no scenario is named '" + name + "' (the scenarios: " + names + ")");
+    }
+    if (hits > 1) throw adrc::invalid_argument("--goal " + name + ": " + std::to_string(hits) + " scenarios have that name");
+  }
+  for (std::size_t i = 0; i < scenarios.size(); ++i)
+    if (!(goals[i] > 0))
+      throw adrc::invalid_argument("--goal: " + files[i] + " (scenario '" + scenarios[i].name +
+                                   "') has no goal; with --goal every scenario needs one");
+  return goals;
+}
+
 double percentile90(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return adrc::sim::percentile_sorted(v, 0.9);
@@ -103,8 +143,8 @@ std::string csv_escape(std::string s) {
 int main(int argc, char** argv) {
   CLI::App app{"adrc-tune: tune scenario keys of the 2DOF mass-spring-damper loop with NLopt.\n"
                "Objective: the worst last-phase band max|e1| over the scenarios (p90 over seeded plant draws with "
-               "--robust), with --u-max subject to max|u| in the band windows <= u_max."};
-  std::vector<std::string> files, params, sets;
+               "--robust; with --goal each band over its goal first), with --u-max subject to max|u| in the band windows <= u_max."};
+  std::vector<std::string> files, params, sets, goal_args;
   std::string out, algorithm = "cobyla";
   double u_max = 0, xtol = 1e-4, spread = 0.1;
   long budget = 100, robust = 0, seed = 1;
@@ -123,6 +163,9 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "seed of the draws and of NLopt [1]");
   app.add_option("--threads", threads, "worker threads, 0 = all cores [0]");
   app.add_option("--set", sets, "override a key in every scenario, e.g. --set simulation.t_final=20 (repeatable)")->type_name("KEY=VALUE");
+  app.add_option("--goal", goal_args, "NAME=BAND: divide scenario NAME's band by its goal BAND [m]; one for every scenario or "
+                                      "none; the objective becomes the worst band/goal ratio [1] (repeatable)")
+      ->type_name("NAME=BAND");
   app.footer("Exit codes: 0 success; 2 bad usage or input; 3 no candidate met the constraint; 1 other errors (I/O).");
   try {
     app.parse(argc, argv);
@@ -147,6 +190,7 @@ int main(int argc, char** argv) {
       for (std::size_t j = 0; j + 1 < ps.size(); ++j)
         if (ps[j].box.name == ps.back().box.name) throw adrc::invalid_argument("--param " + ps.back().box.name + " is given twice");
     }
+    const std::vector<double> goals = parse_goals(goal_args, scenarios, files);
     if (budget <= 0) throw adrc::invalid_argument("--budget must be > 0, got " + std::to_string(budget));
     if (robust < 0) throw adrc::invalid_argument("--robust must be >= 0, got " + std::to_string(robust));
     if (seed < 0) throw adrc::invalid_argument("--seed must be >= 0, got " + std::to_string(seed));
@@ -160,6 +204,10 @@ int main(int argc, char** argv) {
     opt.xtol_rel = xtol;
     opt.seed = static_cast<std::uint64_t>(seed);
     opt.constrained = u_max > 0;
+    // A diverged draw counts as a 10 m band (and 10 V); with goals that is 10 m over the tightest
+    // goal, so a failed candidate stays worse than every valid one.
+    constexpr double kFailedBand = 10.0;
+    if (!goals.empty()) opt.failure_objective = kFailedBand / *std::min_element(goals.begin(), goals.end());
     opt.validate();
     adrc::sim::require_writable_directory(out);
     std::filesystem::create_directories(std::filesystem::path(out) / "best");
@@ -176,6 +224,7 @@ int main(int argc, char** argv) {
       return s;
     };
     const bool tty = ::isatty(STDERR_FILENO) != 0;
+    const char* const unit = goals.empty() ? "m" : "(band/goal)";
     long count = 0;
     auto evaluate = [&](const std::vector<double>& p) {
       std::vector<double> band(jobs), umax(jobs);
@@ -193,11 +242,12 @@ int main(int argc, char** argv) {
         o.keep_rows = false;
         try {
           const adrc::sim::RunResult r = adrc::sim::run_scenario(s, o);
-          band[j] = r.phases.back().max_abs_e1;
+          band[j] = r.phases.back().max_abs_e1 / (goals.empty() ? 1.0 : goals[si]);
           umax[j] = r.phases.back().max_abs_u_band;
         } catch (const adrc::solver_error&) {
           if (robust == 0) throw;  // the nominal candidate diverged: a bad candidate
-          band[j] = umax[j] = opt.failure_objective;
+          band[j] = kFailedBand / (goals.empty() ? 1.0 : goals[si]);
+          umax[j] = kFailedBand;
         }
       });
       std::vector<double> wb(static_cast<std::size_t>(n_draws), 0.0), wu(static_cast<std::size_t>(n_draws), 0.0);
@@ -209,7 +259,7 @@ int main(int argc, char** argv) {
       adrc::sim::TuneValue v;
       v.objective = robust > 0 ? percentile90(wb) : wb[0];
       v.constraint = (robust > 0 ? percentile90(wu) : wu[0]) - u_max;
-      if (tty) std::fprintf(stderr, "\r  evaluation %ld: objective %.4g m   ", ++count, v.objective);
+      if (tty) std::fprintf(stderr, "\r  evaluation %ld: objective %.4g %s   ", ++count, v.objective, unit);
       return v;
     };
     std::vector<adrc::sim::TuneParameter> boxes;
@@ -218,17 +268,27 @@ int main(int argc, char** argv) {
     if (tty) std::fprintf(stderr, "\n");
 
     // Outputs.
+    std::string goal_text;
+    for (std::size_t i = 0; i < goals.size(); ++i)
+      goal_text += (i ? ", " : "") + scenarios[i].name + " " + adrc::detail::format_value(goals[i]) + " m";
     const std::string objective = std::string(robust > 0 ? "p90 over " + std::to_string(robust) + " plant draws (±" +
                                                                adrc::detail::format_value(100 * spread) + " % in m1 m2 k1 k2 b1 b2 ka d, seed " +
                                                                std::to_string(seed) + ") of " : "") +
-                                  "the worst over the scenarios of the last phase's band max|e1| [m]";
+                                  (goals.empty() ? "the worst over the scenarios of the last phase's band max|e1| [m]"
+                                                 : "the worst over the scenarios of the last phase's band max|e1| divided by its goal (" +
+                                                       goal_text + ") [1]");
     const std::string constraint = opt.constrained ? (robust > 0 ? "p90 of " : std::string()) +
                                                          "the worst max|u| over the last phase's band windows <= " +
                                                          adrc::detail::format_value(u_max) + " V"
                                                    : "none";
     adrc::sim::JsonWriter w;
     w.begin_object();
-    w.field("objective", objective).field("constraint", constraint);
+    w.field("objective", objective).field("objective_unit", goals.empty() ? "m" : "band/goal").field("constraint", constraint);
+    if (!goals.empty()) {
+      w.key("goals").begin_object();
+      for (std::size_t i = 0; i < goals.size(); ++i) w.field(scenarios[i].name, goals[i]);
+      w.end_object();
+    }
     w.field("algorithm", adrc::sim::to_string(opt.algorithm)).field("budget", budget).field("xtol_rel", xtol);
     w.field("seed", seed).field("robust_draws", robust).field("threads", static_cast<long>(threads));
     w.key("scenarios").begin_array();
@@ -254,7 +314,7 @@ int main(int argc, char** argv) {
     w.end_object();
     std::string csv = "evaluation";
     for (const auto& p : ps) csv += "," + p.box.name + (p.key->unit.empty() ? "" : " [" + p.key->unit + "]");
-    csv += ",objective [m],constraint [V],feasible,failure\n";
+    csv += std::string(",objective [") + (goals.empty() ? "m" : "band/goal") + "],constraint [V],feasible,failure\n";
     char buf[64];
     for (const auto& e : res.history) {
       csv += std::to_string(e.index);
@@ -276,8 +336,8 @@ int main(int argc, char** argv) {
     std::printf("objective: %s\nconstraint: %s\n", objective.c_str(), constraint.c_str());
     std::printf("%s, %ld evaluations (%ld failed candidates) in %.1f s, stop: %s\n", adrc::sim::to_string(opt.algorithm),
                 res.evaluations, failed, res.wall_s, res.stop_reason.c_str());
-    std::printf("start: objective %.6g m%s\n", first.value.objective, first.feasible ? "" : " (infeasible)");
-    std::printf("best (evaluation %ld): objective %.6g m, constraint %.6g%s\n", res.best_index, res.best.objective,
+    std::printf("start: objective %.6g %s%s\n", first.value.objective, unit, first.feasible ? "" : " (infeasible)");
+    std::printf("best (evaluation %ld): objective %.6g %s, constraint %.6g%s\n", res.best_index, res.best.objective, unit,
                 res.best.constraint, res.best_feasible ? "" : " — NOT FEASIBLE");
     for (std::size_t i = 0; i < ps.size(); ++i)
       std::printf("  %s = %.9g %s\n", ps[i].box.name.c_str(), res.best_p[i], ps[i].key->unit.c_str());

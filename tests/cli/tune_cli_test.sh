@@ -8,6 +8,7 @@ tool=$1
 sim=$2
 work=$3
 mc=$4
+src=$(cd "$(dirname "$0")/../.." && pwd)
 rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
 fails=0
 check() {  # check EXPECTED_RC EXPECTED_TEXT -- ARGS...
@@ -71,6 +72,46 @@ bands = sorted(float(r[last]) for r in rows)
 assert bands[0] < bands[-1], bands  # the draws do differ
 assert abs(tuned - bands[8]) <= 1e-12 * bands[8], (tuned, bands)
 PY
+# Goals: each band is divided by its scenario's goal before the worst is taken. Checked against
+# the goal-free objective of the same candidate (budget 1 = the start): one scenario at goal 2e-4 m
+# gives its band / 2e-4; two scenarios give max(band_a / g_a, band_b / g_b) of their separate bands.
+"$sim" --print-scenario fig13_regulation_d0.01 --controller ladrc >ladrc13.json || exit 1
+mkdir -p g0 g1 g2 g3
+check 0 "best (evaluation" -- ladrc.json "${short[@]}" --param ladrc.omega_c=10:30 --budget 1 --out g0
+check 0 "best (evaluation" -- ladrc13.json "${short[@]}" --param ladrc.omega_c=10:30 --budget 1 --out g1
+check 0 "divided by its goal (fig09_tracking_d0.01 0.0002 m) [1]" -- ladrc.json "${short[@]}" --param ladrc.omega_c=10:30 \
+  --goal fig09_tracking_d0.01=2e-4 --budget 1 --out g2
+check 0 "(band/goal), constraint" -- ladrc13.json ladrc.json "${short[@]}" --param ladrc.omega_c=10:30 --budget 1 \
+  --goal fig09_tracking_d0.01=3e-4 --goal fig13_regulation_d0.01=7e-5 --out g3
+/usr/bin/python3 - g0 g1 g2 g3 <<'PY' || fails=$((fails + 1))
+import csv, json, sys
+def first(d, col):
+    return float(next(csv.DictReader(open(f"{d}/history.csv")))[col])
+b09, b13 = first(sys.argv[1], "objective [m]"), first(sys.argv[2], "objective [m]")
+one = first(sys.argv[3], "objective [band/goal]")
+assert abs(one - b09 / 2e-4) <= 1e-12 * one, (one, b09)
+two = first(sys.argv[4], "objective [band/goal]")
+want = max(b09 / 3e-4, b13 / 7e-5)
+assert abs(two - want) <= 1e-12 * want, (two, b09, b13)
+assert max(b09, b13) / want != 1.0  # the ratio changed which run is worst or by how much
+s = json.load(open(f"{sys.argv[4]}/summary.json"))
+assert s["objective_unit"] == "band/goal" and s["goals"] == {"fig13_regulation_d0.01": 7e-5, "fig09_tracking_d0.01": 3e-4}, s
+assert json.load(open(f"{sys.argv[1]}/summary.json"))["objective_unit"] == "m"
+PY
+# The convergence plot reads either objective column.
+for d in g0 g3; do
+  /usr/bin/python3 "$src/scripts/tune_plot.py" "$d" >/dev/null && [[ -s $d/history.png ]] ||
+    { echo "FAIL: tune_plot.py on $d"; fails=$((fails + 1)); }
+done
+check 2 "no scenario is named 'fig13'" -- ladrc.json --param ladrc.omega_c=10:30 --goal fig13=1e-4 --out bad
+check 2 "has no goal; with --goal every scenario needs one" -- ladrc.json ladrc13.json --param ladrc.omega_c=10:30 \
+  --goal fig09_tracking_d0.01=1e-4 --out bad
+check 2 "--goal fig09_tracking_d0.01 is given twice" -- ladrc.json --param ladrc.omega_c=10:30 --goal fig09_tracking_d0.01=1e-4 \
+  --goal fig09_tracking_d0.01=2e-4 --out bad
+check 2 "is not a finite number > 0" -- ladrc.json --param ladrc.omega_c=10:30 --goal fig09_tracking_d0.01=0 --out bad
+check 2 "is not a finite number > 0" -- ladrc.json --param ladrc.omega_c=10:30 --goal fig09_tracking_d0.01=nan --out bad
+check 2 "expected NAME=BAND" -- ladrc.json --param ladrc.omega_c=10:30 --goal 1e-4 --out bad
+check 2 "2 scenarios have that name" -- ladrc.json ladrc.json --param ladrc.omega_c=10:30 --goal fig09_tracking_d0.01=1e-4 --out bad
 check 2 "ParameterSpread.m1 = 1.5" -- ladrc.json --param ladrc.omega_c=10:30 --robust 2 --spread 1.5 --out bad
 # A constraint that no candidate can meet: exit 3, outputs written and saying so.
 check 3 "NOT FEASIBLE" -- ladrc.json "${short[@]}" --param ladrc.omega_c=10:30 --u-max 0.001 --budget 3 --out b

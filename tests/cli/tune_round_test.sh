@@ -4,7 +4,8 @@
 # --ts the four emulations (only) at that sample time, the rows with sliding-mode observers in
 # the implicit discretization and LADRC not; the layer variant row's emulations (only) with the
 # boundary layer at their own encoder resolution and every run with the spring model. The tuner
-# is replaced by `false`, so the script stops (exit 1) after writing the first row's files.
+# is replaced by `false`, so the script stops (exit 1) after writing the first row's files; for
+# --goals by a stand-in that records its arguments.
 # usage: tune_round_test.sh SCRIPT ADRC_SIM WORKDIR
 set -u
 script=$1
@@ -85,5 +86,17 @@ print("\n".join(bad) if bad else "ok")
 PY
 )
 [[ $check == ok ]] || fail "scenario files: ${check:-the checker crashed}"
+# --goals: only with --all-runs; adrc-tune gets one --goal per run, the goals of issue 11's table
+# (typed here from the issue, not from the script).
+expect_error "--goals applies only with --all-runs" --goals
+printf '#!/usr/bin/env bash\nprintf "%%s\\n" "$@" >"%s/tuner_args.txt"\nexit 1\n' "$work" >"$work/record_tuner.sh"
+chmod +x "$work/record_tuner.sh"
+ADRC_SIM="$sim" ADRC_TUNE="$work/record_tuner.sh" bash "$script" --no-build --all-runs --goals --only ladrc \
+  --out "$work/goals" >/dev/null 2>&1
+got=$(grep -A1 -x -e --goal "$work/tuner_args.txt" 2>/dev/null | grep -v -x -e --goal -e -- | sort | tr '\n' ' ')
+want="fig08_tracking_d0.001=1e-4 fig09_tracking_d0.01=3e-4 fig10_tracking_d0.001_exp=1e-4 fig11_regulation_d0.001=1e-4 \
+fig11_regulation_d0.001_exp=1e-4 fig12_tracking_d0.01_exp=5e-4 fig13_regulation_d0.01=3e-4 fig13_regulation_d0.01_exp=5e-4 "
+[[ $got == "$want" ]] || fail "--goals handed the tuner '$got', want '$want'"
+grep -q "worst band/goal \[1\]" "$work/goals/table.md" 2>/dev/null || fail "--goals: the table does not say band/goal"
 [[ $fails == 0 ]] && echo "tune_round: all checks passed" || echo "$fails failure(s)"
 exit $((fails != 0))
