@@ -34,6 +34,7 @@ struct Case {
   adrc::sim::ControllerSpec controller;
   adrc::ControllerGains<double> gains{};  ///< of (35)/(36), for the paper's and the inverses' cascades
   adrc::ObserverGains<double> observer{};  ///< of (27), (28) (the improved design's λ > 0)
+  bool improved = false;                   ///< the improved design (its observer switching too)
   adrc::sim::RunResult res{};
   std::string error;
   long mc_n = 0, mc_diverged = 0;  ///< Monte Carlo runs and how many diverged (0: not computed)
@@ -87,6 +88,7 @@ int main(int argc, char** argv) {
       Case c;
       c.run = run.name;
       adrc::sim::apply_improved(c.controller, c.gains, c.observer);
+      c.improved = true;
       improved.push_back(c);
     }
     cases.insert(cases.end(), improved.begin(), improved.end());
@@ -95,7 +97,8 @@ int main(int argc, char** argv) {
     Case& c = cases[i];
     try {
       const adrc::sim::PaperRun& run = adrc::sim::paper_run(c.run);
-      const adrc::sim::SolverSettings s = adrc::sim::default_settings(run);
+      adrc::sim::SolverSettings s = adrc::sim::default_settings(run);
+      if (c.improved) adrc::sim::apply_improved_switching(s);
       adrc::sim::CsvWriter csv((dir / "csv" / (c.run + "_" + adrc::sim::to_string(c.controller.kind) + ".csv")).string(),
                                adrc::sim::row_layout(c.controller));
       adrc::sim::RunOutput out;
@@ -122,6 +125,7 @@ int main(int argc, char** argv) {
       spec.gains = c.gains;
       spec.lambda_e = c.observer.lambda_e;
       spec.lambda_x = c.observer.lambda_x;
+      spec.encoder_layer = c.improved && adrc::sim::kImprovedSetting.encoder_layer;
       std::fprintf(stderr, "compare: Monte Carlo %s %s (%ld runs)\n", c.run.c_str(),
                    adrc::sim::to_string(c.controller.kind), mc);
       std::vector<double> bands;

@@ -41,8 +41,9 @@ run options (defaults in brackets):
                     tuning rule's defaults (LADRC and PID told the +-10 V limit with
                     --model sampled) [paper_adrc]
   --improved        the improved design at its one setting (docs/improved.md): play_inverse
-                    with its tuned w/d, kp1 and kd1 and super-twisting observers (not with
-                    --controller, the gain flags or --lambda-e/--lambda-x)
+                    with its tuned w/d, kp1 and kd1, super-twisting observers, the spring
+                    model and, with --model sampled, the observers' switching at one encoder
+                    count (not with --controller, the gain flags or --lambda-e/--lambda-x)
   --lambda-e --lambda-x L     super-twisting gains of observers (27), (28) [m^0.5/s], >= 0
                     [0: the paper's observers] (not with ladrc or pid)
   --width-ratio R   the inverse's smoothing w/d of backlash_inverse or play_inverse (with
@@ -213,6 +214,7 @@ int run_command(const std::vector<std::string>& args) {
       adrc::sim::apply_improved(spec.controller, spec.gains, observer);
       spec.lambda_e = observer.lambda_e;
       spec.lambda_x = observer.lambda_x;
+      spec.encoder_layer = adrc::sim::kImprovedSetting.encoder_layer;
     }
     if (!std::isnan(width_ratio)) {
       if (improved) throw adrc::invalid_argument("--improved sets the width itself: drop --width-ratio");

@@ -44,9 +44,17 @@ TEST(Scenario, ImprovedScenariosAreTheImprovedRuns) {
     EXPECT_EQ(s.controller.play_inverse.spring_model, kImprovedSetting.spring_model);
     EXPECT_EQ(s.observer.lambda_e, kImprovedSetting.lambda_e);
     EXPECT_EQ(s.observer.lambda_x, kImprovedSetting.lambda_x);
+    // The observers' switching: one encoder count on the emulation, the CVODE run's tanh otherwise.
+    SolverSettings st = default_settings(run);
+    if (run.experiment) {
+      ASSERT_TRUE(kImprovedSetting.encoder_layer);
+      ASSERT_GT(st.sampled.sensors.encoder_resolution, 0.0);
+      st.phi = {adrc::Switching::BoundaryLayer, st.sampled.sensors.encoder_resolution};
+    }
+    EXPECT_EQ(s.solver.phi.kind, st.phi.kind) << name;
+    EXPECT_EQ(s.solver.phi.epsilon, st.phi.epsilon) << name;
     s.simulation.t_final = 0.3;
     const RunResult a = run_scenario(s);
-    const SolverSettings st = default_settings(run);
     adrc::ClosedLoopConfig<double> cfg = paper_config(run, st);
     ControllerSpec c;
     apply_improved(c, cfg.gains, cfg.observer);

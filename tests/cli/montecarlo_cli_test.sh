@@ -44,8 +44,11 @@ cmp -s pid.csv whole.csv && { echo "FAIL: the PID study equals the paper control
 check 2 "apply to paper_adrc, backlash_inverse and play_inverse, not to --controller ladrc" bad.csv -- run --controller ladrc --kp1 100 --out bad.csv
 check 2 "--controller must be paper_adrc, ladrc, pid, backlash_inverse or play_inverse, got 'lqr'" bad.csv -- run --controller lqr --out bad.csv
 # The improved design: its setting in the spec line, and no second controller or gain with it.
-check 0 "controller=play_inverse width_ratio=0.01270592727" "" -- run "${common[@]}" --improved --out imp.csv
-head -1 imp.csv | grep -q 'kp1=397.8725991 kd1=13.30749804 .*controller=play_inverse width_ratio=0.01270592727 kappa=1000 spring_model=1 lambda_e=4.522999.* lambda_x=3.19' || { echo "FAIL: imp.csv spec line"; fails=$((fails + 1)); }
+check 0 "controller=play_inverse width_ratio=0.05869718145" "" -- run "${common[@]}" --improved --out imp.csv
+head -1 imp.csv | grep -q 'kp1=400 kd1=12.35557517 .*controller=play_inverse width_ratio=0.05869718145 kappa=1000 spring_model=1 lambda_e=4.522999.* lambda_x=3.19' || { echo "FAIL: imp.csv spec line"; fails=$((fails + 1)); }
+# The one-count layer is the sampled model's only (the continuous study's line does not name it).
+grep -q encoder_layer imp.csv && { echo "FAIL: the continuous study names the encoder layer"; fails=$((fails + 1)); }
+check 0 "encoder_layer=1" "" -- run "${common[@]}" --improved --model sampled --out imps.csv
 check 2 "--improved sets the controller, kp1, kd1 and the super-twisting gains itself" bad.csv -- run --improved --controller pid --out bad.csv
 check 2 "--improved sets the controller, kp1, kd1 and the super-twisting gains itself" bad.csv -- run --improved --kp1 100 --out bad.csv
 check 2 "--improved sets the controller, kp1, kd1 and the super-twisting gains itself" bad.csv -- run --improved --lambda-x 1 --out bad.csv

@@ -2,13 +2,16 @@
 // the paper's cascade with the hysteresis-aware inverse (adrc/play_inverse_adrc.hpp,
 // controller.kind = play_inverse), super-twisting observers (27), (28) (design 4,
 // adrc/sliding_mode_observer.hpp) and the play model's spring force in observer (27) and in (36)
-// (play_inverse.spring_model, ψm = −k2/m1·clamp(Δx − p̂, ±d/2) [m/s²]; design 6), at the values
-// found by the three-parameter robust all-runs round with that option on,
-// `./scripts/tune_round.sh --all-runs --robust 20 --third-param --only play_inverse_st_spring`
+// (play_inverse.spring_model, ψm = −k2/m1·clamp(Δx − p̂, ±d/2) [m/s²]; design 6) and, on a
+// quantized measurement (the sampled emulations' encoder), the observers' switching regularized at
+// one count: φ(e) = e/(|e| + ε), ε = sampled.encoder_resolution [m] (design 9; the CVODE runs keep
+// their tanh). The values were found by the three-parameter robust all-runs round with both on
+// and the goals as the objective,
+// `./scripts/tune_round.sh --all-runs --robust 20 --third-param --goals --only play_inverse_st_spring_layer`
 // (kp1, w/d and the outer damping kd1 of (35); COBYLA, 40 evaluations; objective the p90 over
-// 20 seeded ±10 % plants of the worst last-phase band over the 8 runs, p90 max|u| ≤ 10 V), the
-// round every baseline had too (docs/improved.md, "Against every baseline"), adopted by the rule
-// written before it ran ("The two options tuned by the stored setting's round"). λ is not tuned:
+// 20 seeded ±10 % plants of the worst last-phase band/goal ratio over the 8 runs, p90 max|u| ≤
+// 10 V), adopted by the rule written before it ran (docs/improved.md, "The goals as the
+// objective"). λ is not tuned:
 // Levant's rule λ = 1.5·sqrt(c/1.1) from each observer's own c, stated before any result. Every
 // other parameter is the paper run's. Kept apart from adrc/sim/scenario.hpp so that tools which
 // only run the design do not compile the scenario-file machinery.
@@ -25,10 +28,24 @@ struct ImprovedSetting {
   double lambda_e;     ///< super-twisting gain of observer (27) [m^0.5/s]: 1.5·sqrt(c3/1.1), c3 = 10
   double lambda_x;     ///< super-twisting gain of observer (28) [m^0.5/s]: 1.5·sqrt(c6/1.1), c6 = 5
   bool spring_model;   ///< the play model's spring force ψm in observer (27) and (36) (since 2026-12-18)
+  /// The observers' switching at one encoder count on a quantized measurement (since 2026-12-18,
+  /// fifth session; apply_improved_switching).
+  bool encoder_layer;
 };
-// Until 2026-12-18 (third session): {318.9873985, 8.608743401, 0.02201968395, 4.523, 3.198, false}.
-//                                               kp1          kd1          w/d            λe     λx     ψm
-inline constexpr ImprovedSetting kImprovedSetting{397.8725991, 13.30749804, 0.01270592727, 4.523, 3.198, true};
+// Until 2026-12-18 (fifth session): {397.8725991, 13.30749804, 0.01270592727, 4.523, 3.198, true, false};
+// until 2026-12-18 (third session): {318.9873985, 8.608743401, 0.02201968395, 4.523, 3.198, false, false}.
+//                                               kp1  kd1          w/d            λe     λx     ψm    layer
+inline constexpr ImprovedSetting kImprovedSetting{400.0, 12.35557517, 0.05869718145, 4.523, 3.198, true, true};
+
+/// The improved design's observer switching on a run with solver settings `s`: on a quantized
+/// measurement (the sampled emulation with an encoder of resolution ε > 0 [m]) the boundary layer
+/// φ(e) = e/(|e| + ε), one count, instead of the exact sign, which switches the full c·sgn(e) and
+/// λ·|e|^{1/2}·sgn(e) on an error of one count; otherwise `s` unchanged.
+inline void apply_improved_switching(SolverSettings& s) {
+  if (!kImprovedSetting.encoder_layer || s.kind != SolverKind::Sampled) return;
+  const double eps = s.sampled.sensors.encoder_resolution;
+  if (eps > 0) s.phi = {Switching::BoundaryLayer, eps};
+}
 
 /// The improved controller (its kind, width and spring model), gains (the paper's `gains` with
 /// kp1, kd1 set) and observers (the paper's `observer` with λe, λx set).
@@ -47,7 +64,8 @@ inline void apply_improved(ControllerSpec& controller, ControllerGains<double>& 
 /// `build/examples/<run> --improved` and `adrc-sim <run>_improved` run, without the file layer).
 template <int = 0>
 RunResult run_improved(const PaperRun& run, const RunOutput& out) {
-  const SolverSettings s = default_settings(run);
+  SolverSettings s = default_settings(run);
+  apply_improved_switching(s);
   ClosedLoopConfig<double> cfg = paper_config(run, s);
   ControllerSpec c;
   apply_improved(c, cfg.gains, cfg.observer);

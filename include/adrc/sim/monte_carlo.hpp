@@ -86,6 +86,10 @@ struct MonteCarloSpec {
   /// Super-twisting gains of observers (27), (28) [m^0.5/s], >= 0 (0: the paper's observers);
   /// for paper_adrc, backlash_inverse and play_inverse.
   double lambda_e = 0.0, lambda_x = 0.0;
+  /// With the sampled model: the observers' switching as the boundary layer φ(e) = e/(|e| + ε) of
+  /// one encoder count, ε = the emulation's encoder resolution [m] (the improved design,
+  /// adrc/sim/improved.hpp) instead of the exact sign. No effect on the continuous model.
+  bool encoder_layer = false;
 
   void validate() const {
     gains.validate();
@@ -121,6 +125,7 @@ struct MonteCarloSpec {
       line += buf;
     }
     if (controller.kind != ControllerKind::PaperAdrc) line += std::string(" controller=") + to_string(controller.kind);
+    if (encoder_layer && model == MonteCarloModel::Sampled) line += " encoder_layer=1";  // only when on
     if (controller.kind == ControllerKind::PlayInverse) {
       std::snprintf(buf, sizeof buf, " width_ratio=%.15g kappa=%.15g", controller.play_inverse.width_ratio,
                     controller.play_inverse.kappa);
@@ -198,6 +203,8 @@ template <int = 0>  // instantiated only where called
 MonteCarloResult run_monte_carlo_one(const MonteCarloSpec& spec, long i) {
   const PaperRun& run = paper_run(spec.run);
   SolverSettings settings = spec.model == MonteCarloModel::Continuous ? SolverSettings{} : experiment_settings();
+  if (spec.model == MonteCarloModel::Sampled && spec.encoder_layer && settings.sampled.sensors.encoder_resolution > 0)
+    settings.phi = {Switching::BoundaryLayer, settings.sampled.sensors.encoder_resolution};
   PaperRun base = run;
   base.experiment = false;  // the truth is drawn here, not the fixed _exp mismatch
   ClosedLoopConfig<double> cfg = paper_config(base, settings);

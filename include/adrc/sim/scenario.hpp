@@ -186,6 +186,7 @@ inline Scenario improved_scenario(const PaperRun& run) {
   Scenario s = paper_scenario(run);
   s.name = run.name + "_improved";
   apply_improved(s.controller, s.gains, s.observer);
+  apply_improved_switching(s.solver);
   return s;
 }
 
