@@ -102,9 +102,10 @@ def figure_improved(run, csv_path, png_path, summary):
     fig.suptitle(f"{run} ({summary['figure']}, d = {summary['d']:g} m)\nimproved design: play-model backlash "
                  f"inverse, w/d = {c['inverse_width_ratio']:.4g}, kp1 = {summary['gains']['kp1']:.4g}, kd1 = {summary['gains']['kd1']:.4g},\n"
                  f"super-twisting lambda_e = {summary['observer']['lambda_e']:.4g}, lambda_x = {summary['observer']['lambda_x']:.4g}"
-                 f"{', spring model in (27), (36)' if c.get('spring_model') else ''}\n"
+                 f"{', spring model in (27), (36)' if c.get('spring_model') else ''}"
+                 f"{chr(10) + 'observers switching e/(|e| + eps), eps = %.3g m (one encoder count)' % summary['solver']['epsilon'] if summary['solver'].get('switching') == 'boundary_layer' else ''}\n"
                  "compensation: none | inverse from 20 s (instead of Gamma) | inverse+Psi from 40 s", fontsize=10)
-    fig.tight_layout(rect=(0, 0, 1, 0.95))
+    fig.tight_layout(rect=(0, 0, 1, 0.94))
     fig.savefig(png_path, dpi=110)
     plt.close(fig)
 
