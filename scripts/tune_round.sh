@@ -48,7 +48,9 @@
 #               docs/sample_rate.md recommends there: sampled.discretization = implicit for the
 #               rows with sliding-mode observers (paper_adrc, backlash_inverse, paper_alpha and
 #               the play-inverse rows); LADRC and the PID keep their own (they have no switching
-#               term). The simulations keep their continuous controller. Writes <out>_ts<TS>/.
+#               term; the layer variant row keeps the explicit scheme, which its boundary
+#               layer regularizes, since the implicit one needs the exact sign). The
+#               simulations keep their continuous controller. Writes <out>_ts<TS>/.
 #               `--all-runs --third-param --ts 0.000884` is the round at the ECP's 0.884 ms.
 #   --goals     with --all-runs: the objective is each run's band over its goal of issue 11
 #               (adrc-tune --goal; docs/improved.md), the worst ratio over the runs [1], so a run
@@ -232,7 +234,9 @@ run_edits() {
   local c=$1 r=$2
   if [ -n "$ts" ] && [[ $r == *_exp ]]; then
     echo "--set solver.ts=$ts --set simulation.output_dt=$ts"
-    case "$c" in ladrc | pid) ;; *) echo "--set sampled.discretization=implicit" ;; esac
+    # The implicit scheme discretizes the exact sign; the layer row regularizes it instead and
+    # keeps the explicit Euler.
+    case "$c" in ladrc | pid | play_inverse_st_spring_layer) ;; *) echo "--set sampled.discretization=implicit" ;; esac
   fi
   if [ "$c" = play_inverse_st_spring_layer ] && [[ $r == *_exp ]]; then
     local eps

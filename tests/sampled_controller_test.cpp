@@ -206,7 +206,10 @@ TEST(SampledController, ImplicitNeedsTheExactSign) {
     FAIL();
   } catch (const adrc::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("exact sign"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("phi.kind = tanh"), std::string::npos) << e.what();  // named, not a number
   }
+  c.phi = {adrc::Switching::BoundaryLayer, 4.4e-6};  // the improved design's layer on the emulations
+  EXPECT_THROW(adrc::SampledController<double>(c, 1e-3, adrc::SampledDiscretization::Implicit), adrc::invalid_argument);
   c.phi = {adrc::Switching::Sign, 0.0};
   EXPECT_NO_THROW(adrc::SampledController<double>(c, 1e-3, adrc::SampledDiscretization::Implicit));
   c.observer.lambda_x = 3.0;  // super-twisting is discretized implicitly too

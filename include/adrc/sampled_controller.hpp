@@ -70,9 +70,10 @@ struct SampledStep {
 template <typename Scalar>
 void require_discretizable(const char* who, SampledDiscretization method, const SwitchingFunction<Scalar>& phi) {
   if (method != SampledDiscretization::Implicit) return;
-  if (phi.kind != Switching::Sign)
-    detail::fail(who, "phi.kind", 0.0, "switching function (discretization implicit)",
-                 "the exact sign: the implicit scheme discretizes the set-valued Sgn itself");
+  if (phi.kind != Switching::Sign)  // named, not as a number (detail::fail prints a double)
+    throw adrc::invalid_argument(std::string(who) + ".phi.kind = " + to_string(phi.kind) +
+                                 ": the switching function with discretization implicit must be the exact sign: the "
+                                 "implicit scheme discretizes the set-valued Sgn itself (solver.switching = sign)");
 }
 
 /// One sample of the paper's controller (steps 2 and 3 of the header comment): the signals at

@@ -40,6 +40,7 @@ write_round() {
 write_round paper_adrc ts_paper --ts 0.000884
 write_round ladrc ts_ladrc --ts 0.000884
 write_round play_inverse_st_spring_layer layer
+write_round play_inverse_st_spring_layer layer_ts --ts 0.000884
 check=$(/usr/bin/python3 - "$work" <<'PY'
 import json, sys
 w = sys.argv[1]
@@ -82,6 +83,13 @@ for r in runs:
             bad.append(f"layer {r}: ts changed without --ts")
     elif sw != "tanh" or s["solver"]["epsilon"] != 1e-05:
         bad.append(f"layer {r}: a simulation's switching changed: {sw}, {s['solver']['epsilon']}")
+# With --ts the layer row keeps the explicit scheme (the implicit one needs the exact sign).
+for r in runs[4:]:
+    s = get(f"{w}/layer_ts/play_inverse_st_spring_layer/{r}.json")
+    if s is None:
+        continue
+    if s["solver"]["ts"] != 0.000884 or s["sampled"].get("discretization") == "implicit" or s["solver"]["switching"] != "boundary_layer":
+        bad.append(f"layer --ts {r}: ts {s['solver']['ts']}, {s['sampled'].get('discretization')}, {s['solver']['switching']}")
 print("\n".join(bad) if bad else "ok")
 PY
 )
