@@ -191,6 +191,9 @@ int main(int argc, char** argv) {
         if (ps[j].box.name == ps.back().box.name) throw adrc::invalid_argument("--param " + ps.back().box.name + " is given twice");
     }
     const std::vector<double> goals = parse_goals(goal_args, scenarios, files);
+    // What each scenario's band is divided by: its goal, or 1 (the band itself, [m]).
+    const std::vector<double> scale = goals.empty() ? std::vector<double>(scenarios.size(), 1.0) : goals;
+    const char* const unit = goals.empty() ? "m" : "band/goal";
     if (budget <= 0) throw adrc::invalid_argument("--budget must be > 0, got " + std::to_string(budget));
     if (robust < 0) throw adrc::invalid_argument("--robust must be >= 0, got " + std::to_string(robust));
     if (seed < 0) throw adrc::invalid_argument("--seed must be >= 0, got " + std::to_string(seed));
@@ -207,7 +210,7 @@ int main(int argc, char** argv) {
     // A diverged draw counts as a 10 m band (and 10 V); with goals that is 10 m over the tightest
     // goal, so a failed candidate stays worse than every valid one.
     constexpr double kFailedBand = 10.0;
-    if (!goals.empty()) opt.failure_objective = kFailedBand / *std::min_element(goals.begin(), goals.end());
+    opt.failure_objective = kFailedBand / *std::min_element(scale.begin(), scale.end());
     opt.validate();
     adrc::sim::require_writable_directory(out);
     std::filesystem::create_directories(std::filesystem::path(out) / "best");
@@ -224,7 +227,7 @@ int main(int argc, char** argv) {
       return s;
     };
     const bool tty = ::isatty(STDERR_FILENO) != 0;
-    const char* const unit = goals.empty() ? "m" : "(band/goal)";
+    const std::string printed_unit = goals.empty() ? "m" : std::string("(") + unit + ")";
     long count = 0;
     auto evaluate = [&](const std::vector<double>& p) {
       std::vector<double> band(jobs), umax(jobs);
@@ -242,11 +245,11 @@ int main(int argc, char** argv) {
         o.keep_rows = false;
         try {
           const adrc::sim::RunResult r = adrc::sim::run_scenario(s, o);
-          band[j] = r.phases.back().max_abs_e1 / (goals.empty() ? 1.0 : goals[si]);
+          band[j] = r.phases.back().max_abs_e1 / scale[si];
           umax[j] = r.phases.back().max_abs_u_band;
         } catch (const adrc::solver_error&) {
           if (robust == 0) throw;  // the nominal candidate diverged: a bad candidate
-          band[j] = kFailedBand / (goals.empty() ? 1.0 : goals[si]);
+          band[j] = kFailedBand / scale[si];
           umax[j] = kFailedBand;
         }
       });
@@ -259,7 +262,7 @@ int main(int argc, char** argv) {
       adrc::sim::TuneValue v;
       v.objective = robust > 0 ? percentile90(wb) : wb[0];
       v.constraint = (robust > 0 ? percentile90(wu) : wu[0]) - u_max;
-      if (tty) std::fprintf(stderr, "\r  evaluation %ld: objective %.4g %s   ", ++count, v.objective, unit);
+      if (tty) std::fprintf(stderr, "\r  evaluation %ld: objective %.4g %s   ", ++count, v.objective, printed_unit.c_str());
       return v;
     };
     std::vector<adrc::sim::TuneParameter> boxes;
@@ -283,7 +286,7 @@ int main(int argc, char** argv) {
                                                    : "none";
     adrc::sim::JsonWriter w;
     w.begin_object();
-    w.field("objective", objective).field("objective_unit", goals.empty() ? "m" : "band/goal").field("constraint", constraint);
+    w.field("objective", objective).field("objective_unit", unit).field("constraint", constraint);
     if (!goals.empty()) {
       w.key("goals").begin_object();
       for (std::size_t i = 0; i < goals.size(); ++i) w.field(scenarios[i].name, goals[i]);
@@ -314,7 +317,7 @@ int main(int argc, char** argv) {
     w.end_object();
     std::string csv = "evaluation";
     for (const auto& p : ps) csv += "," + p.box.name + (p.key->unit.empty() ? "" : " [" + p.key->unit + "]");
-    csv += std::string(",objective [") + (goals.empty() ? "m" : "band/goal") + "],constraint [V],feasible,failure\n";
+    csv += std::string(",objective [") + unit + "],constraint [V],feasible,failure\n";
     char buf[64];
     for (const auto& e : res.history) {
       csv += std::to_string(e.index);
@@ -336,8 +339,9 @@ int main(int argc, char** argv) {
     std::printf("objective: %s\nconstraint: %s\n", objective.c_str(), constraint.c_str());
     std::printf("%s, %ld evaluations (%ld failed candidates) in %.1f s, stop: %s\n", adrc::sim::to_string(opt.algorithm),
                 res.evaluations, failed, res.wall_s, res.stop_reason.c_str());
-    std::printf("start: objective %.6g %s%s\n", first.value.objective, unit, first.feasible ? "" : " (infeasible)");
-    std::printf("best (evaluation %ld): objective %.6g %s, constraint %.6g%s\n", res.best_index, res.best.objective, unit,
+    std::printf("start: objective %.6g %s%s\n", first.value.objective, printed_unit.c_str(), first.feasible ? "" : " (infeasible)");
+    std::printf("best (evaluation %ld): objective %.6g %s, constraint %.6g%s\n", res.best_index, res.best.objective,
+                printed_unit.c_str(),
                 res.best.constraint, res.best_feasible ? "" : " — NOT FEASIBLE");
     for (std::size_t i = 0; i < ps.size(); ++i)
       std::printf("  %s = %.9g %s\n", ps[i].box.name.c_str(), res.best_p[i], ps[i].key->unit.c_str());

@@ -37,14 +37,10 @@ struct ImprovedSetting {
 //                                               kp1  kd1          w/d            λe     λx     ψm    layer
 inline constexpr ImprovedSetting kImprovedSetting{400.0, 12.35557517, 0.05869718145, 4.523, 3.198, true, true};
 
-/// The improved design's observer switching on a run with solver settings `s`: on a quantized
-/// measurement (the sampled emulation with an encoder of resolution ε > 0 [m]) the boundary layer
-/// φ(e) = e/(|e| + ε), one count, instead of the exact sign, which switches the full c·sgn(e) and
-/// λ·|e|^{1/2}·sgn(e) on an error of one count; otherwise `s` unchanged.
+/// The improved design's observer switching on a run with solver settings `s`: the one-count
+/// boundary layer on a quantized measurement (use_encoder_layer), when the setting has it.
 inline void apply_improved_switching(SolverSettings& s) {
-  if (!kImprovedSetting.encoder_layer || s.kind != SolverKind::Sampled) return;
-  const double eps = s.sampled.sensors.encoder_resolution;
-  if (eps > 0) s.phi = {Switching::BoundaryLayer, eps};
+  if (kImprovedSetting.encoder_layer) use_encoder_layer(s);
 }
 
 /// The improved controller (its kind, width and spring model), gains (the paper's `gains` with

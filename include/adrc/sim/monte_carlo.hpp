@@ -203,8 +203,7 @@ template <int = 0>  // instantiated only where called
 MonteCarloResult run_monte_carlo_one(const MonteCarloSpec& spec, long i) {
   const PaperRun& run = paper_run(spec.run);
   SolverSettings settings = spec.model == MonteCarloModel::Continuous ? SolverSettings{} : experiment_settings();
-  if (spec.model == MonteCarloModel::Sampled && spec.encoder_layer && settings.sampled.sensors.encoder_resolution > 0)
-    settings.phi = {Switching::BoundaryLayer, settings.sampled.sensors.encoder_resolution};
+  if (spec.encoder_layer) use_encoder_layer(settings);  // the sampled model only
   PaperRun base = run;
   base.experiment = false;  // the truth is drawn here, not the fixed _exp mismatch
   ClosedLoopConfig<double> cfg = paper_config(base, settings);

@@ -199,6 +199,16 @@ inline SolverSettings experiment_settings(const SampledOptions& so = SampledOpti
   return s;
 }
 
+/// The observers' switching regularized at the measurement's resolution: on a quantized sampled
+/// measurement (an encoder of resolution ε > 0 [m]) the boundary layer φ(e) = e/(|e| + ε), one
+/// count, instead of the exact sign, which switches the full c·sgn(e) and λ·|e|^{1/2}·sgn(e) on an
+/// error of one count; otherwise `s` unchanged (docs/improved.md, design 9).
+inline void use_encoder_layer(SolverSettings& s) {
+  if (s.kind != SolverKind::Sampled) return;
+  const double eps = s.sampled.sensors.encoder_resolution;
+  if (eps > 0) s.phi = {Switching::BoundaryLayer, eps};
+}
+
 /// The settings a run uses by default: CVODE for the simulation runs, the experiment emulation
 /// for the _exp runs.
 inline SolverSettings default_settings(const PaperRun& run) {
