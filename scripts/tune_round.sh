@@ -59,6 +59,10 @@
 #                 fig12_exp, fig13_exp 5e-4 m
 #               (the 3 V parts of fig09's and fig12_exp's goals are not in it: the constraint
 #               stays one u_max for all runs). Writes <out>_goals/.
+#   --stages    every row subject also to each compensation stage lowering the band on every run
+#               of the round (adrc-tune --stages: the worst band_k/band_(k-1) - 1 over the runs'
+#               phases <= 0; p90 over the draws with --robust), the issue's "each stage reduces
+#               the error". Writes <out>_stages/.
 #   --only C,…  only these rows (a subset of the controllers below, or the variant rows), e.g.
 #               `--only play_inverse`
 #   --out DIR   write the round to DIR instead of the name built from the options (which each
@@ -99,12 +103,14 @@ out_override=
 algorithm=cobyla
 ts=
 goals=0
+stages=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --no-build) build=0 ;;
     --all-runs) all=1 ;;
     --third-param) third=1 ;;
     --goals) goals=1 ;;
+    --stages) stages=1 ;;
     --model-gap) third=1; model_gap=1 ;;
     --u-max)
       u_override=$(voltage_arg "$@")
@@ -142,7 +148,7 @@ while [ $# -gt 0 ]; do
       out_override=$2
       shift
       ;;
-    *) echo "tune_round.sh: unknown option $1 (use --no-build, --all-runs, --u-max V, --command-limit V, --robust N, --third-param, --model-gap, --algorithm A, --ts TS, --goals, --only C,..., --out DIR)" >&2; exit 2 ;;
+    *) echo "tune_round.sh: unknown option $1 (use --no-build, --all-runs, --u-max V, --command-limit V, --robust N, --third-param, --model-gap, --algorithm A, --ts TS, --goals, --stages, --only C,..., --out DIR)" >&2; exit 2 ;;
   esac
   shift
 done
@@ -179,6 +185,11 @@ if [ "$goals" = 1 ]; then
     --goal fig13_regulation_d0.01=3e-4 --goal fig10_tracking_d0.001_exp=1e-4 --goal fig11_regulation_d0.001_exp=1e-4
     --goal fig12_tracking_d0.01_exp=5e-4 --goal fig13_regulation_d0.01_exp=5e-4)
   out=${out}_goals
+fi
+stage_args=()
+if [ "$stages" = 1 ]; then
+  stage_args=(--stages)
+  out=${out}_stages
 fi
 robust_args=()
 if [ "$robust" != 0 ]; then
@@ -248,8 +259,9 @@ run_edits() {
 {
   q=; [ "$robust" != 0 ] && q="p90 over $robust draws of "
   f="worst band [m]"; [ "$goals" = 1 ] && f="worst band/goal [1]"
-  echo "| controller | start: ${q}$f | start: ${q}max abs u band [V] | tuned: ${q}$f | tuned: ${q}max abs u band [V] | evaluations (failed) | tuned parameters |"
-  echo "|---|---|---|---|---|---|---|"
+  sc=; sl=; [ "$stages" = 1 ] && { sc=" tuned: ${q}worst stage change [1] |"; sl="---|"; }
+  echo "| controller | start: ${q}$f | start: ${q}max abs u band [V] | tuned: ${q}$f | tuned: ${q}max abs u band [V] |$sc evaluations (failed) | tuned parameters |"
+  echo "|---|---|---|---|---|---|---|$sl"
 } >"$out/table.md"
 for c in $controllers; do
   d="$out/$c"
@@ -273,7 +285,7 @@ for c in $controllers; do
   echo "tune_round: $c"
   rc=0
   # shellcheck disable=SC2086
-  "$tune" "${files[@]}" ${params[$c]} --u-max "$u_max" --budget "$budget" --algorithm "$algorithm" "${goal_args[@]}" "${robust_args[@]}" --out "$d" >"$d/log.txt" || rc=$?
+  "$tune" "${files[@]}" ${params[$c]} --u-max "$u_max" --budget "$budget" --algorithm "$algorithm" "${goal_args[@]}" "${stage_args[@]}" "${robust_args[@]}" --out "$d" >"$d/log.txt" || rc=$?
   [ "$rc" -eq 0 ] || [ "$rc" -eq 3 ] || { cat "$d/log.txt"; exit "$rc"; }
   /usr/bin/python3 scripts/tune_plot.py "$d" >/dev/null
   /usr/bin/python3 - "$d" "$c" "$u_max" >>"$out/table.md" <<'PY'
@@ -282,8 +294,9 @@ d, c, u_max = sys.argv[1], sys.argv[2], float(sys.argv[3])
 s = json.load(open(f"{d}/summary.json"))
 ps = ", ".join(f"{p['key']} = {p['best']:.4g} {p['unit']}" for p in s["parameters"])
 st, b = s["start"], s["best"]
+stage = f" {b['stage_constraint']:+.3g} |" if "stage_constraint" in b else ""
 print(f"| {c} | {st['objective']:.3g} | {st['constraint'] + u_max:.3g} | {b['objective']:.3g}{'' if b['feasible'] else ' (infeasible)'} | "
-      f"{b['constraint'] + u_max:.3g} | {s['evaluations']} ({s['failed_candidates']}) | {ps} |")
+      f"{b['constraint'] + u_max:.3g} |{stage} {s['evaluations']} ({s['failed_candidates']}) | {ps} |")
 PY
 done
 cat "$out/table.md"

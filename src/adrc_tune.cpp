@@ -3,7 +3,7 @@
 //   adrc-tune SCENARIO.json [SCENARIO.json ...] --param KEY=LO:HI [--param ...] --out DIR
 //             [--u-max V] [--algorithm cobyla|bobyqa|neldermead|sbplx|direct] [--budget N]
 //             [--xtol X] [--robust N [--spread S]] [--seed S] [--threads K] [--set KEY=VALUE ...]
-//             [--goal NAME=BAND ...]
+//             [--goal NAME=BAND ...] [--stages]
 //
 // Objective (stated in every output): the worst, over the given scenarios, of the last phase's
 // band max|e1| [m] (the reproduction's metric and window); with --u-max, subject to the worst
@@ -14,6 +14,9 @@
 // --goal NAME=BAND (one for every scenario, by its name, or none): each scenario's band is divided
 // by its goal [m] before the worst is taken, so the objective is the worst band/goal ratio [1]
 // (≤ 1: every goal met) and a run with a tight goal weighs as much as one with a loose goal.
+// --stages adds the constraint that every compensation stage lowers the band: over the scenarios
+// and their phases k ≥ 1 (none → Γ̃ or inverse → + Ψ̃), the worst relative change
+// band_k/band_{k−1} − 1 ≤ 0 [1] (p90 over the draws with --robust; a diverged draw counts as +10).
 // Each tuned key must be a number key of the scenario table (adrc-sim --list-keys) that takes
 // effect in every scenario; the search starts from the first scenario's value of each key.
 // Runs on all cores (--threads). The same scenarios, keys, bounds, budget and seed give the same
@@ -22,7 +25,7 @@
 // Writes DIR/summary.json (the objective, the search, the best values), DIR/history.csv (one
 // row per evaluation) and DIR/best/<scenario name>.json (each scenario with the best values: a
 // file adrc-sim runs); scripts/tune_plot.py DIR draws DIR/history.png. DIR must exist.
-// Exit codes: 0 success; 2 bad usage or input (named); 3 no candidate met the constraint (the
+// Exit codes: 0 success; 2 bad usage or input (named); 3 no candidate met the constraints (the
 // outputs are still written, and say so); 1 other errors (I/O).
 #include <CLI/CLI.hpp>
 
@@ -35,6 +38,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <unistd.h>
@@ -132,6 +136,22 @@ double percentile90(std::vector<double> v) {
   return adrc::sim::percentile_sorted(v, 0.9);
 }
 
+/// Bad usage found during the search (not a bad candidate): exit 2.
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// The worst relative change of the band from one phase to the next, band_k/band_{k−1} − 1 [1],
+/// over the phases of one run; −∞ with a single phase (no stage).
+double worst_stage_change(const std::vector<adrc::sim::PhaseMetrics>& phases, double failed) {
+  double worst = -std::numeric_limits<double>::infinity();
+  for (std::size_t k = 1; k < phases.size(); ++k) {
+    const double before = phases[k - 1].max_abs_e1, after = phases[k].max_abs_e1;
+    worst = std::max(worst, before > 0 ? after / before - 1.0 : (after > 0 ? failed : 0.0));
+  }
+  return worst;
+}
+
 std::string csv_escape(std::string s) {
   for (char& c : s)
     if (c == '"' || c == '\n' || c == '\r') c = '\'';
@@ -149,6 +169,7 @@ int main(int argc, char** argv) {
   double u_max = 0, xtol = 1e-4, spread = 0.1;
   long budget = 100, robust = 0, seed = 1;
   unsigned threads = 0;
+  bool stages = false;
   app.add_option("scenario", files, "scenario files (JSON; adrc-sim --print-scenario NAME writes one)")->required();
   app.add_option("--param", params, "a number key to tune and its bounds, KEY=LO:HI (repeatable)")->required()->type_name("KEY=LO:HI");
   app.add_option("--out", out, "output directory (must exist)")->required()->type_name("DIR");
@@ -166,7 +187,9 @@ int main(int argc, char** argv) {
   app.add_option("--goal", goal_args, "NAME=BAND: divide scenario NAME's band by its goal BAND [m]; one for every scenario or "
                                       "none; the objective becomes the worst band/goal ratio [1] (repeatable)")
       ->type_name("NAME=BAND");
-  app.footer("Exit codes: 0 success; 2 bad usage or input; 3 no candidate met the constraint; 1 other errors (I/O).");
+  app.add_flag("--stages", stages, "constraint: every compensation stage lowers the band, i.e. the worst band_k/band_(k-1) - 1 "
+                                   "over the scenarios' phases <= 0 (p90 over the draws with --robust)");
+  app.footer("Exit codes: 0 success; 2 bad usage or input; 3 no candidate met the constraints; 1 other errors (I/O).");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -206,14 +229,16 @@ int main(int argc, char** argv) {
     opt.budget = budget;
     opt.xtol_rel = xtol;
     opt.seed = static_cast<std::uint64_t>(seed);
-    opt.constrained = u_max > 0;
+    // Constraint 0: max|u| (with --u-max); then the stage constraint (with --stages).
+    const int u_index = u_max > 0 ? 0 : -1;
+    const int stage_index = stages ? (u_max > 0 ? 1 : 0) : -1;
+    opt.constraints = (u_max > 0 ? 1 : 0) + (stages ? 1 : 0);
     // A diverged draw counts as a 10 m band (and 10 V); with goals that is 10 m over the tightest
     // goal, so a failed candidate stays worse than every valid one.
     constexpr double kFailedBand = 10.0;
     opt.failure_objective = kFailedBand / *std::min_element(scale.begin(), scale.end());
     opt.validate();
     adrc::sim::require_writable_directory(out);
-    std::filesystem::create_directories(std::filesystem::path(out) / "best");
     if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
 
     const long n_draws = robust > 0 ? robust : 1;
@@ -229,8 +254,12 @@ int main(int argc, char** argv) {
     const bool tty = ::isatty(STDERR_FILENO) != 0;
     const std::string printed_unit = goals.empty() ? "m" : std::string("(") + unit + ")";
     long count = 0;
+    // g_u of every evaluation in order, also without --u-max (then it is max|u| itself); a failed
+    // candidate's stays at the failure value. The tuner evaluates one candidate at a time.
+    std::vector<double> u_values;
     auto evaluate = [&](const std::vector<double>& p) {
-      std::vector<double> band(jobs), umax(jobs);
+      u_values.push_back(opt.failure_objective);
+      std::vector<double> band(jobs), umax(jobs), stage(jobs);
       adrc::sim::parallel_for(jobs, threads, [&](std::size_t j) {
         const std::size_t si = j % scenarios.size();
         const long d = static_cast<long>(j / scenarios.size());
@@ -247,21 +276,34 @@ int main(int argc, char** argv) {
           const adrc::sim::RunResult r = adrc::sim::run_scenario(s, o);
           band[j] = r.phases.back().max_abs_e1 / scale[si];
           umax[j] = r.phases.back().max_abs_u_band;
+          stage[j] = worst_stage_change(r.phases, kFailedBand);
         } catch (const adrc::solver_error&) {
           if (robust == 0) throw;  // the nominal candidate diverged: a bad candidate
           band[j] = kFailedBand / scale[si];
           umax[j] = kFailedBand;
+          stage[j] = kFailedBand;
         }
       });
-      std::vector<double> wb(static_cast<std::size_t>(n_draws), 0.0), wu(static_cast<std::size_t>(n_draws), 0.0);
+      const double none = -std::numeric_limits<double>::infinity();
+      std::vector<double> wb(static_cast<std::size_t>(n_draws), 0.0), wu(static_cast<std::size_t>(n_draws), 0.0),
+          ws(static_cast<std::size_t>(n_draws), none);
       for (std::size_t j = 0; j < jobs; ++j) {
         const std::size_t d = j / scenarios.size();
         wb[d] = std::max(wb[d], band[j]);
         wu[d] = std::max(wu[d], umax[j]);
+        ws[d] = std::max(ws[d], stage[j]);
       }
+      if (stages && *std::max_element(ws.begin(), ws.end()) == none)
+        throw UsageError("--stages: no scenario has a compensation stage (each run ends in its first phase: see "
+                         "schedule.gamma_on, schedule.psi_on and simulation.t_final)");
       adrc::sim::TuneValue v;
       v.objective = robust > 0 ? percentile90(wb) : wb[0];
-      v.constraint = (robust > 0 ? percentile90(wu) : wu[0]) - u_max;
+      // Recorded (summary, history) with or without --u-max.
+      const double u_value = (robust > 0 ? percentile90(wu) : wu[0]) - u_max;
+      u_values.back() = u_value;
+      v.constraints.assign(static_cast<std::size_t>(opt.constraints), 0.0);
+      if (u_index >= 0) v.constraints[static_cast<std::size_t>(u_index)] = u_value;
+      if (stage_index >= 0) v.constraints[static_cast<std::size_t>(stage_index)] = robust > 0 ? percentile90(ws) : ws[0];
       if (tty) std::fprintf(stderr, "\r  evaluation %ld: objective %.4g %s   ", ++count, v.objective, printed_unit.c_str());
       return v;
     };
@@ -270,7 +312,8 @@ int main(int argc, char** argv) {
     const adrc::sim::TuneResult res = adrc::sim::tune(boxes, evaluate, opt);
     if (tty) std::fprintf(stderr, "\n");
 
-    // Outputs.
+    // Outputs (DIR/best only now: a search stopped by an error leaves nothing behind).
+    std::filesystem::create_directories(std::filesystem::path(out) / "best");
     std::string goal_text;
     for (std::size_t i = 0; i < goals.size(); ++i)
       goal_text += (i ? ", " : "") + scenarios[i].name + " " + adrc::detail::format_value(goals[i]) + " m";
@@ -280,10 +323,18 @@ int main(int argc, char** argv) {
                                   (goals.empty() ? "the worst over the scenarios of the last phase's band max|e1| [m]"
                                                  : "the worst over the scenarios of the last phase's band max|e1| divided by its goal (" +
                                                        goal_text + ") [1]");
-    const std::string constraint = opt.constrained ? (robust > 0 ? "p90 of " : std::string()) +
-                                                         "the worst max|u| over the last phase's band windows <= " +
-                                                         adrc::detail::format_value(u_max) + " V"
-                                                   : "none";
+    std::string constraint;
+    const std::string p90 = robust > 0 ? "p90 of " : "";
+    if (u_max > 0)
+      constraint = p90 + "the worst max|u| over the last phase's band windows <= " + adrc::detail::format_value(u_max) + " V";
+    if (stages)
+      constraint += (constraint.empty() ? "" : "; ") + p90 +
+                    "the worst band_k/band_(k-1) - 1 over the scenarios' compensation stages <= 0 [1] "
+                    "(every stage lowers the band)";
+    if (constraint.empty()) constraint = "none";
+    // The history's evaluation i (1-based): its g_u, and its stage value (with --stages).
+    auto u_of = [&](long i) { return u_values.at(static_cast<std::size_t>(i - 1)); };
+    auto stage_of = [&](const adrc::sim::TuneValue& v) { return v.constraints.at(static_cast<std::size_t>(stage_index)); };
     adrc::sim::JsonWriter w;
     w.begin_object();
     w.field("objective", objective).field("objective_unit", unit).field("constraint", constraint);
@@ -306,9 +357,11 @@ int main(int argc, char** argv) {
     }
     w.end_array();
     const auto& first = res.history.front();
-    w.key("start").begin_object().field("objective", first.value.objective).field("constraint", first.value.constraint);
+    w.key("start").begin_object().field("objective", first.value.objective).field("constraint", u_of(first.index));
+    if (stages) w.field("stage_constraint", stage_of(first.value));
     w.field("feasible", first.feasible).end_object();
-    w.key("best").begin_object().field("objective", res.best.objective).field("constraint", res.best.constraint);
+    w.key("best").begin_object().field("objective", res.best.objective).field("constraint", u_of(res.best_index));
+    if (stages) w.field("stage_constraint", stage_of(res.best));
     w.field("feasible", res.best_feasible).field("evaluation", res.best_index).end_object();
     long failed = 0;
     for (const auto& e : res.history) failed += !e.failure.empty();
@@ -316,8 +369,11 @@ int main(int argc, char** argv) {
     w.field("stop_reason", res.stop_reason).field("wall_s", res.wall_s);
     w.end_object();
     std::string csv = "evaluation";
-    for (const auto& p : ps) csv += "," + p.box.name + (p.key->unit.empty() ? "" : " [" + p.key->unit + "]");
-    csv += std::string(",objective [") + unit + "],constraint [V],feasible,failure\n";
+    for (const auto& p : ps) {  // a unit such as "m, m/s" has a comma: quote that column's name
+      const std::string name = p.box.name + (p.key->unit.empty() ? "" : " [" + p.key->unit + "]");
+      csv += "," + (name.find_first_of(",\"") == std::string::npos ? name : csv_escape(name));
+    }
+    csv += std::string(",objective [") + unit + "],constraint [V]" + (stages ? ",stage constraint [1]" : "") + ",feasible,failure\n";
     char buf[64];
     for (const auto& e : res.history) {
       csv += std::to_string(e.index);
@@ -325,8 +381,13 @@ int main(int argc, char** argv) {
         std::snprintf(buf, sizeof buf, ",%.17g", x);
         csv += buf;
       }
-      std::snprintf(buf, sizeof buf, ",%.17g,%.17g,%s,", e.value.objective, e.value.constraint, e.feasible ? "true" : "false");
-      csv += buf + csv_escape(e.failure) + "\n";
+      std::snprintf(buf, sizeof buf, ",%.17g,%.17g", e.value.objective, u_of(e.index));
+      csv += buf;
+      if (stages) {
+        std::snprintf(buf, sizeof buf, ",%.17g", stage_of(e.value));
+        csv += buf;
+      }
+      csv += std::string(",") + (e.feasible ? "true" : "false") + "," + csv_escape(e.failure) + "\n";
     }
     adrc::sim::write_file_atomically((std::filesystem::path(out) / "summary.json").string(), w.str() + "\n");
     adrc::sim::write_file_atomically((std::filesystem::path(out) / "history.csv").string(), csv);
@@ -340,18 +401,21 @@ int main(int argc, char** argv) {
     std::printf("%s, %ld evaluations (%ld failed candidates) in %.1f s, stop: %s\n", adrc::sim::to_string(opt.algorithm),
                 res.evaluations, failed, res.wall_s, res.stop_reason.c_str());
     std::printf("start: objective %.6g %s%s\n", first.value.objective, printed_unit.c_str(), first.feasible ? "" : " (infeasible)");
-    std::printf("best (evaluation %ld): objective %.6g %s, constraint %.6g%s\n", res.best_index, res.best.objective,
-                printed_unit.c_str(),
-                res.best.constraint, res.best_feasible ? "" : " — NOT FEASIBLE");
+    const std::string stage_text = stages ? ", stage constraint " + adrc::detail::format_value(stage_of(res.best)) : "";
+    std::printf("best (evaluation %ld): objective %.6g %s, constraint %.6g%s%s\n", res.best_index, res.best.objective,
+                printed_unit.c_str(), u_of(res.best_index), stage_text.c_str(), res.best_feasible ? "" : " — NOT FEASIBLE");
     for (std::size_t i = 0; i < ps.size(); ++i)
       std::printf("  %s = %.9g %s\n", ps[i].box.name.c_str(), res.best_p[i], ps[i].key->unit.c_str());
     std::printf("wrote %s/summary.json, history.csv, best/\n", out.c_str());
     if (!res.best_feasible) {
-      std::fprintf(stderr, "adrc-tune: no candidate met the constraint (or every candidate failed); the best shown is not feasible\n");
+      std::fprintf(stderr, "adrc-tune: no candidate met the constraints (or every candidate failed); the best shown is not feasible\n");
       return 3;
     }
     return 0;
   } catch (const adrc::invalid_argument& e) {
+    std::fprintf(stderr, "adrc-tune: error: %s\n", e.what());
+    return 2;
+  } catch (const UsageError& e) {
     std::fprintf(stderr, "adrc-tune: error: %s\n", e.what());
     return 2;
   } catch (const std::exception& e) {

@@ -24,21 +24,27 @@ using adrc::sim::TuneValue;
 const std::vector<TuneParameter> kBox = {{"a", 0.0, 10.0, 8.0}, {"b", -5.0, 5.0, 4.0}};
 
 TuneValue quadratic(const std::vector<double>& p) {
-  return {(p[0] - 3) * (p[0] - 3) + 10 * (p[1] + 1) * (p[1] + 1), p[0] + p[1] - 1};
+  return {(p[0] - 3) * (p[0] - 3) + 10 * (p[1] + 1) * (p[1] + 1), {}};
+}
+// The same with the constraint a + b ≤ 1 (g = a + b − 1).
+TuneValue quadratic_c(const std::vector<double>& p) {
+  TuneValue v = quadratic(p);
+  v.constraints = {p[0] + p[1] - 1};
+  return v;
 }
 
 // min (a − 3)² + 10(b + 1)² s.t. a + b ≤ 1: on the line b = 1 − a, 2(a − 3) = 20(2 − a), so
 // a = 46/22 = 23/11, b = −12/11 (the unconstrained optimum (3, −1) violates it by 1).
 TEST(Tune, CobylaFindsTheConstrainedOptimumOnTheConstraint) {
   TuneOptions o;
-  o.constrained = true;
+  o.constraints = 1;
   o.budget = 400;
   o.xtol_rel = 1e-8;
-  const auto r = adrc::sim::tune(kBox, quadratic, o);
+  const auto r = adrc::sim::tune(kBox, quadratic_c, o);
   ASSERT_TRUE(r.best_feasible);
   EXPECT_NEAR(r.best_p[0], 23.0 / 11.0, 2e-3);
   EXPECT_NEAR(r.best_p[1], -12.0 / 11.0, 2e-3);
-  EXPECT_LE(r.best.constraint, 1e-9);
+  EXPECT_LE(r.best.constraints.at(0), 1e-9);
   EXPECT_LE(r.evaluations, 400);
   EXPECT_EQ(r.history.size(), static_cast<std::size_t>(r.evaluations));
   EXPECT_DOUBLE_EQ(r.history.front().p[0], 8.0);  // starts at the given start
@@ -58,10 +64,10 @@ TEST(Tune, EveryAlgorithmFindsTheBoxOptimum) {
   // A box-only algorithm with the constraint goes through the augmented Lagrangian.
   TuneOptions o;
   o.algorithm = TuneAlgorithm::Bobyqa;
-  o.constrained = true;
+  o.constraints = 1;
   o.budget = 2000;
   o.xtol_rel = 1e-8;
-  const auto r = adrc::sim::tune(kBox, quadratic, o);
+  const auto r = adrc::sim::tune(kBox, quadratic_c, o);
   ASSERT_TRUE(r.best_feasible);
   EXPECT_NEAR(r.best_p[0], 23.0 / 11.0, 1e-2);
 }
@@ -73,7 +79,12 @@ TEST(Tune, EveryAlgorithmFindsTheBoxOptimum) {
 // DIRECT-L, through the augmented Lagrangian, returns the local one instead.
 TuneValue two_basins(const std::vector<double>& p) {
   const double a = p[0], b = p[1];
-  return {std::min((a - 2) * (a - 2) + (b + 1) * (b + 1), (a - 8) * (a - 8) + (b + 1) * (b + 1) + 0.5), 5 - a};
+  return {std::min((a - 2) * (a - 2) + (b + 1) * (b + 1), (a - 8) * (a - 8) + (b + 1) * (b + 1) + 0.5), {}};
+}
+TuneValue two_basins_c(const std::vector<double>& p) {
+  TuneValue v = two_basins(p);
+  v.constraints = {5 - p[0]};
+  return v;
 }
 
 TEST(Tune, DirectSearchesTheWholeBoxWhereALocalAlgorithmStopsInItsBasin) {
@@ -94,9 +105,9 @@ TEST(Tune, DirectSearchesTheWholeBoxWhereALocalAlgorithmStopsInItsBasin) {
   EXPECT_DOUBLE_EQ(g.history.front().p[0], 5.0);  // DIRECT starts at the box's centre, not at the start
   EXPECT_DOUBLE_EQ(g.history.front().p[1], 0.0);
 
-  global.constrained = true;
+  global.constraints = 1;
   global.budget = 3000;
-  const auto c = adrc::sim::tune(kBox, two_basins, global);
+  const auto c = adrc::sim::tune(kBox, two_basins_c, global);
   ASSERT_TRUE(c.best_feasible);
   EXPECT_NEAR(c.best_p[0], 8.0, 2e-2);
   EXPECT_NEAR(c.best.objective, 0.5, 1e-2);
@@ -112,7 +123,7 @@ TEST(Tune, PlacesTwoGainsOfALinearPlantByTheirPoles) {
     const Eigen::Vector2cd l = Eigen::EigenSolver<Eigen::Matrix2d>(A).eigenvalues();
     const double wn = std::sqrt(std::abs(l(0) * l(1)));  // |λ1 λ2| = ωn²
     const double zeta = -(l(0) + l(1)).real() / (2 * wn);
-    return TuneValue{(wn - 10) * (wn - 10) + 100 * (zeta - 0.7) * (zeta - 0.7), 0.0};
+    return TuneValue{(wn - 10) * (wn - 10) + 100 * (zeta - 0.7) * (zeta - 0.7), {}};
   };
   TuneOptions o;
   o.algorithm = TuneAlgorithm::Bobyqa;
@@ -164,6 +175,38 @@ TEST(Tune, DivergedAndInvalidCandidatesAreRecordedNotFatal) {
   EXPECT_THROW(adrc::sim::tune(kBox, g, o), std::logic_error);
 }
 
+// Two constraints, both active at the optimum: min (a − 3)² + 10(b + 1)² s.t. a ≤ 2 (g1 = a − 2)
+// and b ≥ −0.5 (g2 = −0.5 − b). f is separable, so the optimum is (2, −0.5), f = 3.5 (by hand;
+// the multipliers 2 and 10 are positive). Either constraint alone gives another optimum, (2, −1)
+// or (3, −0.5), so the result shows that both are enforced. An evaluation that returns the wrong
+// number of constraint values is a bug of the caller, not a bad candidate.
+TEST(Tune, TwoConstraintsAreBothEnforced) {
+  auto f = [](const std::vector<double>& p) {
+    TuneValue v = quadratic(p);
+    v.constraints = {p[0] - 2, -0.5 - p[1]};
+    return v;
+  };
+  for (TuneAlgorithm a : {TuneAlgorithm::Cobyla, TuneAlgorithm::Bobyqa}) {
+    TuneOptions o;
+    o.algorithm = a;
+    o.constraints = 2;
+    o.budget = a == TuneAlgorithm::Cobyla ? 400 : 3000;
+    o.xtol_rel = 1e-8;
+    const auto r = adrc::sim::tune(kBox, f, o);
+    ASSERT_TRUE(r.best_feasible) << adrc::sim::to_string(a);
+    EXPECT_NEAR(r.best_p[0], 2.0, 1e-2) << adrc::sim::to_string(a);
+    EXPECT_NEAR(r.best_p[1], -0.5, 1e-2) << adrc::sim::to_string(a);
+    EXPECT_NEAR(r.best.objective, 3.5, 2e-2) << adrc::sim::to_string(a);
+    ASSERT_EQ(r.best.constraints.size(), 2u);
+    EXPECT_LE(r.best.max_violation(), 0.0);
+  }
+  TuneOptions o;
+  o.constraints = 2;
+  EXPECT_THROW(adrc::sim::tune(kBox, quadratic_c, o), std::logic_error);
+  o.constraints = -1;
+  EXPECT_THROW(adrc::sim::tune(kBox, quadratic, o), adrc::invalid_argument);
+}
+
 TEST(Tune, TheSameProblemAndSeedGiveTheSameHistoryAndTheBudgetHolds) {
   TuneOptions o;
   o.algorithm = TuneAlgorithm::NelderMead;
@@ -181,11 +224,11 @@ TEST(Tune, TheSameProblemAndSeedGiveTheSameHistoryAndTheBudgetHolds) {
     for (const bool constrained : {false, true}) {
       TuneOptions q;
       q.algorithm = alg;
-      q.constrained = constrained;
+      q.constraints = constrained ? 1 : 0;
       q.xtol_rel = 1e-12;
       for (const long budget : {1L, 5L, 23L}) {
         q.budget = budget;
-        const auto r = adrc::sim::tune(kBox, quadratic, q);
+        const auto r = adrc::sim::tune(kBox, constrained ? quadratic_c : quadratic, q);
         // Never more; fewer only under the augmented Lagrangian, whose counts include the
         // repeated x that the tuner does not evaluate twice.
         if (constrained && alg != TuneAlgorithm::Cobyla)

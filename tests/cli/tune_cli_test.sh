@@ -98,6 +98,46 @@ s = json.load(open(f"{sys.argv[4]}/summary.json"))
 assert s["objective_unit"] == "band/goal" and s["goals"] == {"fig13_regulation_d0.01": 7e-5, "fig09_tracking_d0.01": 3e-4}, s
 assert json.load(open(f"{sys.argv[1]}/summary.json"))["objective_unit"] == "m"
 PY
+# --stages: the constraint that every compensation stage lowers the band. Checked against the
+# phases adrc-sim writes for the same candidate (budget 1 = the start), with all three phases in
+# a short horizon: the worst band_k/band_(k-1) - 1 over the runs' stages. The two cases are
+# chosen so that the worst is a Γ̃ stage (fig09, schedule 0.5/1.0 s: +9 % against its Ψ̃ stage's
+# +4 %, and fig13's two) in one and a Ψ̃ stage (fig13, 0.75/1.25 s: +24 % against −82 %) in the
+# other, so that neither stage can be left out unnoticed.
+"$sim" --print-scenario fig09_tracking_d0.01 >p09.json || exit 1
+"$sim" --print-scenario fig13_regulation_d0.01 >p13.json || exit 1
+stages_case() {  # stages_case GAMMA_ON PSI_ON FILE...
+  local g=$1 p=$2
+  shift 2
+  local stg=(--set simulation.t_final=1.5 --set schedule.gamma_on="$g" --set schedule.psi_on="$p")
+  rm -rf s1 s2 && mkdir -p s1 s2
+  "$tool" "$@" "${stg[@]}" --param simulation.divergence_limit=5:20 --budget 1 --stages --u-max 10 --out s1 >out.txt 2>err.txt
+  local rc=$?
+  { [[ $rc == 0 || $rc == 3 ]] && grep -qF ", stage constraint " out.txt; } ||
+    { echo "FAIL: --stages run (exit $rc)"; cat err.txt out.txt; fails=$((fails + 1)); }
+  for f in "$@"; do "$sim" "$f" "${stg[@]}" --out s2 >/dev/null || { echo "FAIL: adrc-sim $f"; fails=$((fails + 1)); }; done
+  /usr/bin/python3 - s1 s2 <<'PY' || fails=$((fails + 1))
+import csv, glob, json, sys
+row = next(csv.DictReader(open(f"{sys.argv[1]}/history.csv")))
+got = float(row["stage constraint [1]"])
+changes = []
+for f in glob.glob(f"{sys.argv[2]}/*.json"):
+    b = [p["max_abs_e1"] for p in json.load(open(f))["phases"]]
+    assert len(b) == 3, (f, b)
+    changes += [b[k] / b[k - 1] - 1 for k in (1, 2)]
+worst = max(changes)
+assert abs(got - worst) <= 1e-9 * max(1.0, abs(worst)), (got, changes)
+s = json.load(open(f"{sys.argv[1]}/summary.json"))
+assert "every stage lowers the band" in s["constraint"] and "max|u|" in s["constraint"], s["constraint"]
+assert abs(s["start"]["stage_constraint"] - got) <= 1e-9 * max(1.0, abs(got)), s["start"]
+u_ok = float(row["constraint [V]"]) <= 0
+assert (row["feasible"] == "true") == (u_ok and got <= 0), (row, got)
+PY
+}
+stages_case 0.5 1.0 p09.json p13.json
+stages_case 0.75 1.25 p13.json
+check 2 "--stages: no scenario has a compensation stage" -- ladrc.json "${short[@]}" --param ladrc.omega_c=10:30 --budget 1 \
+  --stages --out bad
 # The convergence plot reads either objective column.
 for d in g0 g3; do
   /usr/bin/python3 "$src/scripts/tune_plot.py" "$d" >/dev/null && [[ -s $d/history.png ]] ||

@@ -106,5 +106,13 @@ want="fig08_tracking_d0.001=1e-4 fig09_tracking_d0.01=3e-4 fig10_tracking_d0.001
 fig11_regulation_d0.001_exp=1e-4 fig12_tracking_d0.01_exp=5e-4 fig13_regulation_d0.01=3e-4 fig13_regulation_d0.01_exp=5e-4 "
 [[ $got == "$want" ]] || fail "--goals handed the tuner '$got', want '$want'"
 grep -q "worst band/goal \[1\]" "$work/goals/table.md" 2>/dev/null || fail "--goals: the table does not say band/goal"
+# --stages hands the tuner --stages (and without it, not).
+ADRC_SIM="$sim" ADRC_TUNE="$work/record_tuner.sh" bash "$script" --no-build --all-runs --stages --only ladrc \
+  --out "$work/stages" >/dev/null 2>&1
+grep -q -x -e --stages "$work/tuner_args.txt" 2>/dev/null || fail "--stages was not handed to the tuner"
+grep -q "worst stage change" "$work/stages/table.md" 2>/dev/null || fail "--stages: the table has no stage column"
+ADRC_SIM="$sim" ADRC_TUNE="$work/record_tuner.sh" bash "$script" --no-build --all-runs --only ladrc \
+  --out "$work/nostages" >/dev/null 2>&1
+! grep -q -x -e --stages "$work/tuner_args.txt" 2>/dev/null || fail "--stages handed to the tuner without the option"
 [[ $fails == 0 ]] && echo "tune_round: all checks passed" || echo "$fails failure(s)"
 exit $((fails != 0))

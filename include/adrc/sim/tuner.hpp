@@ -2,9 +2,10 @@
 // (Debian libnlopt-cxx-dev; https://nlopt.readthedocs.io). No optimizer of our own: this header
 // maps the problem onto NLopt, guards it, and records it.
 //
-// Problem: minimize f(p) over the box lo_i ≤ p_i ≤ hi_i, subject to g(p) ≤ 0 when the problem
-// has a constraint (e.g. g = max|u| in the band windows − u_max [V]). The evaluation returns
-// both. NLopt works on the normalized x_i = (p_i − lo_i)/(hi_i − lo_i) ∈ [0, 1], so that
+// Problem: minimize f(p) over the box lo_i ≤ p_i ≤ hi_i, subject to g_j(p) ≤ 0, j = 1..m, when
+// the problem has m ≥ 1 constraints (e.g. g_1 = max|u| in the band windows − u_max [V], g_2 =
+// the worst ratio of a stage's band to the previous phase's − 1 [1]). The evaluation returns f
+// and every g_j. NLopt works on the normalized x_i = (p_i − lo_i)/(hi_i − lo_i) ∈ [0, 1], so that
 // parameters of different units and magnitudes get the same initial step (NLopt's default:
 // a fraction of the box). Algorithms (TuneAlgorithm):
 //   Cobyla      NLOPT_LN_COBYLA: linear approximations, the constraint natively (the default);
@@ -16,14 +17,16 @@
 //               point is the box's centre) and, being deterministic, the seed. For rough
 //               objectives with several basins, where a local algorithm stops in the one it
 //               starts in.
-// The box-only algorithms take a constraint through NLopt's augmented Lagrangian
+// The box-only algorithms take the constraints through NLopt's augmented Lagrangian
 // (NLOPT_AUGLAG with the chosen algorithm as its subsidiary optimizer).
 //
 // A candidate whose evaluation throws adrc::solver_error (the run diverged, CVODE failed) or
 // adrc::invalid_argument (the parameters are inconsistent, e.g. an observer slower than its
 // loop) is a bad candidate, not a failure of the search: it gets objective = failure_objective
-// and constraint = +failure_objective, and its message is kept in the history. Anything else
-// propagates.
+// and every constraint = +failure_objective, and its message is kept in the history. Anything
+// else propagates (an evaluation that returns the wrong number of constraints: std::logic_error).
+// Of two infeasible candidates the better is the one whose largest violation max_j g_j is lower
+// (each g_j in its own unit: scale them alike if that matters).
 //
 // Reproducible: the same problem, start, options and seed (nlopt::srand, for algorithms with
 // random choices) give the same sequence of evaluations. Budget = the number of evaluations.
@@ -31,6 +34,7 @@
 
 #include <nlopt.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -38,6 +42,7 @@
 #include <functional>
 #include <limits>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -91,7 +96,7 @@ struct TuneOptions {
   long budget = 100;          ///< evaluations, > 0
   double xtol_rel = 1e-4;     ///< stop when a step changes every normalized x by less, > 0
   std::uint64_t seed = 1;     ///< nlopt::srand
-  bool constrained = false;   ///< g(p) ≤ 0 is part of the problem
+  int constraints = 0;        ///< m, the number of constraints g_j(p) ≤ 0, >= 0 (0 = box only)
   /// Objective of a diverged or invalid candidate, > 0. It must exceed every objective a valid
   /// candidate can have, or the search walks into the failing region: 10 m is above every band
   /// of a run that did not diverge (the default divergence limit is 10 m).
@@ -99,15 +104,23 @@ struct TuneOptions {
 
   void validate() const {
     if (budget <= 0) detail::fail("TuneOptions", "budget", double(budget), "number of evaluations", "> 0");
+    if (constraints < 0) detail::fail("TuneOptions", "constraints", double(constraints), "number of constraints", ">= 0");
     detail::require_positive("TuneOptions", "xtol_rel", xtol_rel, "relative tolerance on x");
     detail::require_positive("TuneOptions", "failure_objective", failure_objective, "objective of a failed candidate");
   }
 };
 
-/// What an evaluation returns (the caller fills objective and constraint).
+/// What an evaluation returns (the caller fills the objective and TuneOptions::constraints values).
 struct TuneValue {
-  double objective = 0;   ///< f(p), to minimize
-  double constraint = 0;  ///< g(p); feasible when ≤ 0 (ignored unless TuneOptions::constrained)
+  double objective = 0;             ///< f(p), to minimize
+  std::vector<double> constraints;  ///< g_j(p), one per TuneOptions::constraints; feasible when all ≤ 0
+
+  /// max_j g_j [their units]; −∞ with no constraint.
+  double max_violation() const {
+    double v = -std::numeric_limits<double>::infinity();
+    for (double g : constraints) v = std::max(v, g);
+    return v;
+  }
 };
 
 /// One evaluation as recorded.
@@ -115,7 +128,7 @@ struct TuneEvaluation {
   long index = 0;              ///< 1-based, in the order NLopt asked
   std::vector<double> p;       ///< the parameters [their units]
   TuneValue value;
-  bool feasible = true;        ///< constraint ≤ 0 (always when unconstrained) and not failed
+  bool feasible = true;        ///< every constraint ≤ 0 (always when unconstrained) and not failed
   std::string failure;         ///< the message when the candidate diverged or was invalid
 };
 
@@ -158,7 +171,7 @@ inline nlopt::algorithm nlopt_algorithm(TuneAlgorithm a) {
 }
 
 // The state NLopt's C callbacks reach: the problem, and the last evaluation (NLopt asks for the
-// objective and the constraint at the same x one after the other; each x is evaluated once).
+// objective and the constraints at the same x one after the other; each x is evaluated once).
 struct Context {
   const std::vector<TuneParameter>* params;
   const std::function<TuneValue(const std::vector<double>&)>* f;
@@ -192,16 +205,21 @@ struct Context {
     e.p = physical(x);
     try {
       e.value = (*f)(e.p);
-      if (!std::isfinite(e.value.objective) || (opt->constrained && !std::isfinite(e.value.constraint)))
-        throw adrc::solver_error("tune", "NON_FINITE_OBJECTIVE", 0.0, "the evaluation returned a non-finite value");
-      e.feasible = !opt->constrained || e.value.constraint <= 0.0;
+      if (e.value.constraints.size() != static_cast<std::size_t>(opt->constraints))
+        throw std::logic_error("tune: the evaluation returned " + std::to_string(e.value.constraints.size()) +
+                               " constraint values, the problem has " + std::to_string(opt->constraints));
+      bool finite = std::isfinite(e.value.objective);
+      for (double g : e.value.constraints) finite = finite && std::isfinite(g);
+      if (!finite) throw adrc::solver_error("tune", "NON_FINITE_OBJECTIVE", 0.0, "the evaluation returned a non-finite value");
+      e.feasible = opt->constraints == 0 || e.value.max_violation() <= 0.0;
     } catch (const adrc::solver_error& err) {
       e.failure = std::string("diverged: ") + err.what();
     } catch (const adrc::invalid_argument& err) {
       e.failure = std::string("invalid: ") + err.what();
     }
     if (!e.failure.empty()) {
-      e.value = {opt->failure_objective, opt->failure_objective};
+      e.value = {opt->failure_objective,
+                 std::vector<double>(static_cast<std::size_t>(opt->constraints), opt->failure_objective)};
       e.feasible = false;
     }
     // Best: feasible before infeasible; then the lower objective (feasible) or the lower
@@ -210,7 +228,7 @@ struct Context {
       if (res->history.empty()) return true;
       if (e.feasible != res->best_feasible) return e.feasible;
       if (e.feasible) return e.value.objective < res->best.objective;
-      return e.value.constraint < res->best.constraint;
+      return e.value.max_violation() < res->best.max_violation();
     }();
     if (better) {
       res->best_p = e.p;
@@ -228,10 +246,11 @@ struct Context {
 
 // NLopt's C++ wrapper turns an exception in a callback into a bare result code; keep it and
 // stop the search instead, so that tune() rethrows the original.
-inline double guarded(Context* c, unsigned n, const double* x, bool constraint) {
+// `constraint`: the index j of g_j, or −1 for the objective.
+inline double guarded(Context* c, unsigned n, const double* x, int constraint) {
   try {
     const TuneValue& v = c->at(std::vector<double>(x, x + n));
-    return constraint ? v.constraint : v.objective;
+    return constraint >= 0 ? v.constraints[static_cast<std::size_t>(constraint)] : v.objective;
   } catch (const Context::BudgetSpent&) {
     c->budget_spent = true;
     throw nlopt::forced_stop();
@@ -243,12 +262,19 @@ inline double guarded(Context* c, unsigned n, const double* x, bool constraint) 
 
 inline double objective_cb(unsigned n, const double* x, double* grad, void* data) {
   (void)grad;  // derivative-free algorithms only: NLopt never asks for it
-  return guarded(static_cast<Context*>(data), n, x, false);
+  return guarded(static_cast<Context*>(data), n, x, -1);
 }
+
+// What constraint j's callback reaches.
+struct ConstraintRef {
+  Context* context;
+  int index;
+};
 
 inline double constraint_cb(unsigned n, const double* x, double* grad, void* data) {
   (void)grad;
-  return guarded(static_cast<Context*>(data), n, x, true);
+  const auto* c = static_cast<const ConstraintRef*>(data);
+  return guarded(c->context, n, x, c->index);
 }
 
 }  // namespace detail_tune
@@ -265,12 +291,14 @@ inline TuneResult tune(const std::vector<TuneParameter>& params,
   TuneResult res;
   detail_tune::Context ctx{&params, &f, &opt, &res, {}, {}, false, false, nullptr};
   const nlopt::algorithm alg = detail_tune::nlopt_algorithm(opt.algorithm);
-  const bool auglag = opt.constrained && opt.algorithm != TuneAlgorithm::Cobyla;
+  const bool auglag = opt.constraints > 0 && opt.algorithm != TuneAlgorithm::Cobyla;
   nlopt::opt o(auglag ? nlopt::AUGLAG : alg, n);
   o.set_lower_bounds(std::vector<double>(n, 0.0));
   o.set_upper_bounds(std::vector<double>(n, 1.0));
   o.set_min_objective(detail_tune::objective_cb, &ctx);
-  if (opt.constrained) o.add_inequality_constraint(detail_tune::constraint_cb, &ctx, 0.0);
+  std::vector<detail_tune::ConstraintRef> refs;  // outlives optimize(): NLopt keeps the pointers
+  for (int j = 0; j < opt.constraints; ++j) refs.push_back({&ctx, j});
+  for (auto& r : refs) o.add_inequality_constraint(detail_tune::constraint_cb, &r, 0.0);
   o.set_maxeval(static_cast<int>(std::min<long>(opt.budget, std::numeric_limits<int>::max())));
   o.set_xtol_rel(opt.xtol_rel);
   if (auglag) {
