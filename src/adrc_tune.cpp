@@ -231,8 +231,8 @@ int main(int argc, char** argv) {
     opt.seed = static_cast<std::uint64_t>(seed);
     // Constraint 0: max|u| (with --u-max); then the stage constraint (with --stages).
     const int u_index = u_max > 0 ? 0 : -1;
-    const int stage_index = stages ? (u_max > 0 ? 1 : 0) : -1;
-    opt.constraints = (u_max > 0 ? 1 : 0) + (stages ? 1 : 0);
+    const int stage_index = stages ? u_index + 1 : -1;
+    opt.constraints = std::max(u_index, stage_index) + 1;
     // A diverged draw counts as a 10 m band (and 10 V); with goals that is 10 m over the tightest
     // goal, so a failed candidate stays worse than every valid one.
     constexpr double kFailedBand = 10.0;
