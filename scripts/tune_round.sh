@@ -77,6 +77,8 @@
 #                            solver.switching = boundary_layer, solver.epsilon = that run's
 #                            sampled.encoder_resolution (one count; docs/improved.md, "The
 #                            observers on a quantized measurement")
+#   play_inverse_st_spring_layer_slowres  play_inverse_st_spring_layer with the slow residual
+#                            (gamma_residual = true, residual_filter_ratio = 0.1) as well
 # Each controller's adrc-tune outputs and history.png go to <out>/<controller>/, the round's
 # table to <out>/table.md, every tuned setting on every run of the round to <out>/per_run.md.
 # A few minutes on 2 cores (the all-runs round ≈ 8 min).
@@ -199,7 +201,7 @@ fi
 [ "$algorithm" = cobyla ] || out=${out}_${algorithm}
 [ -z "$out_override" ] || out=$out_override
 controllers="paper_adrc ladrc pid backlash_inverse paper_alpha play_inverse play_inverse_st"
-variants="play_inverse_st_spring play_inverse_st_slowres play_inverse_st_spring_layer"
+variants="play_inverse_st_spring play_inverse_st_slowres play_inverse_st_spring_layer play_inverse_st_spring_layer_slowres"
 if [ -n "$only" ]; then
   for c in ${only//,/ }; do
     [[ " $controllers $variants " == *" $c "* ]] || { echo "tune_round.sh: --only: unknown row '$c' (rows: $controllers; variant rows: $variants)" >&2; exit 2; }
@@ -238,6 +240,7 @@ declare -A edits=(
   [play_inverse_st_spring]="$st_edits --set play_inverse.spring_model=true"
   [play_inverse_st_slowres]="$st_edits --set play_inverse.gamma_residual=true --set play_inverse.residual_filter_ratio=0.1"
   [play_inverse_st_spring_layer]="$st_edits --set play_inverse.spring_model=true"
+  [play_inverse_st_spring_layer_slowres]="$st_edits --set play_inverse.spring_model=true --set play_inverse.gamma_residual=true --set play_inverse.residual_filter_ratio=0.1"
 )
 # Edits of one run of a row (after the row's): on the emulations, --ts's sample time and
 # discretization, and the layer variant's one-count boundary layer.
@@ -247,9 +250,9 @@ run_edits() {
     echo "--set solver.ts=$ts --set simulation.output_dt=$ts"
     # The implicit scheme discretizes the exact sign; the layer row regularizes it instead and
     # keeps the explicit Euler.
-    case "$c" in ladrc | pid | play_inverse_st_spring_layer) ;; *) echo "--set sampled.discretization=implicit" ;; esac
+    case "$c" in ladrc | pid | play_inverse_st_spring_layer*) ;; *) echo "--set sampled.discretization=implicit" ;; esac
   fi
-  if [ "$c" = play_inverse_st_spring_layer ] && [[ $r == *_exp ]]; then
+  if [[ $c == play_inverse_st_spring_layer* ]] && [[ $r == *_exp ]]; then
     local eps
     eps=$("$sim" --print-scenario "$r" --controller play_inverse |
       /usr/bin/python3 -c 'import json,sys; print(repr(json.load(sys.stdin)["sampled"]["encoder_resolution"]))')

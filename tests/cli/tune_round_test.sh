@@ -41,6 +41,7 @@ write_round paper_adrc ts_paper --ts 0.000884
 write_round ladrc ts_ladrc --ts 0.000884
 write_round play_inverse_st_spring_layer layer
 write_round play_inverse_st_spring_layer layer_ts --ts 0.000884
+write_round play_inverse_st_spring_layer_slowres layer_slowres
 check=$(/usr/bin/python3 - "$work" <<'PY'
 import json, sys
 w = sys.argv[1]
@@ -68,21 +69,26 @@ for row, out in (("paper_adrc", "ts_paper"), ("ladrc", "ts_ladrc")):
                 bad.append(f"{row} {r}: discretization {got}, want {want}")
         elif s["solver"]["kind"] != "cvode" or "ts" in s["solver"]:
             bad.append(f"{row} {r}: a simulation was changed: {s['solver']}")
-for r in runs:
-    s = get(f"{w}/layer/play_inverse_st_spring_layer/{r}.json")
+for row, out, slow in (("play_inverse_st_spring_layer", "layer", False),
+                       ("play_inverse_st_spring_layer_slowres", "layer_slowres", True)):
+  for r in runs:
+    s = get(f"{w}/{out}/{row}/{r}.json")
     if s is None:
         continue
     if s["play_inverse"]["spring_model"] is not True:
-        bad.append(f"layer {r}: spring model off")
+        bad.append(f"{out} {r}: spring model off")
+    pi = s["play_inverse"]
+    if (pi.get("gamma_residual", False), pi.get("residual_filter_ratio", 1.0)) != ((True, 0.1) if slow else (False, 1.0)):
+        bad.append(f"{out} {r}: gamma_residual {pi.get('gamma_residual')}, ratio {pi.get('residual_filter_ratio')}")
     sw = s["solver"]["switching"]
     if r.endswith("_exp"):
         eps = s["solver"].get("epsilon")
         if sw != "boundary_layer" or eps != s["sampled"]["encoder_resolution"] or not eps:
-            bad.append(f"layer {r}: switching {sw}, epsilon {eps}, encoder {s['sampled']['encoder_resolution']}")
+            bad.append(f"{out} {r}: switching {sw}, epsilon {eps}, encoder {s['sampled']['encoder_resolution']}")
         if s["solver"]["ts"] != 1e-05:
-            bad.append(f"layer {r}: ts changed without --ts")
+            bad.append(f"{out} {r}: ts changed without --ts")
     elif sw != "tanh" or s["solver"]["epsilon"] != 1e-05:
-        bad.append(f"layer {r}: a simulation's switching changed: {sw}, {s['solver']['epsilon']}")
+        bad.append(f"{out} {r}: a simulation's switching changed: {sw}, {s['solver']['epsilon']}")
 # With --ts the layer row keeps the explicit scheme (the implicit one needs the exact sign).
 for r in runs[4:]:
     s = get(f"{w}/layer_ts/play_inverse_st_spring_layer/{r}.json")
