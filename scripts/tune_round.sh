@@ -235,21 +235,23 @@ if [ "$third" = 1 ]; then
 fi
 # Scenario edits of a row beyond its controller's rule (printed into its scenario files).
 st_edits="--set observer.lambda_e=4.523 --set observer.lambda_x=3.198"
+spring_edits="--set play_inverse.spring_model=true"
+slowres_edits="--set play_inverse.gamma_residual=true --set play_inverse.residual_filter_ratio=0.1"
 declare -A edits=(
   [play_inverse_st]="$st_edits"
-  [play_inverse_st_spring]="$st_edits --set play_inverse.spring_model=true"
-  [play_inverse_st_slowres]="$st_edits --set play_inverse.gamma_residual=true --set play_inverse.residual_filter_ratio=0.1"
-  [play_inverse_st_spring_layer]="$st_edits --set play_inverse.spring_model=true"
-  [play_inverse_st_spring_layer_slowres]="$st_edits --set play_inverse.spring_model=true --set play_inverse.gamma_residual=true --set play_inverse.residual_filter_ratio=0.1"
+  [play_inverse_st_spring]="$st_edits $spring_edits"
+  [play_inverse_st_slowres]="$st_edits $slowres_edits"
+  [play_inverse_st_spring_layer]="$st_edits $spring_edits"
+  [play_inverse_st_spring_layer_slowres]="$st_edits $spring_edits $slowres_edits"
 )
 # Edits of one run of a row (after the row's): on the emulations, --ts's sample time and
-# discretization, and the layer variant's one-count boundary layer.
+# discretization, and the layer variants' one-count boundary layer.
 run_edits() {
   local c=$1 r=$2
   if [ -n "$ts" ] && [[ $r == *_exp ]]; then
     echo "--set solver.ts=$ts --set simulation.output_dt=$ts"
-    # The implicit scheme discretizes the exact sign; the layer row regularizes it instead and
-    # keeps the explicit Euler.
+    # The implicit scheme discretizes the exact sign; the layer rows regularize it instead and
+    # keep the explicit Euler.
     case "$c" in ladrc | pid | play_inverse_st_spring_layer*) ;; *) echo "--set sampled.discretization=implicit" ;; esac
   fi
   if [[ $c == play_inverse_st_spring_layer* ]] && [[ $r == *_exp ]]; then
