@@ -79,6 +79,8 @@
 #                            observers on a quantized measurement")
 #   play_inverse_st_spring_layer_slowres  play_inverse_st_spring_layer with the slow residual
 #                            (gamma_residual = true, residual_filter_ratio = 0.1) as well
+#   play_inverse_st_spring_layer_restres  play_inverse_st_spring_layer_slowres with the residual
+#                            only while the reference is at rest (residual_at_rest = true)
 # Each controller's adrc-tune outputs and history.png go to <out>/<controller>/, the round's
 # table to <out>/table.md, every tuned setting on every run of the round to <out>/per_run.md.
 # A few minutes on 2 cores (the all-runs round ≈ 8 min).
@@ -201,7 +203,7 @@ fi
 [ "$algorithm" = cobyla ] || out=${out}_${algorithm}
 [ -z "$out_override" ] || out=$out_override
 controllers="paper_adrc ladrc pid backlash_inverse paper_alpha play_inverse play_inverse_st"
-variants="play_inverse_st_spring play_inverse_st_slowres play_inverse_st_spring_layer play_inverse_st_spring_layer_slowres"
+variants="play_inverse_st_spring play_inverse_st_slowres play_inverse_st_spring_layer play_inverse_st_spring_layer_slowres play_inverse_st_spring_layer_restres"
 if [ -n "$only" ]; then
   for c in ${only//,/ }; do
     [[ " $controllers $variants " == *" $c "* ]] || { echo "tune_round.sh: --only: unknown row '$c' (rows: $controllers; variant rows: $variants)" >&2; exit 2; }
@@ -237,12 +239,14 @@ fi
 st_edits="--set observer.lambda_e=4.523 --set observer.lambda_x=3.198"
 spring_edits="--set play_inverse.spring_model=true"
 slowres_edits="--set play_inverse.gamma_residual=true --set play_inverse.residual_filter_ratio=0.1"
+restres_edits="$slowres_edits --set play_inverse.residual_at_rest=true"
 declare -A edits=(
   [play_inverse_st]="$st_edits"
   [play_inverse_st_spring]="$st_edits $spring_edits"
   [play_inverse_st_slowres]="$st_edits $slowres_edits"
   [play_inverse_st_spring_layer]="$st_edits $spring_edits"
   [play_inverse_st_spring_layer_slowres]="$st_edits $spring_edits $slowres_edits"
+  [play_inverse_st_spring_layer_restres]="$st_edits $spring_edits $restres_edits"
 )
 # Edits of one run of a row (after the row's): on the emulations, --ts's sample time and
 # discretization, and the layer variants' one-count boundary layer.

@@ -232,6 +232,58 @@ TEST(PlayInverseModel, GammaResidualEntersObserver28AlwaysAndTheOuterLawFromPsiT
   EXPECT_NE(std::find(ev.begin(), ev.end(), 31.0), ev.end());
 }
 
+// residual_at_rest: while the reference moves (kRef: ṙ = 0.004, r̈ = −0.002; and either alone
+// nonzero) the outer law is (35) without Γ̃, by hand, as before the Ψ̃ time; at rest (ṙ = r̈ = 0) it
+// is the residual's law bit for bit. The observers and filters run on unchanged either way.
+TEST(PlayInverseModel, ResidualAtRestEntersTheOuterLawOnlyWhileTheReferenceIsAtRest) {
+  adrc::CompensationSchedule sched;
+  sched.gamma_on = 12.0;
+  sched.psi_on = 31.0;
+  const adrc::ClosedLoopConfig<double> cfg = adrc_test::asymmetric_config({adrc::Switching::Tanh, 1e-4});
+  adrc::PlayInverseParameters p{0.1, 700.0};
+  p.gamma_residual = true;
+  p.residual_filter_ratio = 0.1;
+  const adrc::PlayInverseAdrc<double> always(cfg.nominal, cfg.gains, cfg.observer, cfg.filter, cfg.phi, sched, p);
+  p.residual_at_rest = true;
+  const adrc::PlayInverseAdrc<double> rest(cfg.nominal, cfg.gains, cfg.observer, cfg.filter, cfg.phi, sched, p);
+  const double d = 0.002, h = d / 2, dp = 0.0004, y1 = 0.0002;
+  const auto z = state(dp);  // Γ̃ = z6 = 0.3 m/s²
+  const auto& casc = rest.paper().cascade();
+  const adrc::ReferenceSample<double> at_rest{0.006, 0.0, 0.0}, speed_only{0.006, 0.004, 0.0},
+      accel_only{0.006, 0.0, -0.002};
+  for (double v : {-2.5, -0.6, 0.3, 1.4}) {
+    const adrc::Measurement<double> y{y1, y1 + dp + v * h};
+    for (double t : {20.0, 35.0}) {
+      for (const auto& ref : {kRef, speed_only, accel_only}) {  // moving: Γ̃ left out of (35)
+        // The same as the residual's law with Γ̃ = 0 in the state, except the Γ̃ filter's own
+        // rates, which run on from the true Γ̃ (and observer (28), which does not read x1r).
+        auto z0 = z;
+        z0(6) = 0.0;
+        const auto a = always.evaluate(t, z, y, ref), a0 = always.evaluate(t, z0, y, ref), b = rest.evaluate(t, z, y, ref);
+        EXPECT_DOUBLE_EQ(b.u, a0.u) << v << " t " << t;
+        for (int i = 0; i < 10; ++i) EXPECT_DOUBLE_EQ(b.zdot(i), (i == 6 || i == 7 ? a : a0).zdot(i)) << i;
+        for (int i : {2, 3, 6, 7, 8, 9}) EXPECT_DOUBLE_EQ(b.zdot(i), a.zdot(i)) << i;
+        const double x1r0 = casc.virtual_reference(ref, y.y2 - ref.r, z(3) - ref.rd, 0.0);
+        EXPECT_NEAR(rest.signals(t, z, y, ref).x1r, x1r0 + d / 2 * std::tanh((x1r0 - y.y2 + dp) / (d / 10)), 1e-15)
+            << v << " t " << t;
+        if (t > 31.0) {
+          EXPECT_NE(b.u, a.u) << v;  // the residual's Γ̃ = 0.3 m/s² would have entered
+        }
+        // The sampled form alike (p̂ is inside the band for |v| ≤ 1, so x1r0's inverse is as above).
+        EXPECT_EQ(rest.discretize(1e-4).step(t, z, y, ref).u, always.discretize(1e-4).step(t, z0, y, ref).u) << v;
+        if (std::abs(v) <= 1.0) {
+          EXPECT_NEAR(rest.discretize(1e-4).signals(t, z, y, ref).x1r,
+                      x1r0 + d / 2 * std::tanh((x1r0 - y.y2 + dp) / (d / 10)), 1e-15) << v;
+        }
+      }
+      const auto a = always.evaluate(t, z, y, at_rest), b = rest.evaluate(t, z, y, at_rest);  // at rest: the same
+      EXPECT_EQ(b.u, a.u) << v << " t " << t;
+      for (int i = 0; i < 10; ++i) EXPECT_EQ(b.zdot(i), a.zdot(i)) << i;
+      EXPECT_EQ(rest.discretize(1e-4).step(t, z, y, at_rest).u, always.discretize(1e-4).step(t, z, y, at_rest).u);
+    }
+  }
+}
+
 TEST(PlayInverseModel, SlowResidualFilterRunsTheGammaFilterAtItsRatioAndLeavesPsi) {
   const adrc::ClosedLoopConfig<double> cfg = adrc_test::asymmetric_config({adrc::Switching::Tanh, 1e-4});
   adrc::PlayInverseParameters p{0.1, 700.0};
@@ -285,6 +337,11 @@ TEST(PlayInverseModel, OptionsThatCannotWorkTogetherAreNamed) {
   p.residual_filter_ratio = 1.0;
   p.gap_rate = 1.0;  // the gap estimate reads the full Γ̃, which the residual replaces
   expect_named(p, "gap_rate");
+  p.gap_rate = 0.0;
+  p.residual_at_rest = true;
+  EXPECT_NO_THROW(build(p));
+  p.gamma_residual = false;  // a schedule of a residual that is not there
+  expect_named(p, "residual_at_rest");
 }
 
 TEST(PlayInverse, BadParametersAreNamed) {

@@ -13,7 +13,8 @@
 // adrc/ladrc_controller.hpp uses. It is how one asks the cascade to stay under a voltage (the
 // 3 V of docs/improved.md) instead of leaving it to the amplifier's clip.
 // Γ̃, Ψ̃ [m/s²] are the filtered injections of (28), (27) (eqs. (32)–(34)); each enters only
-// when its compensation switch is on (the paper: Γ̃ from t = 20 s, Ψ̃ from t = 40 s).
+// when its compensation switch is on (the paper: Γ̃ from t = 20 s, Ψ̃ from t = 40 s), and a play
+// model may leave Γ̃ out of an evaluation (PlayModelInput::omit_gamma; never by default).
 // Modelled part of Ψ (ours, adrc/play_inverse_adrc.hpp; 0 by default): with a play model of the
 // gap, (36) uses Ψ̃ + ψm in place of Ψ̃, ψm = PlayModelInput::spring_correction [m/s²], under the
 // same switch.
@@ -84,6 +85,9 @@ struct PlayModelInput {
   /// that Γ̃ estimates the rest (adrc/play_inverse_adrc.hpp); 0 = none (the paper). Not fed
   /// forward: the inverse realizes the modelled deflection.
   Scalar gap_correction = Scalar(0);
+  /// Leave Γ̃ out of (35) in this evaluation although its switch is on (a Γ̃ residual scheduled
+  /// by the reference's motion, adrc/play_inverse_adrc.hpp); false = the switch alone decides.
+  bool omit_gamma = false;
 };
 
 /// What the controller reads in one evaluation.
@@ -147,7 +151,7 @@ class CascadedController {
     ControllerOutput<Scalar> out;
     out.e1 = in.y2 - in.ref.r;
     out.e2_hat = in.x4_hat - in.ref.rd;
-    out.x1r = virtual_reference(in.ref, out.e1, out.e2_hat, comp.gamma ? in.gamma_hat : Scalar(0));
+    out.x1r = virtual_reference(in.ref, out.e1, out.e2_hat, comp.gamma && !in.play.omit_gamma ? in.gamma_hat : Scalar(0));
     if (inverse_.enabled() && comp.inverse) {
       using std::tanh;
       out.x1r += p_.d * in.play.gap_scale / Scalar(2) *

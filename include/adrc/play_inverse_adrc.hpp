@@ -51,6 +51,15 @@
 // that rest enters (35) from the Ψ̃ time; Γm is not fed forward (the inverse realizes the
 // modelled deflection). Its filter (34) runs at residual_filter_ratio·ωc (rule 0.1: a slow
 // residual, below the outer loop's ωn ≈ 22 rad/s). Not with the gap estimate, which reads Γ̃.
+// residual_at_rest (with gamma_residual; off by default): the rest enters (35) only while the
+// reference is at rest, ṙ = r̈ = 0 exactly (a set-point); while the reference moves it is left
+// out, and observer (28) and the filter run on unchanged (no state is held, nothing winds up).
+// Why (docs/improved.md, design 11): the slow residual lowers the regulation bands 8–11× but,
+// lagging a moving reference by its filter, raises fig08's tracking band by 23 %. A conditional
+// correction of this kind is the set-point integrator freeze of industrial PID. On the paper's
+// runs it is on through the pulse references (piecewise constant) and off through the sines
+// (ṙ and r̈ never vanish together); on a smooth pulse it switches at the transitions' starts
+// and ends, which SmoothPulseReference::edges() reports, so u is continuous between events.
 //
 // Online gap estimate (optional, gap_rate γ > 0; off by default). Observer (28)'s drift is
 // k2/m2·(x1 − x3), so with m2·ẍ3 = −k2·p − b2·ẋ3 its filtered injection is
@@ -102,6 +111,8 @@ struct PlayInverseParameters {
   bool gamma_residual = false;
   /// With gamma_residual: the Γ̃ filter's cut-off over ωc [–], > 0 (rule 0.1; 1 = the Ψ̃ filter's).
   double residual_filter_ratio = 1.0;
+  /// With gamma_residual: the rest enters (35) only while ṙ = r̈ = 0 (header comment).
+  bool residual_at_rest = false;
 
   void validate() const {
     detail::require_positive("PlayInverseParameters", "width_ratio", width_ratio, "inverse smoothing width w/d [-]");
@@ -116,6 +127,9 @@ struct PlayInverseParameters {
     if (residual_filter_ratio != 1.0 && !gamma_residual)
       detail::fail("PlayInverseParameters", "residual_filter_ratio", residual_filter_ratio,
                    "residual Gamma_hat filter cut-off over omega_c [-]", "1 unless gamma_residual is on (it has no effect)");
+    if (residual_at_rest && !gamma_residual)
+      detail::fail("PlayInverseParameters", "residual_at_rest", 1.0, "residual only at a reference at rest [bool]",
+                   "false unless gamma_residual is on (it has no effect)");
     if (gamma_residual && gap_rate > 0.0)
       detail::fail("PlayInverseParameters", "gap_rate", gap_rate, "gap-estimate adaptation rate [1/s]",
                    "0 with gamma_residual: the estimate reads the full Gamma_hat, which the residual replaces");
@@ -162,7 +176,7 @@ class PlayInverseAdrc {
                                       const ReferenceSample<Scalar>& ref) const {
     const Scalar p = z(kDeflection);
     const Scalar h = half_gap_hat(z);
-    const PaperAdrcEval<Scalar> e = adrc_.evaluate_all(t, z.template head<8>(), y, ref, model_input(p, y, h));
+    const PaperAdrcEval<Scalar> e = adrc_.evaluate_all(t, z.template head<8>(), y, ref, model_input(p, y, h, ref));
     ControllerEval<Scalar, 10> out;
     out.u = e.ctrl.u;
     out.zdot.template head<8>() = e.zdot;
@@ -174,7 +188,7 @@ class PlayInverseAdrc {
   RecordedSignals<8> signals(const Scalar& t, const State& z, const Measurement<Scalar>& y,
                              const ReferenceSample<Scalar>& ref) const {
     const Scalar h = half_gap_hat(z);
-    return record(adrc_.law(t, z.template head<8>(), y, ref, model_input(z(kDeflection), y, h)), z, z(kDeflection), h);
+    return record(adrc_.law(t, z.template head<8>(), y, ref, model_input(z(kDeflection), y, h, ref)), z, z(kDeflection), h);
   }
 
   /// The half-gap estimate ĥ [m] in state z: σ·d/2 + z9, z9 clamped to ±β·σ·d/2 (header comment).
@@ -240,7 +254,7 @@ class PlayInverseAdrc {
       const Scalar h = c_.half_gap_hat(z);
       const Scalar p = c_.play_update(z(kDeflection), y, h);
       Eigen::Matrix<Scalar, 8, 1> z8 = z.template head<8>();
-      const SampledStep<Scalar> e = sampled_update(c_.adrc_, zoh_, method_, ts_, t, z8, y, ref, c_.model_input(p, y, h), &zoh_gamma_);
+      const SampledStep<Scalar> e = sampled_update(c_.adrc_, zoh_, method_, ts_, t, z8, y, ref, c_.model_input(p, y, h, ref), &zoh_gamma_);
       SampledEval<Scalar, 10> s;
       s.u = e.ctrl.u;
       s.next.template head<8>() = z8;
@@ -253,7 +267,7 @@ class PlayInverseAdrc {
                                const ReferenceSample<Scalar>& ref) const {
       const Scalar h = c_.half_gap_hat(z);
       const Scalar p = c_.play_update(z(kDeflection), y, h);
-      return c_.record(c_.adrc_.law(t, z.template head<8>(), y, ref, c_.model_input(p, y, h)), z, p, h);
+      return c_.record(c_.adrc_.law(t, z.template head<8>(), y, ref, c_.model_input(p, y, h, ref)), z, p, h);
     }
     SampledDiscretization discretization() const { return method_; }
 
@@ -275,9 +289,12 @@ class PlayInverseAdrc {
   }
   /// What the play model adds to the cascade at p̂ = p [m], measurements y and half gap h [m]:
   /// p̂, d̂/d and, with spring_model, ψm = −k2/m1·q̂, with gamma_residual, Γm = k2/m2·q̂ [m/s²],
-  /// q̂ = clamp(Δx − p̂, −h, h) (header comment).
-  PlayModelInput<Scalar> model_input(const Scalar& p, const Measurement<Scalar>& y, const Scalar& h) const {
+  /// q̂ = clamp(Δx − p̂, −h, h), and with residual_at_rest whether the reference ref moves
+  /// (header comment).
+  PlayModelInput<Scalar> model_input(const Scalar& p, const Measurement<Scalar>& y, const Scalar& h,
+                                     const ReferenceSample<Scalar>& ref) const {
     PlayModelInput<Scalar> m;
+    m.omit_gamma = p_.residual_at_rest && !(detail::value_of(ref.rd) == 0.0 && detail::value_of(ref.rdd) == 0.0);
     m.deflection_hat = p;
     m.gap_scale = gap_ratio(h);
     if (p_.spring_model || p_.gamma_residual) {

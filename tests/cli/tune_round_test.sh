@@ -42,6 +42,7 @@ write_round ladrc ts_ladrc --ts 0.000884
 write_round play_inverse_st_spring_layer layer
 write_round play_inverse_st_spring_layer layer_ts --ts 0.000884
 write_round play_inverse_st_spring_layer_slowres layer_slowres
+write_round play_inverse_st_spring_layer_restres layer_restres
 check=$(/usr/bin/python3 - "$work" <<'PY'
 import json, sys
 w = sys.argv[1]
@@ -69,8 +70,9 @@ for row, out in (("paper_adrc", "ts_paper"), ("ladrc", "ts_ladrc")):
                 bad.append(f"{row} {r}: discretization {got}, want {want}")
         elif s["solver"]["kind"] != "cvode" or "ts" in s["solver"]:
             bad.append(f"{row} {r}: a simulation was changed: {s['solver']}")
-for row, out, slow in (("play_inverse_st_spring_layer", "layer", False),
-                       ("play_inverse_st_spring_layer_slowres", "layer_slowres", True)):
+for row, out, slow, rest in (("play_inverse_st_spring_layer", "layer", False, False),
+                             ("play_inverse_st_spring_layer_slowres", "layer_slowres", True, False),
+                             ("play_inverse_st_spring_layer_restres", "layer_restres", True, True)):
   for r in runs:
     s = get(f"{w}/{out}/{row}/{r}.json")
     if s is None:
@@ -80,6 +82,8 @@ for row, out, slow in (("play_inverse_st_spring_layer", "layer", False),
     pi = s["play_inverse"]
     if (pi.get("gamma_residual", False), pi.get("residual_filter_ratio", 1.0)) != ((True, 0.1) if slow else (False, 1.0)):
         bad.append(f"{out} {r}: gamma_residual {pi.get('gamma_residual')}, ratio {pi.get('residual_filter_ratio')}")
+    if pi.get("residual_at_rest", False) != rest:
+        bad.append(f"{out} {r}: residual_at_rest {pi.get('residual_at_rest')}")
     sw = s["solver"]["switching"]
     if r.endswith("_exp"):
         eps = s["solver"].get("epsilon")

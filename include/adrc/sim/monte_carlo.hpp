@@ -136,6 +136,7 @@ struct MonteCarloSpec {
       if (pi.gamma_residual) {
         std::snprintf(buf, sizeof buf, " gamma_residual=1 residual_filter_ratio=%.15g", pi.residual_filter_ratio);
         line += buf;
+        if (pi.residual_at_rest) line += " residual_at_rest=1";
       }
     }
     if (controller.kind == ControllerKind::BacklashInverse &&

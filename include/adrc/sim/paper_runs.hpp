@@ -393,7 +393,8 @@ inline void baseline_parameter_fields(JsonWriter& w, const ControllerSpec& c, co
     // The model-based estimation options (adrc/play_inverse_adrc.hpp): ψm in (27) and (36), the
     // Γ residual in (28) and (35), and its filter's ratio.
     w.field("spring_model", c.play_inverse.spring_model).field("gamma_residual", c.play_inverse.gamma_residual);
-    w.field("residual_filter_ratio", c.play_inverse.residual_filter_ratio);
+    w.field("residual_filter_ratio", c.play_inverse.residual_filter_ratio)
+        .field("residual_at_rest", c.play_inverse.residual_at_rest);
   }
   if (c.kind == ControllerKind::BacklashInverse)
     w.field("inverse_width", c.inverse_width_ratio * nominal.d)

@@ -573,6 +573,9 @@ const std::vector<ScenarioKey>& scenario_keys() {
       play_key(boolean("play_inverse.gamma_residual",
                        "observer (28) takes in the play model's k2/m2*clamp(x3 - x1 - p_hat) and its Gamma_hat (the rest) enters (35) from psi_on",
                        [](Scenario& s) -> bool& { return s.controller.play_inverse.gamma_residual; }));
+      play_key(boolean("play_inverse.residual_at_rest",
+                       "with gamma_residual: the rest enters (35) only while the reference is at rest (r' = r'' = 0); false = from psi_on always",
+                       [](Scenario& s) -> bool& { return s.controller.play_inverse.residual_at_rest; }));
       play_key(number("play_inverse.residual_filter_ratio", "-", "with gamma_residual: the Gamma_hat filter's cut-off over omega_c (rule 0.1); 1 = the Psi_hat filter's",
                       C::Positive, [](Scenario& s) -> double& { return s.controller.play_inverse.residual_filter_ratio; }));
       play_key(number("play_inverse.gap_rate", "1/s", "adaptation rate of the online gap estimate from q = m2/k2*Gamma_hat + b2/k2*x4_hat; 0 = off (rule 1)",
