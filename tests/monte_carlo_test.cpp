@@ -56,6 +56,24 @@ TEST(MonteCarlo, SpecLineNamesTheCommandedVoltageLimit) {
   EXPECT_NE(s.spec_line().find(" command_u_limit=2.5"), std::string::npos) << s.spec_line();
 }
 
+// The play inverse's model-based options appear in the line only when on, each by name (a study
+// of design 11 is told apart from one of design 10, and from the stored design's).
+TEST(MonteCarlo, SpecLineNamesTheResidualOptionsOnlyWhenOn) {
+  MonteCarloSpec s = short_spec();
+  s.controller.kind = ControllerKind::PlayInverse;
+  const std::string plain = s.spec_line();
+  EXPECT_EQ(plain.find("gamma_residual"), std::string::npos) << plain;
+  EXPECT_EQ(plain.find("residual_at_rest"), std::string::npos) << plain;
+  s.controller.play_inverse.gamma_residual = true;
+  s.controller.play_inverse.residual_filter_ratio = 0.1;
+  const std::string slow = s.spec_line();
+  EXPECT_NE(slow.find(" gamma_residual=1 residual_filter_ratio=0.1"), std::string::npos) << slow;
+  EXPECT_EQ(slow.find("residual_at_rest"), std::string::npos) << slow;
+  s.controller.play_inverse.residual_at_rest = true;
+  const std::string rest = s.spec_line();
+  EXPECT_NE(rest.find(" gamma_residual=1 residual_filter_ratio=0.1 residual_at_rest=1"), std::string::npos) << rest;
+}
+
 TEST(MonteCarlo, RunIDependsOnlyOnSeedAndI) {
   const MonteCarloSpec s = short_spec();
   const auto all = run_monte_carlo(s, {}, 2);
