@@ -28,7 +28,9 @@
 
 #include "run_param_name.hpp"
 
+#include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <string>
 
 #include "adrc/sim/improved.hpp"
@@ -113,6 +115,39 @@ TEST(ImprovedOptions, SlowGammaResidualMakesFig13sLastStageLowerTheBand) {
   ASSERT_EQ(r.phases.size(), 3u);
   EXPECT_LT(r.phases[2].max_abs_e1, 0.1 * r.phases[1].max_abs_e1);
   EXPECT_LT(r.phases[2].max_abs_e1, 0.1 * r.phases[0].max_abs_e1);
+}
+
+// play_inverse.residual_at_rest through the scenario layer (design 11, docs/improved.md): on a
+// pulse reference (ṙ = r̈ = 0 throughout) it changes nothing, sample for sample; on a sine it
+// changes nothing before the residual's switch-on (the Ψ̃ time) and changes u after it. 1 s of
+// the sampled emulations with the switches moved to 0.2 s and 0.4 s (the plumbing, not a band).
+TEST(ImprovedOptions, ResidualAtRestActsOnlyWhereTheReferenceMoves) {
+  auto run = [](const char* name, bool at_rest) {
+    adrc::sim::Scenario s = adrc::sim::named_scenario(name);
+    s.schedule.gamma_on = 0.2;
+    s.schedule.psi_on = 0.4;
+    s.simulation.t_final = 1.0;
+    s.controller.play_inverse.gamma_residual = true;
+    s.controller.play_inverse.residual_filter_ratio = 0.1;
+    s.controller.play_inverse.residual_at_rest = at_rest;
+    adrc::sim::RunOutput out;
+    return adrc::sim::run_scenario(s, out).rows;
+  };
+  const auto pulse_on = run("fig13_regulation_d0.01_exp_improved", true),
+             pulse_off = run("fig13_regulation_d0.01_exp_improved", false);
+  ASSERT_EQ(pulse_on.size(), pulse_off.size());
+  ASSERT_GT(pulse_on.size(), 100u);
+  for (std::size_t k = 0; k < pulse_on.size(); ++k) ASSERT_EQ(pulse_on[k].u, pulse_off[k].u) << pulse_on[k].t;
+  const auto sine_on = run("fig12_tracking_d0.01_exp_improved", true),
+             sine_off = run("fig12_tracking_d0.01_exp_improved", false);
+  ASSERT_EQ(sine_on.size(), sine_off.size());
+  double before = 0.0, after = 0.0;
+  for (std::size_t k = 0; k < sine_on.size(); ++k) {
+    const double du = std::abs(sine_on[k].u - sine_off[k].u);
+    (sine_on[k].t < 0.4 ? before : after) = std::max(sine_on[k].t < 0.4 ? before : after, du);
+  }
+  EXPECT_EQ(before, 0.0);
+  EXPECT_GT(after, 1e-6);
 }
 
 }  // namespace
