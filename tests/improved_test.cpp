@@ -143,8 +143,8 @@ TEST(ImprovedOptions, ResidualAtRestActsOnlyWhereTheReferenceMoves) {
   ASSERT_EQ(sine_on.size(), sine_off.size());
   double before = 0.0, after = 0.0;
   for (std::size_t k = 0; k < sine_on.size(); ++k) {
-    const double du = std::abs(sine_on[k].u - sine_off[k].u);
-    (sine_on[k].t < 0.4 ? before : after) = std::max(sine_on[k].t < 0.4 ? before : after, du);
+    double& largest = sine_on[k].t < 0.4 ? before : after;
+    largest = std::max(largest, std::abs(sine_on[k].u - sine_off[k].u));
   }
   EXPECT_EQ(before, 0.0);
   EXPECT_GT(after, 1e-6);
