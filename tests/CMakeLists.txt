@@ -88,6 +88,10 @@ add_test(NAME cli.gap_observability
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/gap_observability_test.sh ${PROJECT_SOURCE_DIR}/scripts/gap_observability.py
           ${CMAKE_CURRENT_BINARY_DIR}/cli-gap-observability)
 set_tests_properties(cli.gap_observability PROPERTIES LABELS cli)
+add_test(NAME cli.creep_at_rest
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/creep_at_rest_test.sh ${PROJECT_SOURCE_DIR}/scripts/creep_at_rest.py
+          ${CMAKE_CURRENT_BINARY_DIR}/cli-creep-at-rest)
+set_tests_properties(cli.creep_at_rest PROPERTIES LABELS cli)
 if(TARGET adrc-sim)
   add_test(NAME cli.gap_estimate
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/gap_estimate_test.sh $<TARGET_FILE:adrc-sim>
