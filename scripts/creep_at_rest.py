@@ -20,8 +20,11 @@ include/adrc/sim/metrics.hpp), prints:
   tau_open   b2 / (k2·DZ′(Δx)) [s]: the time constant of m2 creeping with x1 held
   tau_loop   −e1/x4 [s]: the decay time of m2's error in the closed loop
 
-usage: creep_at_rest.py SCENARIO.json RUN.csv [--from T]
+usage: creep_at_rest.py SCENARIO.json RUN.csv [--from T] [--truth-from STUDY.csv --draw I]
   --from T   first time of the phase whose windows are read [s] (default: the schedule's psi_on)
+  --truth-from STUDY.csv --draw I   the true plant is draw I of an adrc-montecarlo study (its
+             m1 ... d override the scenario's), for a RUN.csv that scripts/mc_rerun.py wrote
+             into DIR/draw<I>/ from that study and SCENARIO.json
 Exit code 2 on bad input, with a message naming it.
 """
 import argparse
@@ -51,9 +54,36 @@ def fail(msg):
     sys.exit(2)
 
 
-def true_plant(scenario):
+STUDY_NAMES = ["m1", "m2", "k1", "k2", "b1", "b2", "ka", "d"]
+
+
+def study_draw(path, index):
+    """The drawn true plant of row `index` of an adrc-montecarlo study CSV."""
+    try:
+        with open(path) as f:
+            lines = [l for l in f if not l.startswith("#")]
+    except OSError as e:
+        fail(f"cannot read the study {path}: {e}")
+    if not lines:
+        fail(f"{path} is not an adrc-montecarlo study (no header)")
+    header = lines[0].strip().split(",")
+    missing = [k for k in ["index", *STUDY_NAMES] if k not in header]
+    if missing:
+        fail(f"{path} is not an adrc-montecarlo study (no column {', '.join(missing)})")
+    for line in lines[1:]:
+        row = dict(zip(header, line.strip().split(",")))
+        if row.get("index") == str(index):
+            try:
+                return {k: float(row[k]) for k in STUDY_NAMES}
+            except ValueError:
+                fail(f"{path}: draw {index} has a non-numeric parameter")
+    fail(f"{path} has no draw {index}")
+
+
+def true_plant(scenario, draw=None):
     plant = dict(scenario.get("plant", {}))
     plant.update(scenario.get("truth", {}) or {})
+    plant.update(draw or {})
     for k in ("m2", "k2", "b2", "d"):
         v = plant.get(k)
         if not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
@@ -90,13 +120,17 @@ def main():
     ap.add_argument("scenario")
     ap.add_argument("csv")
     ap.add_argument("--from", dest="t_from", type=float, default=None)
+    ap.add_argument("--truth-from", dest="study", default=None)
+    ap.add_argument("--draw", type=int, default=None)
     a = ap.parse_args()
+    if (a.study is None) != (a.draw is None):
+        fail("--truth-from and --draw go together")
     try:
         with open(a.scenario) as f:
             scenario = json.load(f)
     except (OSError, ValueError) as e:
         fail(f"cannot read the scenario {a.scenario}: {e}")
-    p = true_plant(scenario)
+    p = true_plant(scenario, study_draw(a.study, a.draw) if a.study is not None else None)
     t_from = a.t_from
     if t_from is None:
         t_from = scenario.get("schedule", {}).get("psi_on")

@@ -39,6 +39,17 @@ check "windows in contact: 1 of 2;"
 out=$(/usr/bin/python3 "$script" scenario.json run.csv --from 2.5)
 [[ $out == *"| [1, 2)"* ]] && { echo "FAIL: --from 2.5 kept [1, 2): $out"; fails=$((fails + 1)); }
 check "windows in contact: 0 of 1; x4/creep median n/a (no tail force)"
+# The true plant from draw 3 of a study (k2 = 45 there): creep and tau_open halve/double.
+{
+  echo "# adrc monte carlo: run=fig13_regulation_d0.01 model=continuous n=2 seed=1"
+  echo "index,m1,m2,k1,k2,b1,b2,ka,d,diverged"
+  echo "2,0.5,0.7,120,90,1.7,2.5,1.2,0.01,0"
+  echo "3,0.5,0.7,120,45,1.7,2.5,1.2,0.01,0"
+} >study.csv
+out=$(/usr/bin/python3 "$script" scenario.json run.csv --truth-from study.csv --draw 3)
+check "k2 = 45 N/m"
+check "| [1, 2) | 0.0036 | +0.015 .. +0.015 | yes | -0.36 | -0.18 | 2 | "
+check " | 0.0556 | 0.01 |"
 # Bad input, each refused with exit code 2 and a message naming it.
 refuse() {
   local what=$1 expect=$2
@@ -55,5 +66,8 @@ refuse "missing CSV" "cannot read nothere.csv" scenario.json nothere.csv
 refuse "no plateau after --from" "no plateau of r lasting 1 s after t = 10.0 s" scenario.json run.csv --from 10
 sed 's/"psi_on": 0.0/"psi_on": null/' scenario.json >nopsi.json
 refuse "no psi_on" "no schedule.psi_on; give --from" nopsi.json run.csv
+refuse "a draw not in the study" "study.csv has no draw 7" scenario.json run.csv --truth-from study.csv --draw 7
+refuse "--draw alone" "--truth-from and --draw go together" scenario.json run.csv --draw 3
+refuse "a study that is not one" "is not an adrc-montecarlo study (no column index" scenario.json run.csv --truth-from run.csv --draw 3
 [[ $fails == 0 ]] && echo "creep_at_rest: all checks passed" || echo "$fails failure(s)"
 exit $((fails != 0))
