@@ -12,11 +12,12 @@ include/adrc/sim/metrics.hpp), prints:
 
   contact    whether |Δx| ever reaches the true half-gap d/2 in the window
   x4         m2's mean velocity [m/s]
-  creep      the quasi-static creep velocity −k2·DZ(Δx)/b2 [m/s] (eq. (8) with m2·ẋ4 dropped)
-  balance    the window's mean of m2·ẋ4 + b2·x4 + k2·DZ(Δx) over the mean of
-             |m2·ẋ4| + |b2·x4| + |k2·DZ(Δx)| (ẋ4 by differences of the CSV's x4): near 0 when
-             the spring's tail, m2's damper and its inertia are all that act on m2, as eq. (8)
-             says with no force f2
+  creep      the quasi-static creep velocity (−k2·DZ(Δx) + F2)/b2 [m/s] (eq. (8) with m2·ẋ4
+             dropped; F2 = forces.f2, 0 in the paper's runs)
+  balance    the window's mean of m2·ẋ4 + b2·x4 + k2·DZ(Δx) − F2 over the mean of
+             |m2·ẋ4| + |b2·x4| + |k2·DZ(Δx)| + |F2| (ẋ4 by differences of the CSV's x4): near 0
+             when the spring's tail, m2's damper, its inertia and F2 are all that act on m2, as
+             eq. (8) says
   tau_open   b2 / (k2·DZ′(Δx)) [s]: the time constant of m2 creeping with x1 held
   tau_loop   −e1/x4 [s]: the decay time of m2's error in the closed loop
 
@@ -25,7 +26,8 @@ usage: creep_at_rest.py SCENARIO.json RUN.csv [--from T] [--truth-from STUDY.csv
   --truth-from STUDY.csv --draw I   the true plant is draw I of an adrc-montecarlo study (its
              m1 ... d override the scenario's), for a RUN.csv that scripts/mc_rerun.py wrote
              into DIR/draw<I>/ from that study and SCENARIO.json
-Exit code 2 on bad input, with a message naming it.
+Only for the smooth model (4): a scenario whose truth.backlash is play or dead_zone (the
+emulations) is refused. Exit code 2 on bad input, with a message naming it.
 """
 import argparse
 import json
@@ -92,6 +94,14 @@ def true_plant(scenario, draw=None):
     if not isinstance(rho, (int, float)) or not math.isfinite(rho) or rho < 0:
         fail(f"the scenario's plant/truth rho must be >= 0, got {rho!r}")
     plant["rho"] = rho if rho > 0 else 10.0 / plant["d"]
+    backlash = plant.get("backlash", "smooth")
+    if backlash != "smooth":
+        fail(f"the scenario's true backlash is '{backlash}' (truth.backlash): the creep law here is "
+             "the smooth model's (4); on the play or dead-zone plant m2 feels no force inside the gap")
+    f2 = (scenario.get("forces", {}) or {}).get("f2", 0.0)
+    if not isinstance(f2, (int, float)) or not math.isfinite(f2):
+        fail(f"the scenario's forces.f2 must be a finite number, got {f2!r}")
+    plant["f2"] = float(f2)
     return plant
 
 
@@ -153,7 +163,7 @@ def main():
     windows = plateau_windows(t, r, rd, t_from)
     if not windows:
         fail(f"{a.csv} has no plateau of r lasting 1 s after t = {t_from} s (a regulation run is expected)")
-    d, rho, k2, b2, m2 = p["d"], p["rho"], p["k2"], p["b2"], p["m2"]
+    d, rho, k2, b2, m2, f2 = p["d"], p["rho"], p["k2"], p["b2"], p["m2"], p["f2"]
     acc = np.gradient(x4, t)
     print(f"true plant: m2 = {p['m2']:.6g} kg, k2 = {k2:.6g} N/m, b2 = {b2:.6g} kg/s, d = {d:.6g} m, "
           f"rho = {rho:.6g} 1/m; DZ'(0) = {dead_zone_slope(0.0, d, rho):.3g}, "
@@ -168,13 +178,13 @@ def main():
         dx = x3[w] - x1[w]
         contact = bool(np.any(np.abs(dx) >= d / 2))
         contacts += contact
-        creep = -k2 * dead_zone(dx, d, rho) / b2
+        creep = (-k2 * dead_zone(dx, d, rho) + f2) / b2
         v, c = float(np.mean(x4[w])), float(np.mean(creep))
         ratio = v / c if c != 0 else float("nan")
         ratios.append(ratio)
         tail = k2 * dead_zone(dx, d, rho)
-        terms = np.abs(m2 * acc[w]) + np.abs(b2 * x4[w]) + np.abs(tail)
-        balance = float(np.mean(m2 * acc[w] + b2 * x4[w] + tail) / np.mean(terms))
+        terms = np.abs(m2 * acc[w]) + np.abs(b2 * x4[w]) + np.abs(tail) + abs(f2)
+        balance = float(np.mean(m2 * acc[w] + b2 * x4[w] + tail - f2) / np.mean(terms))
         balances.append(abs(balance))
         tau_open = float(np.median(b2 / (k2 * dead_zone_slope(dx, d, rho))))
         tau_loop = float(np.median(-e1[w] / x4[w])) if np.all(x4[w] != 0) else float("nan")

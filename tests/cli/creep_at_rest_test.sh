@@ -50,6 +50,12 @@ out=$(/usr/bin/python3 "$script" scenario.json run.csv --truth-from study.csv --
 check "k2 = 45 N/m"
 check "| [1, 2) | 0.0036 | +0.015 .. +0.015 | yes | -0.36 | -0.18 | 2 | "
 check " | 0.0556 | 0.01 |"
+# A constant force F2 = 0.45 N on m2 enters the creep: (−0.9 + 0.45)/2.5 = −0.18 m/s, and the
+# balance of the first window (x4 = −0.36, no longer the creep) is (2.5·(−0.36) + 0.9 − 0.45)/
+# (0.9 + 0.9 + 0.45) = −0.2.
+sed 's/"schedule"/"forces": {"f1": 0.0, "f2": 0.45},\n "schedule"/' scenario.json >force.json
+out=$(/usr/bin/python3 "$script" force.json run.csv)
+check "| [1, 2) | 0.0036 | +0.015 .. +0.015 | yes | -0.36 | -0.18 | 2 | -0.2 | 0.0278 | 0.01 |"
 # Bad input, each refused with exit code 2 and a message naming it.
 refuse() {
   local what=$1 expect=$2
@@ -66,6 +72,8 @@ refuse "missing CSV" "cannot read nothere.csv" scenario.json nothere.csv
 refuse "no plateau after --from" "no plateau of r lasting 1 s after t = 10.0 s" scenario.json run.csv --from 10
 sed 's/"psi_on": 0.0/"psi_on": null/' scenario.json >nopsi.json
 refuse "no psi_on" "no schedule.psi_on; give --from" nopsi.json run.csv
+sed 's/"d": 0.01}/"d": 0.01, "backlash": "play"}/' scenario.json >play.json
+refuse "a play-backlash truth" "true backlash is 'play' (truth.backlash)" play.json run.csv
 refuse "a draw not in the study" "study.csv has no draw 7" scenario.json run.csv --truth-from study.csv --draw 7
 refuse "--draw alone" "--truth-from and --draw go together" scenario.json run.csv --draw 3
 refuse "a study that is not one" "is not an adrc-montecarlo study (no column index" scenario.json run.csv --truth-from run.csv --draw 3
