@@ -97,7 +97,8 @@ def true_plant(scenario, draw=None):
     backlash = plant.get("backlash", "smooth")
     if backlash != "smooth":
         fail(f"the scenario's true backlash is '{backlash}' (truth.backlash): the creep law here is "
-             "the smooth model's (4); on the play or dead-zone plant m2 feels no force inside the gap")
+             "the smooth model's (4); inside the gap the play holds the deflection and the dead zone has "
+             "none, so neither has the smooth tail (adrc/emulated_plant.hpp)")
     f2 = (scenario.get("forces", {}) or {}).get("f2", 0.0)
     if not isinstance(f2, (int, float)) or not math.isfinite(f2):
         fail(f"the scenario's forces.f2 must be a finite number, got {f2!r}")
