@@ -169,7 +169,7 @@ def main():
     print(f"true plant: m2 = {p['m2']:.6g} kg, k2 = {k2:.6g} N/m, b2 = {b2:.6g} kg/s, d = {d:.6g} m, "
           f"rho = {rho:.6g} 1/m; DZ'(0) = {dead_zone_slope(0.0, d, rho):.3g}, "
           f"b2/(k2·DZ'(0)) = {b2 / (k2 * dead_zone_slope(0.0, d, rho)):.3g} s")
-    print("| window [s] | max abs e1 [m] | Δx range [m] | contact | x4 [m/s] | creep −k2·DZ/b2 [m/s] | x4/creep | balance | tau_open [s] | tau_loop [s] |")
+    print("| window [s] | max abs e1 [m] | Δx range [m] | contact | x4 [m/s] | creep (F2 − k2·DZ)/b2 [m/s] | x4/creep | balance | tau_open [s] | tau_loop [s] |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     contacts = 0
     ratios = []
@@ -179,11 +179,11 @@ def main():
         dx = x3[w] - x1[w]
         contact = bool(np.any(np.abs(dx) >= d / 2))
         contacts += contact
-        creep = (-k2 * dead_zone(dx, d, rho) + f2) / b2
+        tail = k2 * dead_zone(dx, d, rho)
+        creep = (f2 - tail) / b2
         v, c = float(np.mean(x4[w])), float(np.mean(creep))
         ratio = v / c if c != 0 else float("nan")
         ratios.append(ratio)
-        tail = k2 * dead_zone(dx, d, rho)
         terms = np.abs(m2 * acc[w]) + np.abs(b2 * x4[w]) + np.abs(tail) + abs(f2)
         balance = float(np.mean(m2 * acc[w] + b2 * x4[w] + tail - f2) / np.mean(terms))
         balances.append(abs(balance))
