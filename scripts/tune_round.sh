@@ -87,6 +87,8 @@
 #                            [0, 9.594] m^0.5/s (0 to 3x 3.198); lambda = 0 is the paper's
 #                            first-order observer. Two keys more than every other row, the
 #                            same budget (docs/improved.md, "The super-twisting gains tuned")
+#   play_inverse_st_spring_layer_restres_lambda  play_inverse_st_spring_layer_restres (design
+#                            11) with the same two gains tuned, the same boxes
 # Each controller's adrc-tune outputs and history.png go to <out>/<controller>/, the round's
 # table to <out>/table.md, every tuned setting on every run of the round to <out>/per_run.md.
 # A few minutes on 2 cores (the all-runs round ≈ 8 min).
@@ -209,7 +211,7 @@ fi
 [ "$algorithm" = cobyla ] || out=${out}_${algorithm}
 [ -z "$out_override" ] || out=$out_override
 controllers="paper_adrc ladrc pid backlash_inverse paper_alpha play_inverse play_inverse_st"
-variants="play_inverse_st_spring play_inverse_st_slowres play_inverse_st_spring_layer play_inverse_st_spring_layer_slowres play_inverse_st_spring_layer_restres play_inverse_st_spring_layer_lambda"
+variants="play_inverse_st_spring play_inverse_st_slowres play_inverse_st_spring_layer play_inverse_st_spring_layer_slowres play_inverse_st_spring_layer_restres play_inverse_st_spring_layer_lambda play_inverse_st_spring_layer_restres_lambda"
 if [ -n "$only" ]; then
   for c in ${only//,/ }; do
     [[ " $controllers $variants " == *" $c "* ]] || { echo "tune_round.sh: --only: unknown row '$c' (rows: $controllers; variant rows: $variants)" >&2; exit 2; }
@@ -241,7 +243,9 @@ if [ "$third" = 1 ]; then
   params[ladrc]+=" --param ladrc.omega_o=40:400"
   params[pid]+=" --param pid.n_filter=2:40"
 fi
-params[play_inverse_st_spring_layer_lambda]+=" --param observer.lambda_e=0:13.57 --param observer.lambda_x=0:9.594"
+for c in play_inverse_st_spring_layer_lambda play_inverse_st_spring_layer_restres_lambda; do
+  params[$c]+=" --param observer.lambda_e=0:13.57 --param observer.lambda_x=0:9.594"
+done
 # Scenario edits of a row beyond its controller's rule (printed into its scenario files).
 st_edits="--set observer.lambda_e=4.523 --set observer.lambda_x=3.198"
 spring_edits="--set play_inverse.spring_model=true"
@@ -255,6 +259,7 @@ declare -A edits=(
   [play_inverse_st_spring_layer_slowres]="$st_edits $spring_edits $slowres_edits"
   [play_inverse_st_spring_layer_restres]="$st_edits $spring_edits $restres_edits"
   [play_inverse_st_spring_layer_lambda]="$st_edits $spring_edits"
+  [play_inverse_st_spring_layer_restres_lambda]="$st_edits $spring_edits $restres_edits"
 )
 # Edits of one run of a row (after the row's): on the emulations, --ts's sample time and
 # discretization, and the layer variants' one-count boundary layer.

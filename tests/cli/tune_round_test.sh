@@ -43,6 +43,8 @@ write_round play_inverse_st_spring_layer layer
 write_round play_inverse_st_spring_layer layer_ts --ts 0.000884
 write_round play_inverse_st_spring_layer_slowres layer_slowres
 write_round play_inverse_st_spring_layer_restres layer_restres
+write_round play_inverse_st_spring_layer_lambda layer_lambda
+write_round play_inverse_st_spring_layer_restres_lambda layer_restres_lambda
 check=$(/usr/bin/python3 - "$work" <<'PY'
 import json, sys
 w = sys.argv[1]
@@ -72,13 +74,19 @@ for row, out in (("paper_adrc", "ts_paper"), ("ladrc", "ts_ladrc")):
             bad.append(f"{row} {r}: a simulation was changed: {s['solver']}")
 for row, out, slow, rest in (("play_inverse_st_spring_layer", "layer", False, False),
                              ("play_inverse_st_spring_layer_slowres", "layer_slowres", True, False),
-                             ("play_inverse_st_spring_layer_restres", "layer_restres", True, True)):
+                             ("play_inverse_st_spring_layer_restres", "layer_restres", True, True),
+                             ("play_inverse_st_spring_layer_lambda", "layer_lambda", False, False),
+                             ("play_inverse_st_spring_layer_restres_lambda", "layer_restres_lambda", True, True)):
   for r in runs:
     s = get(f"{w}/{out}/{row}/{r}.json")
     if s is None:
         continue
     if s["play_inverse"]["spring_model"] is not True:
         bad.append(f"{out} {r}: spring model off")
+    # Every layer row starts from the rule's super-twisting gains (Levant: 1.5*sqrt(c/1.1), c3 = 10, c6 = 5).
+    lam = (s["observer"]["lambda_e"], s["observer"]["lambda_x"])
+    if lam != (4.523, 3.198):
+        bad.append(f"{out} {r}: lambda_e, lambda_x {lam}, not the rule's (4.523, 3.198)")
     pi = s["play_inverse"]
     if (pi.get("gamma_residual", False), pi.get("residual_filter_ratio", 1.0)) != ((True, 0.1) if slow else (False, 1.0)):
         bad.append(f"{out} {r}: gamma_residual {pi.get('gamma_residual')}, ratio {pi.get('residual_filter_ratio')}")
@@ -116,6 +124,18 @@ want="fig08_tracking_d0.001=1e-4 fig09_tracking_d0.01=3e-4 fig10_tracking_d0.001
 fig11_regulation_d0.001_exp=1e-4 fig12_tracking_d0.01_exp=5e-4 fig13_regulation_d0.01=3e-4 fig13_regulation_d0.01_exp=5e-4 "
 [[ $got == "$want" ]] || fail "--goals handed the tuner '$got', want '$want'"
 grep -q "worst band/goal \[1\]" "$work/goals/table.md" 2>/dev/null || fail "--goals: the table does not say band/goal"
+# The two lambda rows hand the tuner the super-twisting gains with the boxes 0 to 3x the rule's
+# values, on top of the three keys of --third-param; the other layer rows do not.
+for row in play_inverse_st_spring_layer_lambda play_inverse_st_spring_layer_restres_lambda play_inverse_st_spring_layer; do
+  rm -f "$work/tuner_args.txt"
+  ADRC_SIM="$sim" ADRC_TUNE="$work/record_tuner.sh" bash "$script" --no-build --all-runs --third-param --only "$row" \
+    --out "$work/params_$row" >/dev/null 2>&1
+  got=$(grep -A1 -x -e --param "$work/tuner_args.txt" 2>/dev/null | grep -v -x -e --param -e -- | sort | tr '\n' ' ')
+  want="gains.kd1=1:40 gains.kp1=50:400 play_inverse.width_ratio=0.01:0.5"
+  [[ $row == *_lambda ]] && want+=" observer.lambda_e=0:13.57 observer.lambda_x=0:9.594"
+  want=$(tr ' ' '\n' <<<"$want" | sort | tr '\n' ' ')
+  [[ $got == "$want" ]] || fail "$row handed the tuner the parameters '$got', want '$want'"
+done
 # --stages hands the tuner --stages (and without it, not).
 ADRC_SIM="$sim" ADRC_TUNE="$work/record_tuner.sh" bash "$script" --no-build --all-runs --stages --only ladrc \
   --out "$work/stages" >/dev/null 2>&1
