@@ -3,7 +3,8 @@
 # option; the scenario files a round hands to adrc-tune carry the edits its options promise — with
 # --ts the four emulations (only) at that sample time, the rows with sliding-mode observers in
 # the implicit discretization and LADRC not; the layer variant row's emulations (only) with the
-# boundary layer at their own encoder resolution and every run with the spring model. The tuner
+# boundary layer at their own encoder resolution and every run with the spring model, every layer
+# row from Levant's super-twisting gains, and the two lambda rows' two extra parameters. The tuner
 # is replaced by `false`, so the script stops (exit 1) after writing the first row's files; for
 # --goals by a stand-in that records its arguments.
 # usage: tune_round_test.sh SCRIPT ADRC_SIM WORKDIR
