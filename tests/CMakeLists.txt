@@ -92,6 +92,10 @@ add_test(NAME cli.creep_at_rest
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/creep_at_rest_test.sh ${PROJECT_SOURCE_DIR}/scripts/creep_at_rest.py
           ${CMAKE_CURRENT_BINARY_DIR}/cli-creep-at-rest)
 set_tests_properties(cli.creep_at_rest PROPERTIES LABELS cli)
+add_test(NAME cli.mc_goals
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mc_goals_test.sh ${PROJECT_SOURCE_DIR}/scripts/mc_goals.py
+          ${CMAKE_CURRENT_BINARY_DIR}/cli-mc-goals)
+set_tests_properties(cli.mc_goals PROPERTIES LABELS cli)
 if(TARGET adrc-sim)
   add_test(NAME cli.gap_estimate
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/gap_estimate_test.sh $<TARGET_FILE:adrc-sim>
