@@ -23,6 +23,8 @@ import math
 import re
 import sys
 
+from mc_rerun import percentile  # nearest rank, as mc_rerun.py's p95 and the Monte Carlo summary
+
 GOALS = {
     "fig08_tracking_d0.001": 1e-4, "fig09_tracking_d0.01": 3e-4,
     "fig11_regulation_d0.001": 1e-4, "fig13_regulation_d0.01": 3e-4,
@@ -38,19 +40,14 @@ def fail(msg):
     sys.exit(2)
 
 
-def percentile(values, q):
-    """Nearest rank, q in (0, 1], as mc_rerun.py and the Monte Carlo summary."""
-    v = sorted(values)
-    return v[max(0, math.ceil(q * len(v)) - 1)]
-
-
 def read_draws(path):
+    """The per-draw bands {index: band} of one mc_rerun.py table and the p95 of its summary line."""
     try:
-        lines = open(path).read().splitlines()
+        text = open(path).read()
     except OSError as e:
         fail(f"cannot read {path}: {e.strerror}")
     draws = {}
-    for line in lines:
+    for line in text.splitlines():
         m = ROW.match(line)
         if m:
             b = m.group(2)
@@ -60,7 +57,7 @@ def read_draws(path):
                 fail(f"{path}: draw {m.group(1)} has a band '{b}' that is not a number")
     if not draws:
         fail(f"{path} has no draw rows (is it mc_rerun.py's output?)")
-    m = next((SUMMARY.search(line) for line in lines if SUMMARY.search(line)), None)
+    m = SUMMARY.search(text)
     if not m:
         fail(f"{path} has no mc_rerun.py summary line (rerun p50 … p95 … m, diverged …)")
     return draws, float(m.group(1))
@@ -88,8 +85,9 @@ def main():
     a = ap.parse_args()
     if a.first < 1:
         fail(f"--first must be >= 1, not {a.first}")
-    read = {r: read_draws(f"{a.rerun_dir}/{r}.txt") for r in GOALS}
-    draws = {r: d for r, (d, _) in read.items()}
+    draws, p95s = {}, {}
+    for r in GOALS:
+        draws[r], p95s[r] = read_draws(f"{a.rerun_dir}/{r}.txt")
     ids = sorted(next(iter(draws.values())))
     for r, d in draws.items():
         if sorted(d) != ids:
@@ -101,7 +99,7 @@ def main():
     met = 0
     for r, goal in GOALS.items():
         nom = nominal_band(f"{a.nominal_dir}/{r}.json")
-        p95 = read[r][1]  # mc_rerun.py's, from the full-precision bands
+        p95 = p95s[r]  # mc_rerun.py's, from the full-precision bands
         ratio = p95 / nom
         ok = ratio <= 2.0
         met += ok

@@ -13,28 +13,25 @@ work=$2
 rm -rf "$work" && mkdir -p "$work/mc" "$work/nom" || exit 1
 fails=0
 fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
-runs=(fig08_tracking_d0.001 fig09_tracking_d0.01 fig11_regulation_d0.001 fig13_regulation_d0.01
-      fig10_tracking_d0.001_exp fig11_regulation_d0.001_exp fig12_tracking_d0.01_exp fig13_regulation_d0.01_exp)
-goals=(1e-4 3e-4 1e-4 3e-4 1e-4 1e-4 5e-4 5e-4)
-for k in 0 1 2 3 4 5 6 7; do
-  r=${runs[$k]} g=${goals[$k]}
-  {
-    echo "| draw | true d [m] | study band [m] | rerun band [m] |"
-    echo "|---|---|---|---|"
-    for i in 0 1 2 3 4 5 6 7 8 9; do
-      f=$(/usr/bin/python3 -c "print(0.1 * ($k + 1))")
-      [[ $k == 6 && $i == 1 ]] && f=1.5
-      [[ $k == 3 && $i == 3 ]] && f=2.0
-      b=$(/usr/bin/python3 -c "print(f'{$f * $g:.4g}')")
-      [[ $k == 0 && $i == 7 ]] && b=diverged
-      echo "| $i | 0.01 | 1e-4 | $b |"
-    done
-    # p95 = 1.5x a nominal band of 0.4 of the goal (0.6 of the goal); fig09 2.5x (the goal itself).
-    p=$(/usr/bin/python3 -c "print(f'{(2.5 if $k == 1 else 1.5) * 0.4 * $g:.3g}')")
-    echo "draws 10: study p50 1e-4 p95 2e-4 m; rerun p50 1e-4 p95 $p m, diverged $([[ $k == 0 ]] && echo 1 || echo 0)"
-  } >"$work/mc/$r.txt"
-  /usr/bin/python3 -c "import json; print(json.dumps({'phases': [{'max_abs_e1': 1.0}, {'max_abs_e1': 0.4 * $g}]}))" >"$work/nom/$r.json"
-done
+# The fixtures in one go: RUN.txt as mc_rerun.py prints it, RUN.json as adrc-sim's summary (a
+# nominal band of 0.4 of the goal; the p95 1.5x that, 0.6 of the goal; fig09's 2.5x, the goal).
+/usr/bin/python3 - "$work" <<'PY' || exit 1
+import json, sys
+w = sys.argv[1]
+runs = ["fig08_tracking_d0.001", "fig09_tracking_d0.01", "fig11_regulation_d0.001", "fig13_regulation_d0.01",
+        "fig10_tracking_d0.001_exp", "fig11_regulation_d0.001_exp", "fig12_tracking_d0.01_exp", "fig13_regulation_d0.01_exp"]
+goals = [1e-4, 3e-4, 1e-4, 3e-4, 1e-4, 1e-4, 5e-4, 5e-4]
+for k, (r, g) in enumerate(zip(runs, goals)):
+    lines = ["| draw | true d [m] | study band [m] | rerun band [m] |", "|---|---|---|---|"]
+    for i in range(10):
+        f = {(6, 1): 1.5, (3, 3): 2.0}.get((k, i), 0.1 * (k + 1))
+        b = "diverged" if (k, i) == (0, 7) else f"{f * g:.4g}"
+        lines.append(f"| {i} | 0.01 | 1e-4 | {b} |")
+    p95 = (2.5 if k == 1 else 1.5) * 0.4 * g
+    lines.append(f"draws 10: study p50 1e-4 p95 2e-4 m; rerun p50 1e-4 p95 {p95:.3g} m, diverged {int(k == 0)}")
+    open(f"{w}/mc/{r}.txt", "w").write("\n".join(lines) + "\n")
+    json.dump({"phases": [{"max_abs_e1": 1.0}, {"max_abs_e1": 0.4 * g}]}, open(f"{w}/nom/{r}.json", "w"))
+PY
 out=$(/usr/bin/python3 "$script" "$work/mc" "$work/nom" --first 3 2>&1) || fail "exit $? on good input: $out"
 row() { grep -F "| $1 |" <<<"$out"; }
 [[ $(row fig09_tracking_d0.01) == "| fig09_tracking_d0.01 | 0.00012 | 0.0003 | 2.5 | not met | 1 |" ]] ||
