@@ -37,16 +37,17 @@ run options (defaults in brackets):
   --model M         continuous (CVODE, the reproduction's loop) or sampled (the experiment
                     emulation: Ts = 1e-5 s, encoder, +-10 V, play backlash) [continuous]
   --t-final T       horizon [s], > 0 [60]
-  --controller K    paper_adrc, ladrc, pid, backlash_inverse or play_inverse, each at its
-                    tuning rule's defaults (LADRC and PID told the +-10 V limit with
-                    --model sampled) [paper_adrc]
+  --controller K    paper_adrc, ladrc, pid, backlash_inverse, play_inverse or
+                    ladrc_play_inverse, each at its tuning rule's defaults (the LADRC kinds
+                    and PID told the +-10 V limit with --model sampled) [paper_adrc]
   --improved        the improved design at its one setting (docs/improved.md): play_inverse
                     with its tuned w/d, kp1 and kd1, super-twisting observers, the spring
                     model and, with --model sampled, the observers' switching at one encoder
                     count (not with --controller, the gain flags or --lambda-e/--lambda-x)
   --lambda-e --lambda-x L     super-twisting gains of observers (27), (28) [m^0.5/s], >= 0
-                    [0: the paper's observers] (not with ladrc or pid)
-  --width-ratio R   the inverse's smoothing w/d of backlash_inverse or play_inverse (with
+                    [0: the paper's observers] (not with the LADRC kinds or pid)
+  --width-ratio R   the inverse's smoothing w/d of backlash_inverse, play_inverse or
+                    ladrc_play_inverse (with
                     --controller; [its rule's value])
   --kp1 --kd1 --kp2 --kd2 G   controller gains of (35)-(36) [158.8, 3.76, 7533, 174.7]
                     (paper_adrc, backlash_inverse and play_inverse only)
@@ -154,13 +155,14 @@ int run_command(const std::vector<std::string>& args) {
       using adrc::sim::ControllerKind;
       bool found = false;
       for (ControllerKind c : {ControllerKind::PaperAdrc, ControllerKind::Ladrc, ControllerKind::Pid,
-                               ControllerKind::BacklashInverse, ControllerKind::PlayInverse})
+                               ControllerKind::BacklashInverse, ControllerKind::PlayInverse,
+                               ControllerKind::LadrcPlayInverse})
         if (k == adrc::sim::to_string(c)) {
           spec.controller.kind = c;
           found = true;
         }
       if (!found)
-        throw adrc::invalid_argument("--controller must be paper_adrc, ladrc, pid, backlash_inverse or play_inverse, got '" + k + "'");
+        throw adrc::invalid_argument("--controller must be paper_adrc, ladrc, pid, backlash_inverse, play_inverse or ladrc_play_inverse, got '" + k + "'");
       controller_set = true;
     } else if (a == "--improved") {
       improved = true;
@@ -200,7 +202,7 @@ int run_command(const std::vector<std::string>& args) {
   {
     using adrc::sim::ControllerKind;
     const ControllerKind k = spec.controller.kind;
-    if (gains_set && (k == ControllerKind::Ladrc || k == ControllerKind::Pid))
+    if (gains_set && !adrc::sim::has_paper_cascade(k))
       throw adrc::invalid_argument(std::string("--kp1/--kd1/--kp2/--kd2 apply to paper_adrc, backlash_inverse and play_inverse, not to --controller ") +
                                    adrc::sim::to_string(k));
     const double u_limit = spec.model == adrc::sim::MonteCarloModel::Sampled ? spec.u_limit : 0.0;
@@ -220,10 +222,10 @@ int run_command(const std::vector<std::string>& args) {
       if (improved) throw adrc::invalid_argument("--improved sets the width itself: drop --width-ratio");
       if (k == ControllerKind::BacklashInverse)
         spec.controller.inverse_width_ratio = width_ratio;
-      else if (k == ControllerKind::PlayInverse)
+      else if (k == ControllerKind::PlayInverse || k == ControllerKind::LadrcPlayInverse)
         spec.controller.play_inverse.width_ratio = width_ratio;
       else
-        throw adrc::invalid_argument(std::string("--width-ratio applies to backlash_inverse and play_inverse, not to --controller ") +
+        throw adrc::invalid_argument(std::string("--width-ratio applies to backlash_inverse, play_inverse and ladrc_play_inverse, not to --controller ") +
                                      adrc::sim::to_string(k));
     }
   }

@@ -17,7 +17,7 @@ endfunction()
 set(ADRC_CORE_TESTS
   saturation play_operator plant butterworth sliding_mode_observer reference controller
   validation autodiff cascade_analysis sampled_controller float emulated_plant ladrc pid
-  describing_function play_inverse shortest_double)
+  describing_function play_inverse ladrc_play_inverse shortest_double)
 list(TRANSFORM ADRC_CORE_TESTS APPEND _test.cpp)
 adrc_test_binary(adrc_core_tests ${ADRC_CORE_TESTS})
 target_link_libraries(adrc_core_tests PRIVATE adrc::adrc)

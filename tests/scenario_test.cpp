@@ -208,6 +208,41 @@ TEST(Scenario, KeysThatDoNotApplyAreRefusedAndNotPrinted) {
   }
 }
 
+// LADRC with the play inverse reads LADRC's keys and the inverse's three (width, kappa, model
+// gap); the improved design's other options and the paper cascade's gains are refused by name.
+TEST(Scenario, LadrcPlayInverseTakesLadrcsAndTheInversesKeysOnly) {
+  Scenario s = paper_scenario("fig12_tracking_d0.01_exp");
+  for (const char* a : {"controller.kind=ladrc_play_inverse", "ladrc.omega_c=21", "play_inverse.width_ratio=0.2",
+                        "play_inverse.kappa=900", "play_inverse.gap_scale=1.1"})
+    adrc_cli::apply_override(s, a);
+  EXPECT_NO_THROW(s.validate());
+  for (const char* a : {"play_inverse.spring_model=true", "play_inverse.gap_rate=1", "gains.kp1=300",
+                        "observer.lambda_e=1", "filter.omega_c=60"}) {
+    Scenario bad = s;
+    adrc_cli::apply_override(bad, a);
+    const std::string key = std::string(a).substr(0, std::string(a).find('='));
+    try {
+      bad.validate();
+      ADD_FAILURE() << a << " accepted for ladrc_play_inverse";
+    } catch (const adrc::invalid_argument& e) {
+      // The paper cascade's keys as keys that do not apply; the improved design's options by the
+      // controller, which refuses each by its name (the controller is checked first).
+      const std::string what = e.what();
+      if (key.rfind("play_inverse.", 0) == 0)
+        EXPECT_NE(what.find(key.substr(13) + " = 1: "), std::string::npos) << what;
+      else
+        EXPECT_EQ(what.rfind(key + " is set but has no effect", 0), 0u) << what;
+    }
+  }
+  s.simulation.t_final = 0.05;
+  const std::string j = summary_json(run_scenario(s));
+  EXPECT_NE(j.find("\"kind\": \"ladrc_play_inverse\""), std::string::npos) << j;
+  EXPECT_NE(j.find("\"omega_c\": 21"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"inverse_width_ratio\": 0.2"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"play_kappa\": 900"), std::string::npos) << j;
+  EXPECT_EQ(j.find("\"kp1\""), std::string::npos) << j;  // no paper-cascade gains
+}
+
 TEST(Scenario, DocsCarryTheGeneratedKeyTable) {
   std::ifstream in(ADRC_SOURCE_DIR "/docs/cli.md");
   ASSERT_TRUE(in) << "docs/cli.md missing";

@@ -122,11 +122,20 @@ class CascadedLadrc {
 
   ControllerEval<Scalar, 6> evaluate(const Scalar& /*t*/, const State& z, const Measurement<Scalar>& y,
                                      const ReferenceSample<Scalar>& ref) const {
+    return evaluate_shaped(z, y, ref, y.y1, [](const Scalar& x1r) { return x1r; });
+  }
+  /// evaluate() with the outer ESO fed `outer_input` [m] instead of the measured x1, and x1r
+  /// replaced by shape(x1r) [m] before the inner stage: the hook a backlash inverse uses
+  /// (adrc/ladrc_play_inverse.hpp). evaluate() is (y.y1, identity).
+  template <typename Shape>
+  ControllerEval<Scalar, 6> evaluate_shaped(const State& z, const Measurement<Scalar>& y,
+                                            const ReferenceSample<Scalar>& ref, const Scalar& outer_input,
+                                            const Shape& shape) const {
     const Eigen::Matrix<Scalar, 3, 1> zo = z.template head<3>(), zi = z.template tail<3>();
     ControllerEval<Scalar, 6> e;
-    const Scalar x1r = virtual_reference(zo, ref);
+    const Scalar x1r = shape(virtual_reference(zo, ref));
     e.u = control(x1r, zi);
-    e.zdot.template head<3>() = outer_.derivative(zo, y.y2, y.y1);
+    e.zdot.template head<3>() = outer_.derivative(zo, y.y2, outer_input);
     e.zdot.template tail<3>() = inner_.derivative(zi, y.y1, e.u);
     return e;
   }
@@ -166,11 +175,17 @@ class CascadedLadrc {
     /// One sample from the stored predictions z (read → correct → u → predict).
     SampledEval<Scalar, 6> step(const Scalar& /*t*/, const State& z, const Measurement<Scalar>& y,
                                 const ReferenceSample<Scalar>& ref) const {
+      return step_shaped(z, y, ref, y.y1, [](const Scalar& x1r) { return x1r; });
+    }
+    /// step() with evaluate_shaped()'s outer ESO input and x1r shape.
+    template <typename Shape>
+    SampledEval<Scalar, 6> step_shaped(const State& z, const Measurement<Scalar>& y, const ReferenceSample<Scalar>& ref,
+                                       const Scalar& outer_input, const Shape& shape) const {
       const auto zo = outer_.correct(z.template head<3>(), y.y2);
       const auto zi = inner_.correct(z.template tail<3>(), y.y1);
       SampledEval<Scalar, 6> s;
-      s.u = c_.control(c_.virtual_reference(zo, ref), zi);
-      s.next.template head<3>() = outer_.predict(zo, y.y1);
+      s.u = c_.control(shape(c_.virtual_reference(zo, ref)), zi);
+      s.next.template head<3>() = outer_.predict(zo, outer_input);
       s.next.template tail<3>() = inner_.predict(zi, s.u);
       return s;
     }

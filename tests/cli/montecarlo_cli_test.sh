@@ -42,7 +42,7 @@ check 0 "controller=pid" "" -- run "${common[@]}" --controller pid --out pid.csv
 head -1 pid.csv | grep -q 'controller=pid' || { echo "FAIL: pid.csv spec line lacks the controller"; fails=$((fails + 1)); }
 cmp -s pid.csv whole.csv && { echo "FAIL: the PID study equals the paper controller's"; fails=$((fails + 1)); }
 check 2 "apply to paper_adrc, backlash_inverse and play_inverse, not to --controller ladrc" bad.csv -- run --controller ladrc --kp1 100 --out bad.csv
-check 2 "--controller must be paper_adrc, ladrc, pid, backlash_inverse or play_inverse, got 'lqr'" bad.csv -- run --controller lqr --out bad.csv
+check 2 "--controller must be paper_adrc, ladrc, pid, backlash_inverse, play_inverse or ladrc_play_inverse, got 'lqr'" bad.csv -- run --controller lqr --out bad.csv
 # The improved design: its setting in the spec line, and no second controller or gain with it.
 check 0 "controller=play_inverse width_ratio=0.05869718145" "" -- run "${common[@]}" --improved --out imp.csv
 head -1 imp.csv | grep -q 'kp1=400 kd1=12.35557517 .*controller=play_inverse width_ratio=0.05869718145 kappa=1000 spring_model=1 lambda_e=4.522999.* lambda_x=3.19' || { echo "FAIL: imp.csv spec line"; fails=$((fails + 1)); }
@@ -61,7 +61,7 @@ check 0 "controller=play_inverse width_ratio=0.02 kappa=1000" "" -- run "${commo
 [[ "$(tail -n +3 st.csv)" != "$(tail -n +3 nost.csv)" ]] || { echo "FAIL: lambda changed no band"; fails=$((fails + 1)); }
 check 2 "MonteCarloSpec.lambda_x = -1" bad.csv -- run --lambda-x -1 --out bad.csv
 check 2 "0 for ladrc (it has no sliding-mode observers)" bad.csv -- run --controller ladrc --lambda-e 1 --out bad.csv
-check 2 "--width-ratio applies to backlash_inverse and play_inverse, not to --controller pid" bad.csv -- run --controller pid --width-ratio 0.05 --out bad.csv
+check 2 "--width-ratio applies to backlash_inverse, play_inverse and ladrc_play_inverse, not to --controller pid" bad.csv -- run --controller pid --width-ratio 0.05 --out bad.csv
 check 2 "--improved sets the width itself" bad.csv -- run --improved --width-ratio 0.05 --out bad.csv
 if [[ $fails != 0 ]]; then echo "$fails failure(s)"; exit 1; fi
 echo "all adrc-montecarlo CLI checks passed"

@@ -102,7 +102,7 @@ struct MonteCarloSpec {
     detail::require_nonnegative("MonteCarloSpec", "lambda_e", lambda_e, "super-twisting gain of (27) [m^0.5/s]");
     detail::require_nonnegative("MonteCarloSpec", "lambda_x", lambda_x, "super-twisting gain of (28) [m^0.5/s]");
     if ((lambda_e != 0.0 || lambda_x != 0.0) &&
-        (controller.kind == ControllerKind::Ladrc || controller.kind == ControllerKind::Pid))
+        !has_paper_cascade(controller.kind))
       detail::fail("MonteCarloSpec", lambda_e != 0.0 ? "lambda_e" : "lambda_x", lambda_e != 0.0 ? lambda_e : lambda_x,
                    "super-twisting gain [m^0.5/s]",
                    (std::string("0 for ") + to_string(controller.kind) + " (it has no sliding-mode observers)").c_str());
@@ -126,7 +126,7 @@ struct MonteCarloSpec {
     }
     if (controller.kind != ControllerKind::PaperAdrc) line += std::string(" controller=") + to_string(controller.kind);
     if (encoder_layer && model == MonteCarloModel::Sampled) line += " encoder_layer=1";  // only when on
-    if (controller.kind == ControllerKind::PlayInverse) {
+    if (controller.kind == ControllerKind::PlayInverse || controller.kind == ControllerKind::LadrcPlayInverse) {
       std::snprintf(buf, sizeof buf, " width_ratio=%.15g kappa=%.15g", controller.play_inverse.width_ratio,
                     controller.play_inverse.kappa);
       line += buf;

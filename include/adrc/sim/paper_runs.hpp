@@ -31,6 +31,7 @@
 #include "adrc/closed_loop.hpp"
 #include "adrc/control_loop.hpp"
 #include "adrc/ladrc_controller.hpp"
+#include "adrc/ladrc_play_inverse.hpp"
 #include "adrc/pid_controller.hpp"
 #include "adrc/play_inverse_adrc.hpp"
 #include "adrc/sim/json.hpp"
@@ -112,7 +113,16 @@ inline const PaperRun& paper_run(const std::string& name) {
 ///                    backlash inverse on x1r (adrc/backlash_inverse.hpp), width by
 ///                    the rule width = d/10 of the nominal gap — the smoothness 1/ρ = d/10 of
 ///                    the model's own Sat (4) — unless given.
-enum class ControllerKind { PaperAdrc, Ladrc, Pid, BacklashInverse, PlayInverse };
+///   PlayInverse      the improved design (adrc/play_inverse_adrc.hpp);
+///   LadrcPlayInverse LADRC with the improved design's play model and inverse, its outer ESO
+///                    fed x3 − p̂ (adrc/ladrc_play_inverse.hpp), on from the run's Γ̃ time.
+enum class ControllerKind { PaperAdrc, Ladrc, Pid, BacklashInverse, PlayInverse, LadrcPlayInverse };
+
+/// Whether controller kind k is LADRC's (its ladrc.* parameters apply).
+inline bool is_ladrc(ControllerKind k) { return k == ControllerKind::Ladrc || k == ControllerKind::LadrcPlayInverse; }
+/// Whether kind k is the paper's cascade with its sliding-mode observers (the gains, observer and
+/// filter parameters apply): not LADRC's, not the PID.
+inline bool has_paper_cascade(ControllerKind k) { return !is_ladrc(k) && k != ControllerKind::Pid; }
 
 inline const char* to_string(ControllerKind k) {
   switch (k) {
@@ -120,6 +130,7 @@ inline const char* to_string(ControllerKind k) {
     case ControllerKind::Pid: return "pid";
     case ControllerKind::BacklashInverse: return "backlash_inverse";
     case ControllerKind::PlayInverse: return "play_inverse";
+    case ControllerKind::LadrcPlayInverse: return "ladrc_play_inverse";
     case ControllerKind::PaperAdrc: break;
   }
   return "paper_adrc";
@@ -130,13 +141,15 @@ inline const char* to_string(ControllerKind k) {
 /// schedule then only defines the metric phases).
 struct ControllerSpec {
   ControllerKind kind = ControllerKind::PaperAdrc;
-  LadrcParameters<double> ladrc{};  ///< ControllerKind::Ladrc
+  LadrcParameters<double> ladrc{};  ///< ControllerKind::Ladrc and LadrcPlayInverse
   PidParameters<double> pid{};      ///< ControllerKind::Pid
   double inverse_width_ratio = 0.1;  ///< ControllerKind::BacklashInverse: w/d [–], > 0 (rule 0.1)
-  PlayInverseParameters play_inverse{};  ///< ControllerKind::PlayInverse
+  /// ControllerKind::PlayInverse; LadrcPlayInverse reads width_ratio, kappa and gap_scale only
+  PlayInverseParameters play_inverse{};
   void validate() const {
     if (kind == ControllerKind::PlayInverse) play_inverse.validate();
-    if (kind == ControllerKind::Ladrc) ladrc.validate();
+    if (is_ladrc(kind)) ladrc.validate();
+    if (kind == ControllerKind::LadrcPlayInverse) PlayInverseLadrc<double>::validate_parameters(play_inverse);
     if (kind == ControllerKind::Pid) pid.validate();
     detail::require_positive("ControllerSpec", "inverse_width_ratio", inverse_width_ratio,
                              "backlash-inverse smoothing width w/d [-]");
@@ -150,7 +163,7 @@ struct ControllerSpec {
 inline ControllerSpec rule_controller(ControllerKind k, const PlantParameters<double>& nominal, double u_limit) {
   ControllerSpec c;
   c.kind = k;
-  if (k == ControllerKind::Ladrc) {
+  if (is_ladrc(k)) {
     c.ladrc = LadrcParameters<double>::from_rule(nominal);
     c.ladrc.u_limit = u_limit;
   }
@@ -166,6 +179,7 @@ inline RowLayout row_layout(const ControllerSpec& c) {
   if (c.kind == ControllerKind::Ladrc) return control_loop_layout<CascadedLadrc<double>>();
   if (c.kind == ControllerKind::Pid) return control_loop_layout<CascadedPid<double>>();
   if (c.kind == ControllerKind::PlayInverse) return control_loop_layout<PlayInverseAdrc<double>>();
+  if (c.kind == ControllerKind::LadrcPlayInverse) return control_loop_layout<PlayInverseLadrc<double>>();
   return paper_layout();
 }
 
@@ -324,6 +338,9 @@ RunResult run_config(const PaperRun& meta, const ClosedLoopConfig<double>& cfg,
   try {
     if (controller.kind == ControllerKind::Ladrc) {
       run_control_loop(CascadedLadrc<double>(res.config.nominal, controller.ladrc));
+    } else if (controller.kind == ControllerKind::LadrcPlayInverse) {
+      run_control_loop(PlayInverseLadrc<double>(res.config.nominal, controller.ladrc, controller.play_inverse,
+                                                res.config.schedule.gamma_on));
     } else if (controller.kind == ControllerKind::Pid) {
       run_control_loop(CascadedPid<double>(res.config.nominal, controller.pid));
     } else if (controller.kind == ControllerKind::PlayInverse) {
@@ -400,10 +417,16 @@ inline void baseline_parameter_fields(JsonWriter& w, const ControllerSpec& c, co
     w.field("inverse_width", c.inverse_width_ratio * nominal.d)
         .field("inverse_width_ratio", c.inverse_width_ratio)
         .field("gamma_compensation", false);
-  if (c.kind == ControllerKind::Ladrc) {
+  if (is_ladrc(c.kind)) {
     const auto& l = c.ladrc;
     w.field("omega_c", l.omega_c).field("omega_o", l.omega_o).field("omega_ci", l.omega_ci).field("omega_oi", l.omega_oi);
     w.field("u_limit", l.u_limit);
+  }
+  if (c.kind == ControllerKind::LadrcPlayInverse) {  // the inverse's parameters, the play inverse's keys
+    w.field("inverse_width", c.play_inverse.width(nominal.d));
+    w.field("gap_scale", c.play_inverse.gap_scale);
+    w.field("inverse_width_ratio", c.play_inverse.width_ratio);
+    w.field("play_kappa", c.play_inverse.kappa);
   }
   if (c.kind == ControllerKind::Pid) {
     const auto& p = c.pid;
@@ -477,7 +500,7 @@ inline std::string summary_json(const RunResult& r) {
   w.field("kind", to_string(r.controller.kind));
   baseline_parameter_fields(w, r.controller, c.nominal);
   w.end_object();
-  if (r.controller.kind != ControllerKind::Ladrc && r.controller.kind != ControllerKind::Pid) {
+  if (has_paper_cascade(r.controller.kind)) {
     w.key("gains").begin_object();
     w.field("kp1", c.gains.kp1).field("kd1", c.gains.kd1).field("kp2", c.gains.kp2).field("kd2", c.gains.kd2);
     w.field("u_limit", c.gains.u_limit);

@@ -507,9 +507,10 @@ const std::vector<ScenarioKey>& scenario_keys() {
                                  [](Scenario& s) -> bool& { return s.solver.sampled.actuator.one_sample_delay; }),
                          {SolverKind::Sampled}, "solver.kind = sampled"));
     v.push_back(choice<ControllerKind>(
-        "controller.kind", "paper_adrc (observers (27)/(28), filters (34), cascade (35)/(36)), ladrc (cascaded linear ADRC), pid (cascaded PID: PID on x3, PD on x1), backlash_inverse (the cascade without Gamma_hat plus a smooth backlash inverse on x1r) or play_inverse (the improved design: the cascade with a hysteresis-aware inverse on a play model of x3 - x1 instead of Gamma_hat)",
+        "controller.kind", "paper_adrc (observers (27)/(28), filters (34), cascade (35)/(36)), ladrc (cascaded linear ADRC), pid (cascaded PID: PID on x3, PD on x1), backlash_inverse (the cascade without Gamma_hat plus a smooth backlash inverse on x1r), play_inverse (the improved design: the cascade with a hysteresis-aware inverse on a play model of x3 - x1 instead of Gamma_hat) or ladrc_play_inverse (LADRC with the same play model and inverse, its outer ESO fed x3 - p_hat, from the Gamma_hat time)",
         {{"paper_adrc", ControllerKind::PaperAdrc}, {"ladrc", ControllerKind::Ladrc}, {"pid", ControllerKind::Pid},
-         {"backlash_inverse", ControllerKind::BacklashInverse}, {"play_inverse", ControllerKind::PlayInverse}},
+         {"backlash_inverse", ControllerKind::BacklashInverse}, {"play_inverse", ControllerKind::PlayInverse},
+         {"ladrc_play_inverse", ControllerKind::LadrcPlayInverse}},
         [](Scenario& s) -> ControllerKind& { return s.controller.kind; }));
     {
       const std::pair<const char*, const char*> ladrc[4] = {
@@ -521,16 +522,16 @@ const std::vector<ScenarioKey>& scenario_keys() {
           auto& l = s.controller.ladrc;
           return name == "omega_c" ? l.omega_c : name == "omega_o" ? l.omega_o : name == "omega_ci" ? l.omega_ci : l.omega_oi;
         });
-        k.applies = [](const Scenario& s) { return s.controller.kind == ControllerKind::Ladrc; };
-        k.applies_to = "controller.kind = ladrc";
+        k.applies = [](const Scenario& s) { return is_ladrc(s.controller.kind); };
+        k.applies_to = "controller.kind = ladrc or ladrc_play_inverse";
         v.push_back(k);
       }
     }
     {
       ScenarioKey k = number("ladrc.u_limit", "V", "actuator limit known to LADRC: u clamped, ESO fed the clamped u; 0 = none",
                              C::NonNegative, [](Scenario& s) -> double& { return s.controller.ladrc.u_limit; });
-      k.applies = [](const Scenario& s) { return s.controller.kind == ControllerKind::Ladrc; };
-      k.applies_to = "controller.kind = ladrc";
+      k.applies = [](const Scenario& s) { return is_ladrc(s.controller.kind); };
+      k.applies_to = "controller.kind = ladrc or ladrc_play_inverse";
       v.push_back(k);
     }
     {
@@ -561,11 +562,19 @@ const std::vector<ScenarioKey>& scenario_keys() {
         k.applies_to = "controller.kind = play_inverse";
         v.push_back(k);
       };
-      play_key(number("play_inverse.width_ratio", "-", "smoothing width w/d of the hysteresis-aware inverse (rule 0.1)",
+      // The play model's and the inverse's own keys, which LADRC with the inverse reads too.
+      auto inverse_key = [&](ScenarioKey k) {
+        k.applies = [](const Scenario& s) {
+          return s.controller.kind == ControllerKind::PlayInverse || s.controller.kind == ControllerKind::LadrcPlayInverse;
+        };
+        k.applies_to = "controller.kind = play_inverse or ladrc_play_inverse";
+        v.push_back(k);
+      };
+      inverse_key(number("play_inverse.width_ratio", "-", "smoothing width w/d of the hysteresis-aware inverse (rule 0.1)",
                       C::Positive, [](Scenario& s) -> double& { return s.controller.play_inverse.width_ratio; }));
-      play_key(number("play_inverse.kappa", "1/s", "relaxation rate of the continuous play model of x3 - x1 (sampled: exact operator)",
+      inverse_key(number("play_inverse.kappa", "1/s", "relaxation rate of the continuous play model of x3 - x1 (sampled: exact operator)",
                       C::Positive, [](Scenario& s) -> double& { return s.controller.play_inverse.kappa; }));
-      play_key(number("play_inverse.gap_scale", "-", "the controller's gap model is gap_scale*d (play model, inverse amplitude and width); 1 = the nominal gap",
+      inverse_key(number("play_inverse.gap_scale", "-", "the controller's gap model is gap_scale*d (play model, inverse amplitude and width); 1 = the nominal gap",
                       C::Positive, [](Scenario& s) -> double& { return s.controller.play_inverse.gap_scale; }));
       play_key(boolean("play_inverse.spring_model",
                        "feed the play model's spring-2 force -k2/m1*clamp(x3 - x1 - p_hat) forward with Psi_hat (from psi_on), and into observer (27)",
@@ -595,7 +604,7 @@ const std::vector<ScenarioKey>& scenario_keys() {
       const bool not_play = k.key == "filter.gamma_scale";
       auto before = k.applies;
       k.applies = [before, not_play](const Scenario& s) {
-        return s.controller.kind != ControllerKind::Ladrc && s.controller.kind != ControllerKind::Pid &&
+        return has_paper_cascade(s.controller.kind) &&
                !(not_play && s.controller.kind == ControllerKind::PlayInverse) && (!before || before(s));
       };
       k.applies_to = std::string(not_play ? "controller.kind = paper_adrc or backlash_inverse"
