@@ -89,6 +89,13 @@
 #                            same budget (docs/improved.md, "The super-twisting gains tuned")
 #   play_inverse_st_spring_layer_restres_lambda  play_inverse_st_spring_layer_restres (design
 #                            11) with the same two gains tuned, the same boxes
+# and one variant of the LADRC row (docs/improved.md, "LADRC with the play inverse"):
+#   ladrc_play_inverse       LADRC with the improved design's play model and inverse
+#                            (controller.kind = ladrc_play_inverse, adrc/ladrc_play_inverse.hpp)
+#                            at both rules' defaults, tuned over the ladrc row's two keys and
+#                            boxes; with --third-param the inverse's play_inverse.width_ratio
+#                            [0.01, 0.5] (the play-inverse rows' key and box) is its third, in
+#                            place of the ladrc row's omega_o. --model-gap does not apply to it.
 # Each controller's adrc-tune outputs and history.png go to <out>/<controller>/, the round's
 # table to <out>/table.md, every tuned setting on every run of the round to <out>/per_run.md.
 # A few minutes on 2 cores (the all-runs round ≈ 8 min).
@@ -211,7 +218,8 @@ fi
 [ "$algorithm" = cobyla ] || out=${out}_${algorithm}
 [ -z "$out_override" ] || out=$out_override
 controllers="paper_adrc ladrc pid backlash_inverse paper_alpha play_inverse play_inverse_st"
-variants="play_inverse_st_spring play_inverse_st_slowres play_inverse_st_spring_layer play_inverse_st_spring_layer_slowres play_inverse_st_spring_layer_restres play_inverse_st_spring_layer_lambda play_inverse_st_spring_layer_restres_lambda"
+cascade_variants="play_inverse_st_spring play_inverse_st_slowres play_inverse_st_spring_layer play_inverse_st_spring_layer_slowres play_inverse_st_spring_layer_restres play_inverse_st_spring_layer_lambda play_inverse_st_spring_layer_restres_lambda"
+variants="$cascade_variants ladrc_play_inverse"
 if [ -n "$only" ]; then
   for c in ${only//,/ }; do
     [[ " $controllers $variants " == *" $c "* ]] || { echo "tune_round.sh: --only: unknown row '$c' (rows: $controllers; variant rows: $variants)" >&2; exit 2; }
@@ -231,9 +239,10 @@ declare -A params=(
   [play_inverse]="--param gains.kp1=50:400 --param play_inverse.width_ratio=0.01:0.5"
   [play_inverse_st]="--param gains.kp1=50:400 --param play_inverse.width_ratio=0.01:0.5"
 )
-for c in $variants; do params[$c]=${params[play_inverse_st]}; done
+for c in $cascade_variants; do params[$c]=${params[play_inverse_st]}; done
+params[ladrc_play_inverse]=${params[ladrc]}
 if [ "$third" = 1 ]; then
-  for c in paper_adrc backlash_inverse paper_alpha play_inverse play_inverse_st $variants; do
+  for c in paper_adrc backlash_inverse paper_alpha play_inverse play_inverse_st $cascade_variants; do
     if [ "$model_gap" = 1 ] && [[ $c == play_inverse* ]]; then
       params[$c]+=" --param play_inverse.gap_scale=0.8:1.3"
     else
@@ -241,6 +250,7 @@ if [ "$third" = 1 ]; then
     fi
   done
   params[ladrc]+=" --param ladrc.omega_o=40:400"
+  params[ladrc_play_inverse]+=" --param play_inverse.width_ratio=0.01:0.5"
   params[pid]+=" --param pid.n_filter=2:40"
 fi
 for c in play_inverse_st_spring_layer_lambda play_inverse_st_spring_layer_restres_lambda; do
@@ -269,7 +279,7 @@ run_edits() {
     echo "--set solver.ts=$ts --set simulation.output_dt=$ts"
     # The implicit scheme discretizes the exact sign; the layer rows regularize it instead and
     # keep the explicit Euler.
-    case "$c" in ladrc | pid | play_inverse_st_spring_layer*) ;; *) echo "--set sampled.discretization=implicit" ;; esac
+    case "$c" in ladrc | pid | ladrc_play_inverse | play_inverse_st_spring_layer*) ;; *) echo "--set sampled.discretization=implicit" ;; esac
   fi
   if [[ $c == play_inverse_st_spring_layer* ]] && [[ $r == *_exp ]]; then
     local eps
@@ -295,6 +305,7 @@ for c in $controllers; do
   if [ -n "$command_limit" ]; then
     case "$kind" in
       ladrc | pid) limit_edit="--set $kind.u_limit=$command_limit" ;;
+      ladrc_play_inverse) limit_edit="--set ladrc.u_limit=$command_limit" ;;
       *) limit_edit="--set gains.u_limit=$command_limit" ;;
     esac
   fi

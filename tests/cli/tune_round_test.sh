@@ -137,6 +137,31 @@ for row in play_inverse_st_spring_layer_lambda play_inverse_st_spring_layer_rest
   want=$(tr ' ' '\n' <<<"$want" | sort | tr '\n' ' ')
   [[ $got == "$want" ]] || fail "$row handed the tuner the parameters '$got', want '$want'"
 done
+# The LADRC-with-inverse row: the ladrc row's two keys and boxes, with --third-param the inverse's
+# width in place of omega_o; every run's file of kind ladrc_play_inverse at LADRC's rule (the
+# emulations told the 10 V limit), the emulations without a discretization edit under --ts.
+for third in "" --third-param; do
+  rm -f "$work/tuner_args.txt"
+  ADRC_SIM="$sim" ADRC_TUNE="$work/record_tuner.sh" bash "$script" --no-build --all-runs $third --only ladrc_play_inverse \
+    --ts 0.000884 --out "$work/ladrc_inv$third" >/dev/null 2>&1
+  got=$(grep -A1 -x -e --param "$work/tuner_args.txt" 2>/dev/null | grep -v -x -e --param -e -- | sort | tr '\n' ' ')
+  want="ladrc.omega_c=8:40 ladrc.omega_ci=40:200 "
+  [[ -n $third ]] && want="ladrc.omega_c=8:40 ladrc.omega_ci=40:200 play_inverse.width_ratio=0.01:0.5 "
+  [[ $got == "$want" ]] || fail "ladrc_play_inverse $third handed the tuner '$got', want '$want'"
+  for f in "$work/ladrc_inv$third"/ladrc_play_inverse/fig*.json; do
+    /usr/bin/python3 - "$f" <<'PY' || fail "ladrc_play_inverse $third: $f"
+import json, sys
+f = sys.argv[1]
+s = json.load(open(f))
+c = s["controller"]
+ok = c["kind"] == "ladrc_play_inverse" and abs(s["ladrc"]["omega_c"] - 17.821221012246802) < 1e-9
+if f.endswith("_exp.json"):
+    ok = ok and s["ladrc"]["u_limit"] == 10 and s["solver"]["ts"] == 0.000884 and "discretization" not in s.get("sampled", {})
+sys.exit(0 if ok else 1)
+PY
+  done
+  ls "$work/ladrc_inv$third"/ladrc_play_inverse/fig*.json >/dev/null 2>&1 || fail "ladrc_play_inverse $third wrote no files"
+done
 # --stages hands the tuner --stages (and without it, not).
 ADRC_SIM="$sim" ADRC_TUNE="$work/record_tuner.sh" bash "$script" --no-build --all-runs --stages --only ladrc \
   --out "$work/stages" >/dev/null 2>&1
