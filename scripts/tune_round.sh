@@ -89,6 +89,9 @@
 #                            same budget (docs/improved.md, "The super-twisting gains tuned")
 #   play_inverse_st_spring_layer_restres_lambda  play_inverse_st_spring_layer_restres (design
 #                            11) with the same two gains tuned, the same boxes
+#   play_inverse_st_spring_layer_order1  play_inverse_st_spring_layer with both filters (34)
+#                            first-order, filter.order = 1 (docs/improved.md, "A first-order
+#                            filter"), the same keys and boxes
 # and one variant of the LADRC row (docs/improved.md, "LADRC with the play inverse"):
 #   ladrc_play_inverse       LADRC with the improved design's play model and inverse
 #                            (controller.kind = ladrc_play_inverse, adrc/ladrc_play_inverse.hpp)
@@ -218,7 +221,7 @@ fi
 [ "$algorithm" = cobyla ] || out=${out}_${algorithm}
 [ -z "$out_override" ] || out=$out_override
 controllers="paper_adrc ladrc pid backlash_inverse paper_alpha play_inverse play_inverse_st"
-cascade_variants="play_inverse_st_spring play_inverse_st_slowres play_inverse_st_spring_layer play_inverse_st_spring_layer_slowres play_inverse_st_spring_layer_restres play_inverse_st_spring_layer_lambda play_inverse_st_spring_layer_restres_lambda"
+cascade_variants="play_inverse_st_spring play_inverse_st_slowres play_inverse_st_spring_layer play_inverse_st_spring_layer_slowres play_inverse_st_spring_layer_restres play_inverse_st_spring_layer_lambda play_inverse_st_spring_layer_restres_lambda play_inverse_st_spring_layer_order1"
 variants="$cascade_variants ladrc_play_inverse"
 if [ -n "$only" ]; then
   for c in ${only//,/ }; do
@@ -270,6 +273,7 @@ declare -A edits=(
   [play_inverse_st_spring_layer_restres]="$st_edits $spring_edits $restres_edits"
   [play_inverse_st_spring_layer_lambda]="$st_edits $spring_edits"
   [play_inverse_st_spring_layer_restres_lambda]="$st_edits $spring_edits $restres_edits"
+  [play_inverse_st_spring_layer_order1]="$st_edits $spring_edits --set filter.order=1"
 )
 # Edits of one run of a row (after the row's): on the emulations, --ts's sample time and
 # discretization, and the layer variants' one-count boundary layer.

@@ -1,4 +1,5 @@
-// Tests of adrc/butterworth.hpp against the analytic properties of eq. (34).
+// Tests of adrc/butterworth.hpp against the analytic properties of eq. (34), and of its
+// first-order option against those of ωc/(s + ωc).
 #include "adrc/butterworth.hpp"
 
 #include <gtest/gtest.h>
@@ -6,6 +7,7 @@
 #include <complex>
 #include <cmath>
 
+#include "adrc/paper_adrc.hpp"
 #include "eigen_gtest.hpp"
 
 namespace {
@@ -103,8 +105,77 @@ TEST(Butterworth, TustinPrewarpedMatchesAtCutoffAndDc) {
   }
 }
 
+ButterworthParameters<double> first_order(double wc) { return {wc, 1}; }
+
+TEST(ButterworthFirstOrder, ResponseIsTheFirstOrderLowPass) {
+  const double wc = 37.0;
+  const ButterworthLowPass2<double> f(first_order(wc));
+  for (double w : {0.5, 5.0, 37.0, 100.0, 400.0}) {
+    const std::complex<double> h = continuous_response(f, w);
+    EXPECT_NEAR(std::norm(h), 1.0 / (1.0 + (w / wc) * (w / wc)), 1e-12) << w;
+    EXPECT_NEAR(std::arg(h), -std::atan(w / wc), 1e-12) << w;
+  }
+}
+
+TEST(ButterworthFirstOrder, StepResponseIsOneMinusTheExponentialAndTheSecondStateStaysZero) {
+  const double wc = 37.0, h = 1e-5;
+  const ButterworthLowPass2<double> f(first_order(wc));
+  Eigen::Vector2d q = Eigen::Vector2d::Zero();
+  for (int k = 1; k <= 20000; ++k) {
+    const auto k1 = f.derivative(q, 1.0);
+    const auto k2 = f.derivative(q + h / 2 * k1, 1.0);
+    const auto k3 = f.derivative(q + h / 2 * k2, 1.0);
+    const auto k4 = f.derivative(q + h * k3, 1.0);
+    q += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+    if (k % 1000 == 0) {
+      EXPECT_NEAR(q(0), 1 - std::exp(-wc * k * h), 1e-12) << k;
+      EXPECT_EQ(q(1), 0.0);
+    }
+  }
+}
+
+TEST(ButterworthFirstOrder, ZohIsExactForHeldInputsAndTustinMatchesAtCutoff) {
+  const double wc = 37.0;
+  for (double ts : {1e-5, 1e-3, 4.42e-3, 0.05}) {
+    const DiscreteButterworthLowPass2<double> f(first_order(wc), ts);
+    Eigen::Vector2d q = Eigen::Vector2d::Zero();
+    for (int k = 1; k <= 200; ++k) {
+      q = f.next(q, 1.0);
+      ASSERT_NEAR(f.output(q, 1.0), 1 - std::exp(-wc * k * ts), 1e-12) << "ts=" << ts << " k=" << k;
+      ASSERT_EQ(q(1), 0.0);
+    }
+    const DiscreteButterworthLowPass2<double> t(first_order(wc), ts, Discretization::TustinPrewarped);
+    auto H = [&](double w) {  // the second state is neither driven nor read: leave it out
+      const std::complex<double> z = std::exp(std::complex<double>(0, w * ts));
+      return t.Cd()(0) * t.Bd()(0) / (z - t.Ad()(0, 0)) + t.Dd();
+    };
+    EXPECT_EQ(t.Bd()(1), 0.0);
+    EXPECT_EQ(t.Cd()(1), 0.0);
+    EXPECT_NEAR(std::abs(H(0.0)), 1.0, 1e-10) << ts;
+    EXPECT_NEAR(std::abs(H(wc)), 1.0 / std::sqrt(2.0), 1e-10) << ts;
+  }
+}
+
+TEST(ButterworthFirstOrder, ThePaperControllerKeepsTheOrderThroughCastAndTheGammaFilter) {
+  const adrc::PaperAdrc<double> a({}, {}, {}, first_order(41.0), {adrc::Switching::Tanh, 1e-5}, {}, {}, 1.0, 0.3);
+  EXPECT_EQ(a.filter().order(), 1);
+  EXPECT_EQ(a.gamma_filter().order(), 1);
+  EXPECT_DOUBLE_EQ(a.gamma_filter().omega_c(), 0.3 * 41.0);
+  const auto c = a.cast<double>();
+  EXPECT_EQ(c.filter().order(), 1);
+  EXPECT_EQ(c.gamma_filter().order(), 1);
+}
+
 TEST(Butterworth, RejectsBadParameters) {
   EXPECT_THROW(ButterworthLowPass2<double>({0.0}), adrc::invalid_argument);
+  for (int order : {0, 3}) {
+    try {
+      ButterworthLowPass2<double>({50.0, order});
+      ADD_FAILURE() << order;
+    } catch (const adrc::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("ButterworthParameters.order"), std::string::npos) << e.what();
+    }
+  }
   try {
     DiscreteButterworthLowPass2<double>({50.0}, -1e-3);
     FAIL();

@@ -1,11 +1,16 @@
-// adrc/butterworth.hpp — the 2nd-order Butterworth low-pass filter of eq. (34).
+// adrc/butterworth.hpp — the 2nd-order Butterworth low-pass filter of eq. (34), or (order = 1,
+// not the paper's) the first-order Butterworth low-pass.
 //
 //     F(s) = ωc² / (s² + √2·ωc·s + ωc²),   ωc [rad/s] (paper: 50 rad/s)
+//     order 1:  F(s) = ωc / (s + ωc)  (the same cut-off, half the phase lag at ω ≪ ωc: ω/ωc
+//               against √2·ω/ωc rad, and −20 instead of −40 dB/decade above ωc)
 // The paper prints 1.4142 for √2 (relative difference 1e-5); we use √2, which is what makes
 // the filter Butterworth (|F(jωc)| = 1/√2 exactly).
 //
 // Continuous state-space form (for use inside an ODE), state q = (y, ẏ):
 //     q̇ = A q + B w,   A = [0 1; −ωc² −√2ωc],  B = [0; ωc²],   y = q1.
+// Order 1 keeps the two-element state, so that every controller's state layout stays the same:
+//     A = [−ωc 0; 0 0],  B = [ωc; 0],  y = q1, and q2 stays at its initial 0 (not ẏ).
 // The input w is the observer injection c·φ(e) [m/s²]; y is the estimate Γ̃ or Ψ̃ [m/s²].
 //
 // Discrete form for a fixed sample time Ts [s]: q_{k+1} = Ad q_k + Bd w_k, y_k = Cd q_k + Dd w_k.
@@ -15,6 +20,7 @@
 //     reproduces the continuous one at the sample instants with no approximation at all.
 //     e^{A·Ts} is evaluated in closed form: with σ = ωc/√2, ωd = ωc/√2,
 //     e^{At} = e^{−σt}[cos(ωd t)·I + sin(ωd t)/ωd·(A + σI)].
+//     Order 1: Ad = diag(e^{−ωc·Ts}, 1), Bd = (1 − e^{−ωc·Ts}, 0).
 //   TustinPrewarped: the bilinear map s = K(z−1)/(z+1), K = ωc / tan(ωc·Ts/2), which matches
 //     the frequency response exactly at ωc; offered for comparison with textbook designs.
 #pragma once
@@ -31,10 +37,17 @@ namespace adrc {
 template <typename Scalar = double>
 struct ButterworthParameters {
   Scalar omega_c = Scalar(50);  ///< cut-off frequency ωc [rad/s], > 0
+  int order = 2;                ///< 2 (eq. (34)) or 1 (header comment)
 
   void validate() const {
     detail::require_positive("ButterworthParameters", "omega_c", omega_c,
                              "cut-off frequency omega_c [rad/s]");
+    if (order != 1 && order != 2)
+      detail::fail("ButterworthParameters", "order", double(order), "filter order [-]", "1 or 2");
+  }
+  template <typename T>
+  ButterworthParameters<T> cast() const {
+    return {T(detail::value_of(omega_c)), order};
   }
 };
 
@@ -53,23 +66,28 @@ class ButterworthLowPass2 {
   }
 
   Scalar omega_c() const { return p_.omega_c; }
+  int order() const { return p_.order; }
 
   /// q̇ for input w.
   State derivative(const State& q, const Scalar& w) const {
+    if (p_.order == 1) return State(p_.omega_c * (w - q(0)), Scalar(0));
     return State(q(1), wc2_ * (w - q(0)) - two_zeta_wc_ * q(1));
   }
   static Scalar output(const State& q) { return q(0); }
 
   Matrix A() const {
     Matrix a;
-    a << Scalar(0), Scalar(1), -wc2_, -two_zeta_wc_;
+    if (p_.order == 1)
+      a << -p_.omega_c, Scalar(0), Scalar(0), Scalar(0);
+    else
+      a << Scalar(0), Scalar(1), -wc2_, -two_zeta_wc_;
     return a;
   }
-  State B() const { return State(Scalar(0), wc2_); }
+  State B() const { return p_.order == 1 ? State(p_.omega_c, Scalar(0)) : State(Scalar(0), wc2_); }
 
   template <typename T>
   ButterworthLowPass2<T> cast() const {
-    return ButterworthLowPass2<T>(ButterworthParameters<T>{T(detail::value_of(p_.omega_c))});
+    return ButterworthLowPass2<T>(p_.template cast<T>());
   }
 
  private:
@@ -102,7 +120,13 @@ class DiscreteButterworthLowPass2 {
     using std::sin;
     using std::sqrt;
     using std::tan;
-    if (method == Discretization::ZeroOrderHold) {
+    if (method == Discretization::ZeroOrderHold && p.order == 1) {
+      const Scalar e = exp(-p.omega_c * ts);
+      ad_ << e, Scalar(0), Scalar(0), Scalar(1);
+      bd_ << Scalar(1) - e, Scalar(0);
+      cd_ << Scalar(1), Scalar(0);
+      dd_ = Scalar(0);
+    } else if (method == Discretization::ZeroOrderHold) {
       const Scalar sigma = p.omega_c / sqrt(Scalar(2));
       const Scalar wd = sigma;  // ωc·sqrt(1 − ζ²) with ζ = 1/√2
       ad_ = exp(-sigma * ts) * (cos(wd * ts) * I + sin(wd * ts) / wd * (a + sigma * I));

@@ -6,8 +6,8 @@
 // State z (8), units in brackets:
 //   z0, z1  observer (27): ẽ3 [m], ẽ4 [m/s]
 //   z2, z3  observer (28): x̃3 [m], x̃4 [m/s]
-//   z4, z5  filter (34) on c3·φ(e3 − ẽ3): Ψ̃ [m/s²], dΨ̃/dt [m/s³]
-//   z6, z7  filter (34) on c6·φ(x3 − x̃3): Γ̃ [m/s²], dΓ̃/dt [m/s³]
+//   z4, z5  filter (34) on c3·φ(e3 − ẽ3): Ψ̃ [m/s²], dΨ̃/dt [m/s³] (first-order filter: 0)
+//   z6, z7  filter (34) on c6·φ(x3 − x̃3): Γ̃ [m/s²], dΓ̃/dt [m/s³] (first-order filter: 0)
 // Evaluation at t (no algebraic loop): x1r by (35) from y2 = x3, x̃4, Γ̃; e3 = y1 − x1r; u by
 // (36) from y2, x1r, e3, ẽ4, Ψ̃; then the observers' and filters' derivatives. All model
 // coefficients are the nominal plant's. With a BacklashInverse (adrc/controller.hpp) x1r is
@@ -153,7 +153,7 @@ class PaperAdrc {
   double gamma_filter_ratio() const { return gamma_filter_ratio_; }
   /// The Γ̃ filter's parameters: cut-off gamma_filter_ratio()·ωc [rad/s].
   ButterworthParameters<Scalar> gamma_filter_parameters() const {
-    return {filter_parameters_.omega_c * Scalar(gamma_filter_ratio_)};
+    return {filter_parameters_.omega_c * Scalar(gamma_filter_ratio_), filter_parameters_.order};
   }
 
   /// Every intermediate signal of the evaluation at (t, z, y, ref).
@@ -239,7 +239,7 @@ class PaperAdrc {
   template <typename T>
   PaperAdrc<T> cast() const {
     return PaperAdrc<T>(nominal_.template cast<T>(), controller_.gains().template cast<T>(),
-                        observer_gains_.template cast<T>(), ButterworthParameters<T>{T(detail::value_of(filter_parameters_.omega_c))},
+                        observer_gains_.template cast<T>(), filter_parameters_.template cast<T>(),
                         phi_.template cast<T>(), schedule_, controller_.inverse(), gamma_scale_, gamma_filter_ratio_);
   }
 

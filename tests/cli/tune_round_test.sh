@@ -46,6 +46,7 @@ write_round play_inverse_st_spring_layer_slowres layer_slowres
 write_round play_inverse_st_spring_layer_restres layer_restres
 write_round play_inverse_st_spring_layer_lambda layer_lambda
 write_round play_inverse_st_spring_layer_restres_lambda layer_restres_lambda
+write_round play_inverse_st_spring_layer_order1 layer_order1
 check=$(/usr/bin/python3 - "$work" <<'PY'
 import json, sys
 w = sys.argv[1]
@@ -77,11 +78,17 @@ for row, out, slow, rest in (("play_inverse_st_spring_layer", "layer", False, Fa
                              ("play_inverse_st_spring_layer_slowres", "layer_slowres", True, False),
                              ("play_inverse_st_spring_layer_restres", "layer_restres", True, True),
                              ("play_inverse_st_spring_layer_lambda", "layer_lambda", False, False),
-                             ("play_inverse_st_spring_layer_restres_lambda", "layer_restres_lambda", True, True)):
+                             ("play_inverse_st_spring_layer_restres_lambda", "layer_restres_lambda", True, True),
+                             ("play_inverse_st_spring_layer_order1", "layer_order1", False, False)):
   for r in runs:
     s = get(f"{w}/{out}/{row}/{r}.json")
     if s is None:
         continue
+    # Only the first-order row changes the filters' order (a file at the default omits nothing: the
+    # key is printed with its value).
+    order = s["filter"]["order"]
+    if order != (1 if row.endswith("_order1") else 2):
+        bad.append(f"{out} {r}: filter.order {order}")
     if s["play_inverse"]["spring_model"] is not True:
         bad.append(f"{out} {r}: spring model off")
     # Every layer row starts from the rule's super-twisting gains (Levant: 1.5*sqrt(c/1.1), c3 = 10, c6 = 5).

@@ -510,7 +510,8 @@ inline std::string summary_json(const RunResult& r) {
     w.field("c4", c.observer.c4).field("c5", c.observer.c5).field("c6", c.observer.c6);
     w.field("lambda_e", c.observer.lambda_e).field("lambda_x", c.observer.lambda_x);
     w.end_object();
-    w.field("omega_c", c.filter.omega_c).field("gamma_scale", c.gamma_scale);
+    w.field("omega_c", c.filter.omega_c).field("filter_order", static_cast<long>(c.filter.order));
+    w.field("gamma_scale", c.gamma_scale);
   }
   w.key("schedule").begin_object();
   w.field("gamma_on", c.schedule.gamma_on).field("psi_on", c.schedule.psi_on);

@@ -5,7 +5,7 @@
 // Keys use the paper's symbols, grouped: plant.{m1 m2 k1 k2 b1 b2 ka d rho} (nominal, what the
 // controller uses), truth.{same} (the integrated plant; each defaults to plant.*),
 // truth.backlash, forces.{f1 f2}, reference.{kind amplitude omega level period rise},
-// gains.{kp1 kd1 kp2 kd2 u_limit}, observer.{c1..c6 lambda_e lambda_x}, filter.{omega_c gamma_scale},
+// gains.{kp1 kd1 kp2 kd2 u_limit}, observer.{c1..c6 lambda_e lambda_x}, filter.{omega_c order gamma_scale},
 // schedule.{gamma_on psi_on}, solver.{kind switching epsilon rtol atol_scale max_step
 // max_num_steps max_order ts}, sampled.{discretization plant_max_step encoder_resolution
 // noise_std noise_seed u_max dac_bits delay}, simulation.{t_final output_dt divergence_limit}.
@@ -435,6 +435,9 @@ const std::vector<ScenarioKey>& scenario_keys() {
     }
     v.push_back(number("filter.omega_c", "rad/s", "Butterworth cut-off omega_c of (34)", C::Positive,
                        [](Scenario& s) -> double& { return s.filter.omega_c; }));
+    v.push_back(integer("filter.order", "", "order of both filters (34): 2 = the paper's Butterworth, 1 = first-order omega_c/(s + omega_c)", 1, 2,
+                        [](const Scenario& s) { return long(s.filter.order); },
+                        [](Scenario& s, long x) { s.filter.order = static_cast<int>(x); }));
     v.push_back(number("filter.gamma_scale", "-",
                        "alpha: (35) feeds forward alpha*Gamma_hat, in [0, 1] (1 = the paper; the Gamma_hat filter's input is scaled)",
                        C::NonNegative, [](Scenario& s) -> double& { return s.gamma_scale; }));
