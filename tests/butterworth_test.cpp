@@ -42,17 +42,20 @@ TYPED_TEST(ButterworthTest, DcGainOneAndMinus3dBAtCutoff) {
     EXPECT_NEAR(std::norm(continuous_response(f, w)), 1.0 / (1.0 + std::pow(w / 50.0, 4)), tol);
 }
 
+// One classical RK4 step of filter f over h [s] under the held input w.
+Eigen::Vector2d rk4_step(const ButterworthLowPass2<double>& f, const Eigen::Vector2d& q, double w, double h) {
+  const Eigen::Vector2d k1 = f.derivative(q, w), k2 = f.derivative(q + h / 2 * k1, w),
+                        k3 = f.derivative(q + h / 2 * k2, w), k4 = f.derivative(q + h * k3, w);
+  return q + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+}
+
 TEST(Butterworth, StepResponseMatchesAnalyticForm) {
   // With ζ = 1/√2: y(t) = 1 − e^{−σt}(cos σt + sin σt), σ = ωc/√2. RK4 at 1e-5 s.
   const double wc = 50.0, sigma = wc / std::sqrt(2.0), h = 1e-5;
   const ButterworthLowPass2<double> f(ButterworthParameters<double>{wc});
   Eigen::Vector2d q = Eigen::Vector2d::Zero();
   for (int k = 1; k <= 20000; ++k) {
-    const auto k1 = f.derivative(q, 1.0);
-    const auto k2 = f.derivative(q + h / 2 * k1, 1.0);
-    const auto k3 = f.derivative(q + h / 2 * k2, 1.0);
-    const auto k4 = f.derivative(q + h * k3, 1.0);
-    q += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+    q = rk4_step(f, q, 1.0, h);
     if (k % 1000 == 0) {
       const double t = k * h;
       const double y = 1 - std::exp(-sigma * t) * (std::cos(sigma * t) + std::sin(sigma * t));
@@ -122,11 +125,7 @@ TEST(ButterworthFirstOrder, StepResponseIsOneMinusTheExponentialAndTheSecondStat
   const ButterworthLowPass2<double> f(first_order(wc));
   Eigen::Vector2d q = Eigen::Vector2d::Zero();
   for (int k = 1; k <= 20000; ++k) {
-    const auto k1 = f.derivative(q, 1.0);
-    const auto k2 = f.derivative(q + h / 2 * k1, 1.0);
-    const auto k3 = f.derivative(q + h / 2 * k2, 1.0);
-    const auto k4 = f.derivative(q + h * k3, 1.0);
-    q += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+    q = rk4_step(f, q, 1.0, h);
     if (k % 1000 == 0) {
       EXPECT_NEAR(q(0), 1 - std::exp(-wc * k * h), 1e-12) << k;
       EXPECT_EQ(q(1), 0.0);
