@@ -44,6 +44,7 @@
 #include "adrc/detail/validation.hpp"
 #include "adrc/ladrc_controller.hpp"
 #include "adrc/play_inverse_adrc.hpp"
+#include "adrc/play_operator.hpp"
 #include "adrc/saturation.hpp"
 
 namespace adrc {
@@ -105,8 +106,7 @@ class PlayInverseLadrc {
   }
   /// The exact play operator of width 2h on Δx = y2 − y1, from the held value p [m].
   Scalar play_update(const Scalar& p, const Measurement<Scalar>& y) const {
-    const Scalar dx = y.y2 - y.y1;
-    return std::min(Scalar(dx + half_gap_), std::max(Scalar(dx - half_gap_), p));
+    return play_step(p, Scalar(y.y2 - y.y1), half_gap_);
   }
   bool is_on(const Scalar& t) const { return detail::value_of(t) >= inverse_on_; }
 

@@ -88,6 +88,7 @@
 #include "adrc/controller_concept.hpp"
 #include "adrc/detail/validation.hpp"
 #include "adrc/paper_adrc.hpp"
+#include "adrc/play_operator.hpp"
 #include "adrc/sampled_controller.hpp"
 #include "adrc/saturation.hpp"
 
@@ -284,8 +285,7 @@ class PlayInverseAdrc {
   /// The exact play operator of width 2h on Δx = y2 − y1, from the held value p [m] (h: the
   /// half-gap estimate, σ·d/2 when it is off).
   Scalar play_update(const Scalar& p, const Measurement<Scalar>& y, const Scalar& h) const {
-    const Scalar dx = y.y2 - y.y1;
-    return std::min(dx + h, std::max(dx - h, p));
+    return play_step(p, Scalar(y.y2 - y.y1), h);
   }
   /// What the play model adds to the cascade at p̂ = p [m], measurements y and half gap h [m]:
   /// p̂, d̂/d and, with spring_model, ψm = −k2/m1·q̂, with gamma_residual, Γm = k2/m2·q̂ [m/s²],

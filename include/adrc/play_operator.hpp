@@ -53,4 +53,12 @@ class PlayOperator {
 
 using PlayOperatord = PlayOperator<double>;
 
+/// One sample of the play operator of half-width h [m] (total play 2h) on the input x [m] from
+/// the held output p [m]: clamp(p, x − h, x + h), the update above as a pure function, for
+/// controllers that keep p in their own state (adrc/play_inverse_adrc.hpp, adrc/ladrc_play_inverse.hpp).
+template <typename Scalar>
+Scalar play_step(const Scalar& p, const Scalar& x, const Scalar& h) {
+  return std::min(Scalar(x + h), std::max(Scalar(x - h), p));
+}
+
 }  // namespace adrc

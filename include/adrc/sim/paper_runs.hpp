@@ -400,11 +400,15 @@ RunResult run_paper(const PaperRun& run, const SolverSettings& s,
 /// full Γ̃ of (35), never on), and the play inverse's gap estimate and model options;
 /// nothing for the paper's controller, whose parameters live in the ClosedLoopConfig.
 inline void baseline_parameter_fields(JsonWriter& w, const ControllerSpec& c, const PlantParameters<double>& nominal) {
-  if (c.kind == ControllerKind::PlayInverse) {
+  if (c.kind == ControllerKind::PlayInverse || c.kind == ControllerKind::LadrcPlayInverse) {
+    // The play model's and the inverse's parameters, which LADRC with the inverse shares.
     w.field("inverse_width", c.play_inverse.width(nominal.d));
     w.field("gap_scale", c.play_inverse.gap_scale);
     w.field("inverse_width_ratio", c.play_inverse.width_ratio);
-    w.field("play_kappa", c.play_inverse.kappa).field("gamma_compensation", false);
+    w.field("play_kappa", c.play_inverse.kappa);
+  }
+  if (c.kind == ControllerKind::PlayInverse) {
+    w.field("gamma_compensation", false);
     w.field("gap_rate", c.play_inverse.gap_rate).field("gap_bound", c.play_inverse.gap_bound);
     w.field("gap_until", c.play_inverse.gap_until);
     // The model-based estimation options (adrc/play_inverse_adrc.hpp): ψm in (27) and (36), the
@@ -421,12 +425,6 @@ inline void baseline_parameter_fields(JsonWriter& w, const ControllerSpec& c, co
     const auto& l = c.ladrc;
     w.field("omega_c", l.omega_c).field("omega_o", l.omega_o).field("omega_ci", l.omega_ci).field("omega_oi", l.omega_oi);
     w.field("u_limit", l.u_limit);
-  }
-  if (c.kind == ControllerKind::LadrcPlayInverse) {  // the inverse's parameters, the play inverse's keys
-    w.field("inverse_width", c.play_inverse.width(nominal.d));
-    w.field("gap_scale", c.play_inverse.gap_scale);
-    w.field("inverse_width_ratio", c.play_inverse.width_ratio);
-    w.field("play_kappa", c.play_inverse.kappa);
   }
   if (c.kind == ControllerKind::Pid) {
     const auto& p = c.pid;
