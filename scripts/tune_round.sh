@@ -52,6 +52,12 @@
 #               layer regularizes, since the implicit one needs the exact sign). The
 #               simulations keep their continuous controller. Writes <out>_ts<TS>/.
 #               `--all-runs --third-param --ts 0.000884` is the round at the ECP's 0.884 ms.
+#   --inner-rule  with --ts: every row with the paper's cascade (paper_adrc, backlash_inverse,
+#               paper_alpha and the play-inverse rows) gets the inner gains kp2, kd2 of the
+#               rule for that sample time on all 8 runs (adrc-sim --inner-gains-for-ts TS,
+#               adrc::inner_gains_for_sample_time: ζ2 kept, ωn2 the least spectral radius of the
+#               sampled inner loop; docs/sample_rate.md). LADRC and the PID tune their inner
+#               bandwidth already. Writes <out>_ts<TS>_inner/.
 #   --goals     with --all-runs: the objective is each run's band over its goal of issue 11
 #               (adrc-tune --goal; docs/improved.md), the worst ratio over the runs [1], so a run
 #               with a tight goal (1e-4 m) weighs as much as one with a loose one (5e-4 m):
@@ -126,6 +132,7 @@ algorithm=cobyla
 ts=
 goals=0
 stages=0
+inner_rule=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --no-build) build=0 ;;
@@ -133,6 +140,7 @@ while [ $# -gt 0 ]; do
     --third-param) third=1 ;;
     --goals) goals=1 ;;
     --stages) stages=1 ;;
+    --inner-rule) inner_rule=1 ;;
     --model-gap) third=1; model_gap=1 ;;
     --u-max)
       u_override=$(voltage_arg "$@")
@@ -170,7 +178,7 @@ while [ $# -gt 0 ]; do
       out_override=$2
       shift
       ;;
-    *) echo "tune_round.sh: unknown option $1 (use --no-build, --all-runs, --u-max V, --command-limit V, --robust N, --third-param, --model-gap, --algorithm A, --ts TS, --goals, --stages, --only C,..., --out DIR)" >&2; exit 2 ;;
+    *) echo "tune_round.sh: unknown option $1 (use --no-build, --all-runs, --u-max V, --command-limit V, --robust N, --third-param, --model-gap, --algorithm A, --ts TS, --inner-rule, --goals, --stages, --only C,..., --out DIR)" >&2; exit 2 ;;
   esac
   shift
 done
@@ -199,6 +207,10 @@ fi
 if [ -n "$ts" ]; then
   [ "$all" = 1 ] || { echo "tune_round.sh: --ts applies only with --all-runs (the default round has no emulations)" >&2; exit 2; }
   out=${out}_ts${ts}
+fi
+if [ "$inner_rule" = 1 ]; then
+  [ -n "$ts" ] || { echo "tune_round.sh: --inner-rule applies only with --ts (it is the inner gains' rule for a sample time)" >&2; exit 2; }
+  out=${out}_inner
 fi
 goal_args=()
 if [ "$goals" = 1 ]; then
@@ -313,10 +325,14 @@ for c in $controllers; do
       *) limit_edit="--set gains.u_limit=$command_limit" ;;
     esac
   fi
+  inner_edit=()
+  if [ "$inner_rule" = 1 ]; then
+    case "$kind" in ladrc | pid | ladrc_play_inverse) ;; *) inner_edit=(--inner-gains-for-ts "$ts") ;; esac
+  fi
   files=()
   for r in $runs; do
     # shellcheck disable=SC2086,SC2046
-    "$sim" --print-scenario "$r" --controller "$kind" ${edits[$c]:-} $limit_edit $(run_edits "$c" "$r") >"$d/$r.json"
+    "$sim" --print-scenario "$r" --controller "$kind" "${inner_edit[@]}" ${edits[$c]:-} $limit_edit $(run_edits "$c" "$r") >"$d/$r.json"
     files+=("$d/$r.json")
   done
   echo "tune_round: $c"

@@ -22,6 +22,7 @@
 #include <unistd.h>
 #include <vector>
 
+#include "adrc/cascade_analysis.hpp"
 #include "scenario_file.hpp"
 
 namespace {
@@ -101,7 +102,7 @@ int main(int argc, char** argv) {
                "under ADRC.\nKeys, units and defaults: adrc-sim --list-keys (docs/cli.md)."};
   std::string file, out, print_name, print_controller;
   std::vector<std::string> sets;
-  double max_wall = 0;
+  double max_wall = 0, inner_ts = 0;
   bool list_keys = false, markdown = false;
   app.add_option("scenario", file, "scenario file (JSON); see --print-scenario for an example");
   app.add_option("--set", sets, "override one key, e.g. --set plant.d=0.005 (repeatable)")
@@ -116,6 +117,12 @@ int main(int argc, char** argv) {
                  "with --print-scenario: the controller of the printed scenario (paper_adrc, ladrc, pid, backlash_inverse "
                  "or play_inverse; its parameters at their tuning-rule defaults)")
       ->type_name("KIND");
+  app.add_option("--inner-gains-for-ts", inner_ts,
+                 "with --print-scenario: replace gains.kp2, gains.kd2 by the inner-loop rule for this controller "
+                 "sample time (adrc::inner_gains_for_sample_time, docs/sample_rate.md), from the scenario's "
+                 "nominal plant, before any --set; paper cascade controllers only")
+      ->type_name("TS")
+      ->check(CLI::PositiveNumber);
   app.add_option("--max-wall", max_wall,
                  "stop the run after this many seconds of wall time (exit 4, no output files)")
       ->type_name("SECONDS")
@@ -143,6 +150,8 @@ int main(int argc, char** argv) {
       }
       return 0;
     }
+    if (inner_ts > 0 && print_name.empty())
+      throw adrc::invalid_argument("--inner-gains-for-ts applies only with --print-scenario");
     if (!print_controller.empty() && print_name.empty())
       throw adrc::invalid_argument("--controller applies only with --print-scenario (in a scenario file, set controller.kind)");
     if (!print_name.empty()) {
@@ -162,6 +171,13 @@ int main(int argc, char** argv) {
       if (!out.empty()) throw adrc::invalid_argument("--out applies only when running a scenario, not with --print-scenario");
       if (max_wall > 0)
         throw adrc::invalid_argument("--max-wall applies only when running a scenario, not with --print-scenario");
+      if (inner_ts > 0) {
+        if (!adrc::sim::has_paper_cascade(sc.controller.kind))
+          throw adrc::invalid_argument(std::string("--inner-gains-for-ts: controller ") +
+                                       adrc::sim::to_string(sc.controller.kind) +
+                                       " has no gains.kp2/kd2 (paper cascade controllers only)");
+        sc.gains = adrc::inner_gains_for_sample_time(sc.plant, sc.gains, inner_ts).gains;
+      }
       apply_overrides(sc, sets, print_name);
       std::fputs(adrc_cli::scenario_json(sc).c_str(), stdout);
       return 0;

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <complex>
+#include <string>
 #include <vector>
 
 #include "asymmetric.hpp"
@@ -98,6 +99,63 @@ TEST(CascadeAnalysis, SampledInnerLoopOfThePaperGainsAtTheEcpRates) {
   EXPECT_GT(slow.spectral_radius, 1.0);
   EXPECT_GT(slow.dominant_frequency_hz, 10.0);
   EXPECT_THROW(adrc::sampled_inner_loop(p, g, 0.0), adrc::invalid_argument);
+}
+
+// The rule for a sample time (inner_gains_for_sample_time), checked by properties against an
+// independent coarse scan written here (asymmetric plant and gains, ζ2 = 0.973, not 1).
+TEST(CascadeAnalysis, InnerGainsForASampleTimeAreTheLeastRadiusOfTheFamily) {
+  const adrc::PlantParameters<double> p = adrc_test::asymmetric_nominal();
+  const adrc::ControllerGains<double> g = adrc_test::asymmetric_gains();
+  const double k12 = (131.0 + 69.5) / 0.55, b1 = 1.52 / 0.55;  // literal numbers
+  const double w_given = std::sqrt(k12 + 6900.0), zeta = (b1 + 163.0) / (2.0 * w_given);
+  const double ts = 4.42e-3;
+  const auto r = adrc::inner_gains_for_sample_time(p, g, ts);
+  ASSERT_GT(r.given_spectral_radius, 1.0);  // the continuous rule's gains are unstable here
+  EXPECT_FALSE(r.unchanged);
+  EXPECT_LT(r.spectral_radius, 0.95);
+  EXPECT_NEAR(r.spectral_radius, adrc::sampled_inner_loop(p, r.gains, ts).spectral_radius, 1e-15);
+  EXPECT_NEAR(r.zeta2, zeta, 1e-12);
+  // (23) inverted: the chosen ωn2 and the given ζ2 give back kp2 and kd2.
+  EXPECT_NEAR(r.gains.kp2, r.omega_n2 * r.omega_n2 - k12, 1e-9 * r.gains.kp2);
+  EXPECT_NEAR(r.gains.kd2, 2.0 * zeta * r.omega_n2 - b1, 1e-9 * r.gains.kd2);
+  EXPECT_LT(r.omega_n2, w_given);
+  // The outer gains are left alone.
+  EXPECT_EQ(r.gains.kp1, g.kp1);
+  EXPECT_EQ(r.gains.kd1, g.kd1);
+  // No point of an independent 300-point linear scan of the same family is better by more than
+  // the fine grid's resolution allows.
+  double best = 1e300;
+  for (int i = 0; i <= 300; ++i) {
+    const double w = std::sqrt(k12) + (w_given - std::sqrt(k12)) * i / 300.0;
+    adrc::ControllerGains<double> h = g;
+    h.kp2 = std::max(0.0, w * w - k12);
+    h.kd2 = 2.0 * zeta * w - b1;
+    best = std::min(best, adrc::sampled_inner_loop(p, h, ts).spectral_radius);
+  }
+  EXPECT_LE(r.spectral_radius, best + 1e-3);
+}
+
+// Where the continuous rule's ωn2 is already the best of the family (small Ts), the gains come
+// back unchanged; bad input is refused by name.
+TEST(CascadeAnalysis, InnerGainsForASampleTimeKeepTheGainsWhereTheyAreBest) {
+  const adrc::PlantParameters<double> p = adrc_test::asymmetric_nominal();
+  const adrc::ControllerGains<double> g = adrc_test::asymmetric_gains();
+  const auto r = adrc::inner_gains_for_sample_time(p, g, 1e-5);
+  EXPECT_TRUE(r.unchanged);
+  EXPECT_EQ(r.gains.kp2, g.kp2);
+  EXPECT_EQ(r.gains.kd2, g.kd2);
+  EXPECT_EQ(r.spectral_radius, r.given_spectral_radius);
+  // The paper's gains at the ECP's 4.42 ms: the rule gives a stable inner loop.
+  const auto paper = adrc::inner_gains_for_sample_time(adrc::PlantParameters<double>{}, adrc::ControllerGains<double>{}, 4.42e-3);
+  EXPECT_GT(paper.given_spectral_radius, 1.0);
+  EXPECT_LT(paper.spectral_radius, 0.9);
+  try {
+    (void)adrc::inner_gains_for_sample_time(p, g, 0.0);
+    ADD_FAILURE() << "ts = 0 accepted";
+  } catch (const adrc::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("ts"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW((void)adrc::inner_gains_for_sample_time(p, g, std::nan("")), adrc::invalid_argument);
 }
 
 }  // namespace

@@ -24,11 +24,22 @@
 // 4×4 transition matrix is < 1. As Ts → 0, log(λ)/Ts of its two slow eigenvalues tend to the
 // roots of (23). kd2·Ts is the number that matters: the derivative acts on a difference of
 // two samples, delayed by 1.5·Ts on average.
+//
+// The inner gains for a sample time (inner_gains_for_sample_time): docs/model.md's rule
+// ωn2 = 5·ωn1, ζ2 = 1 is a continuous-time rule; at Ts = 4.42 ms (the ECP 210's servo period)
+// the sampled inner loop above is unstable with it (spectral radius 1.067). The rule for a
+// sample time keeps the given gains' ζ2 and takes, on a fixed grid of 4001 geometric points
+// ωn2 ∈ [ω_lo, ωn2 of the given gains] (ω_lo the least ωn2 with kp2, kd2 >= 0), the one with the
+// smallest spectral radius (the highest such ωn2 on a tie), then
+//   kp2 = ωn2² − (k1+k2)/m1 [1/s²],   kd2 = 2·ζ2·ωn2 − b1/m1 [1/s]   (inverting (23)).
+// It never raises ωn2 above the given gains' (as Ts → 0 the radius falls with ωn2 and the given
+// gains come back unchanged). A grid, not an optimizer: the rule is the scan.
 #pragma once
 
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
 #include <unsupported/Eigen/MatrixFunctions>
+#include <algorithm>
 #include <cmath>
 #include <complex>
 
@@ -109,6 +120,57 @@ inline SampledInnerLoop sampled_inner_loop(const PlantParameters<double>& p, con
   int i = 0;
   r.spectral_radius = r.eigenvalues.cwiseAbs().maxCoeff(&i);
   r.dominant_frequency_hz = std::abs(std::arg(r.eigenvalues(i))) / (2.0 * M_PI * ts);
+  return r;
+}
+
+struct InnerGainsForSampleTime {
+  ControllerGains<double> gains;  ///< the given gains with kp2 [1/s²], kd2 [1/s] replaced
+  double omega_n2;                ///< the chosen inner natural frequency ωn2 [rad/s]
+  double zeta2;                   ///< the inner damping ratio, the given gains' [–]
+  double spectral_radius;         ///< of the sampled inner loop at the chosen gains [–]
+  double given_spectral_radius;   ///< of the sampled inner loop at the given gains [–]
+  bool unchanged;                 ///< the given gains' ωn2 was the grid's best point
+};
+
+/// The inner gains of the rule in the header comment for sample time ts [s] > 0: the given
+/// gains' ζ2 kept, ωn2 the grid point of [ω_lo, given ωn2] with the least spectral radius of
+/// sampled_inner_loop (ζ2 > 0 always: b1 > 0, kd2 >= 0). Throws adrc::invalid_argument if
+/// the plant or gains are invalid or ts is not positive and finite.
+inline InnerGainsForSampleTime inner_gains_for_sample_time(const PlantParameters<double>& p,
+                                                           const ControllerGains<double>& g, double ts) {
+  p.validate();
+  g.validate();
+  detail::require_positive("inner_gains_for_sample_time", "ts", ts, "sample time [s]");
+  const double k12 = (p.k1 + p.k2) / p.m1, b1 = p.b1 / p.m1;
+  const double w_hi = std::sqrt(k12 + g.kp2);
+  const double zeta = (b1 + g.kd2) / (2.0 * w_hi);
+  const double w_lo = std::max(std::sqrt(k12), b1 / (2.0 * zeta));
+  auto at = [&](double w) {
+    ControllerGains<double> h = g;
+    h.kp2 = std::max(0.0, w * w - k12);
+    h.kd2 = std::max(0.0, 2.0 * zeta * w - b1);
+    return h;
+  };
+  InnerGainsForSampleTime r;
+  r.zeta2 = zeta;
+  r.given_spectral_radius = sampled_inner_loop(p, g, ts).spectral_radius;
+  r.gains = g;
+  r.omega_n2 = w_hi;
+  r.spectral_radius = r.given_spectral_radius;
+  r.unchanged = true;
+  if (!(w_hi > w_lo)) return r;
+  constexpr int n = 4001;
+  for (int i = n - 2; i >= 0; --i) {  // from the top, so a tie keeps the higher ωn2
+    const double w = w_lo * std::pow(w_hi / w_lo, double(i) / double(n - 1));
+    const ControllerGains<double> h = at(w);
+    const double rho = sampled_inner_loop(p, h, ts).spectral_radius;
+    if (rho < r.spectral_radius) {
+      r.gains = h;
+      r.omega_n2 = w;
+      r.spectral_radius = rho;
+      r.unchanged = false;
+    }
+  }
   return r;
 }
 

@@ -169,6 +169,24 @@ check 2 "--set: plant.m1 = -1: nominal mass m1 [kg] must be > 0" -- --print-scen
 check 2 "--out applies only when running a scenario" -- --print-scenario fig09_tracking_d0.01 --out out
 check 2 "--max-wall applies only when running a scenario" -- --print-scenario fig09_tracking_d0.01 --max-wall 5
 check 2 "--print-scenario takes no scenario file" -- fig08.json --print-scenario fig09_tracking_d0.01
+# --inner-gains-for-ts: the inner rule for a sample time replaces kp2, kd2 (ζ2 kept, ωn2 lowered;
+# the paper's plant: (k1+k2)/m1 = 406.65, b1/m1 = 3.531, ζ2 = 1.0001), the outer gains stay, and
+# a --set still wins; refused for a controller without the cascade and outside --print-scenario.
+"$tool" --print-scenario fig12_tracking_d0.01_exp_improved --inner-gains-for-ts 0.00442 >inner.json ||
+  { echo "FAIL: --inner-gains-for-ts"; fails=$((fails + 1)); }
+/usr/bin/python3 - inner.json <<'PY' || { echo "FAIL: --inner-gains-for-ts gains"; fails=$((fails + 1)); }
+import json, math, sys
+g = json.load(open(sys.argv[1]))["gains"]
+w = math.sqrt(406.6530612 + g["kp2"])
+zeta = (3.530612245 + g["kd2"]) / (2 * w)
+assert 40 < w < 89.1, w
+assert abs(zeta - 1.0001) < 2e-4, zeta
+assert g["kp1"] == 400.0 and abs(g["kd1"] - 12.35557517) < 1e-12, g
+PY
+"$tool" --print-scenario fig12_tracking_d0.01_exp --inner-gains-for-ts 0.00442 --set gains.kd2=99 >inner_set.json
+grep -q '"kd2": 99' inner_set.json || { echo "FAIL: --set did not win over --inner-gains-for-ts"; fails=$((fails + 1)); }
+check 2 "--inner-gains-for-ts: controller ladrc has no gains.kp2/kd2" -- --print-scenario fig12_tracking_d0.01_exp --controller ladrc --inner-gains-for-ts 0.00442
+check 2 "--inner-gains-for-ts applies only with --print-scenario" -- fig08.json --inner-gains-for-ts 0.00442 --out out
 # The implicit observer discretization runs at the ECP's 0.884 ms, super-twisting gains included.
 check 0 "wrote out/" -- fig12exp.json --set simulation.t_final=0.5 --set sampled.discretization=implicit \
   --set solver.ts=8.84e-4 --set simulation.output_dt=8.84e-4 --out out

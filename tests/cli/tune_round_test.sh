@@ -30,6 +30,7 @@ expect_error "--ts must be a positive sample time [s], not '-0.001'" --all-runs 
 expect_error "--ts must be a sample time in seconds (<= 0.1), not '1'" --all-runs --ts 1
 expect_error "--ts applies only with --all-runs" --ts 0.001
 expect_error "--only: unknown row 'nope'" --all-runs --only nope
+expect_error "--inner-rule applies only with --ts" --all-runs --inner-rule
 # write_round ROW ARGS...: the row's scenario files under $work/<ROW><suffix>/ROW/.
 write_round() {
   local row=$1 out=$2
@@ -47,6 +48,9 @@ write_round play_inverse_st_spring_layer_restres layer_restres
 write_round play_inverse_st_spring_layer_lambda layer_lambda
 write_round play_inverse_st_spring_layer_restres_lambda layer_restres_lambda
 write_round play_inverse_st_spring_layer_order1 layer_order1
+write_round paper_adrc ts_inner_paper --ts 0.00442 --inner-rule
+write_round play_inverse_st_spring_layer ts_inner_layer --ts 0.00442 --inner-rule
+write_round ladrc ts_inner_ladrc --ts 0.00442 --inner-rule
 check=$(/usr/bin/python3 - "$work" <<'PY'
 import json, sys
 w = sys.argv[1]
@@ -116,6 +120,26 @@ for r in runs[4:]:
         continue
     if s["solver"]["ts"] != 0.000884 or s["sampled"].get("discretization") == "implicit" or s["solver"]["switching"] != "boundary_layer":
         bad.append(f"layer --ts {r}: ts {s['solver']['ts']}, {s['sampled'].get('discretization')}, {s['solver']['switching']}")
+# --inner-rule: the cascade rows' inner gains on all 8 runs, simulations included, from the rule
+# for 4.42 ms (ζ2 of the paper's gains kept, ωn2 below the continuous rule's 89.1 rad/s; the
+# paper's plant: (k1+k2)/m1 = 406.65, b1/m1 = 3.531); the outer gains as without it; LADRC untouched.
+import math
+for row, out in (("paper_adrc", "ts_inner_paper"), ("play_inverse_st_spring_layer", "ts_inner_layer")):
+    for r in runs:
+        s = get(f"{w}/{out}/{row}/{r}.json")
+        if s is None:
+            continue
+        g = s["gains"]
+        wn = math.sqrt(406.6530612 + g["kp2"])
+        zeta = (3.530612245 + g["kd2"]) / (2 * wn)
+        if not (40 < wn < 89.1 and abs(zeta - 1.0001) < 2e-4):
+            bad.append(f"--inner-rule {row} {r}: kp2 {g['kp2']}, kd2 {g['kd2']} (wn {wn}, zeta {zeta})")
+        if g["kp1"] != 158.8 or g["kd1"] != 3.76:
+            bad.append(f"--inner-rule {row} {r}: outer gains changed: {g}")
+for r in runs:
+    s = get(f"{w}/ts_inner_ladrc/ladrc/{r}.json")
+    if s is not None and "gains" in s:
+        bad.append(f"--inner-rule ladrc {r}: has gains {s['gains']}")
 print("\n".join(bad) if bad else "ok")
 PY
 )
