@@ -94,26 +94,34 @@ struct SampledInnerLoop {
   double dominant_frequency_hz;  ///< |arg λ|/(2π·Ts) of the eigenvalue of largest modulus [Hz]
 };
 
-/// The sampled inner loop of the header comment at sample time ts [s] > 0.
-inline SampledInnerLoop sampled_inner_loop(const PlantParameters<double>& p, const ControllerGains<double>& g,
-                                           double ts) {
-  p.validate();
-  g.validate();
-  detail::require_positive("sampled_inner_loop", "ts", ts, "sample time [s]");
+namespace detail {
+
+/// The ZOH of m1 with the spring engaged, ẍ1 = (−(k1+k2)x1 − b1x2 + ka u)/m1, over ts [s]:
+/// Φ (2×2) and Γ (2×1). It depends on the plant and ts only, not on the gains.
+struct InnerZoh {
+  Eigen::Matrix2d phi;
+  Eigen::Vector2d gamma;
+};
+
+inline InnerZoh inner_zoh(const PlantParameters<double>& p, double ts) {
   Eigen::Matrix3d M = Eigen::Matrix3d::Zero();  // [A B; 0 0]·Ts: exp gives the ZOH (Φ, Γ)
   M(0, 1) = 1.0;
   M(1, 0) = -(p.k1 + p.k2) / p.m1;
   M(1, 1) = -p.b1 / p.m1;
   M(1, 2) = p.ka / p.m1;
   const Eigen::Matrix3d E = (M * ts).exp();
-  const Eigen::Matrix2d Phi = E.topLeftCorner<2, 2>();
-  const Eigen::Vector2d Gam = E.topRightCorner<2, 1>();
+  return {E.topLeftCorner<2, 2>(), E.topRightCorner<2, 1>()};
+}
+
+/// The sampled inner loop from its plant's ZOH z (validated inputs).
+inline SampledInnerLoop sampled_inner_loop(const InnerZoh& z, const PlantParameters<double>& p,
+                                           const ControllerGains<double>& g, double ts) {
   const double c = p.m1 / p.ka;
   const Eigen::RowVector4d K(-c * g.kp2, 0.0, -c * g.kd2 / ts, c * g.kd2 / ts);
   SampledInnerLoop r;
   r.transition.setZero();
-  r.transition.topLeftCorner<2, 2>() = Phi;
-  r.transition.topRows<2>() += Gam * K;
+  r.transition.topLeftCorner<2, 2>() = z.phi;
+  r.transition.topRows<2>() += z.gamma * K;
   r.transition(2, 0) = 1.0;
   r.transition(3, 2) = 1.0;
   r.eigenvalues = Eigen::EigenSolver<Eigen::Matrix4d>(r.transition).eigenvalues();
@@ -121,6 +129,17 @@ inline SampledInnerLoop sampled_inner_loop(const PlantParameters<double>& p, con
   r.spectral_radius = r.eigenvalues.cwiseAbs().maxCoeff(&i);
   r.dominant_frequency_hz = std::abs(std::arg(r.eigenvalues(i))) / (2.0 * M_PI * ts);
   return r;
+}
+
+}  // namespace detail
+
+/// The sampled inner loop of the header comment at sample time ts [s] > 0.
+inline SampledInnerLoop sampled_inner_loop(const PlantParameters<double>& p, const ControllerGains<double>& g,
+                                           double ts) {
+  p.validate();
+  g.validate();
+  detail::require_positive("sampled_inner_loop", "ts", ts, "sample time [s]");
+  return detail::sampled_inner_loop(detail::inner_zoh(p, ts), p, g, ts);
 }
 
 struct InnerGainsForSampleTime {
@@ -153,7 +172,8 @@ inline InnerGainsForSampleTime inner_gains_for_sample_time(const PlantParameters
   };
   InnerGainsForSampleTime r;
   r.zeta2 = zeta;
-  r.given_spectral_radius = sampled_inner_loop(p, g, ts).spectral_radius;
+  const detail::InnerZoh zoh = detail::inner_zoh(p, ts);  // the same for every ωn2 of the scan
+  r.given_spectral_radius = detail::sampled_inner_loop(zoh, p, g, ts).spectral_radius;
   r.gains = g;
   r.omega_n2 = w_hi;
   r.spectral_radius = r.given_spectral_radius;
@@ -163,7 +183,7 @@ inline InnerGainsForSampleTime inner_gains_for_sample_time(const PlantParameters
   for (int i = n - 2; i >= 0; --i) {  // from the top, so a tie keeps the higher ωn2
     const double w = w_lo * std::pow(w_hi / w_lo, double(i) / double(n - 1));
     const ControllerGains<double> h = at(w);
-    const double rho = sampled_inner_loop(p, h, ts).spectral_radius;
+    const double rho = detail::sampled_inner_loop(zoh, p, h, ts).spectral_radius;
     if (rho < r.spectral_radius) {
       r.gains = h;
       r.omega_n2 = w;
