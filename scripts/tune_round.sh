@@ -69,6 +69,12 @@
 #               of the round (adrc-tune --stages: the worst band_k/band_(k-1) - 1 over the runs'
 #               phases <= 0; p90 over the draws with --robust), the issue's "each stage reduces
 #               the error". Writes <out>_stages/.
+#   --mc-ratio R  with --goals and --robust N: the objective is issue 11's goals as one number
+#               (adrc-tune --mc-ratio R): the worst over the 8 runs of max(nominal band/goal,
+#               p95 of the N draws' bands/(R·nominal band)) [1], so ≤ 1 means every band goal
+#               met on the nominal plant and every Monte Carlo ratio goal (p95 ≤ R× nominal,
+#               R = 2 in the issue) met over the draws; max|u| is the larger of the nominal runs'
+#               and the draws' p90. (N + 1)·8 simulations per evaluation. Writes <out>_mc<R>/.
 #   --only C,…  only these rows (a subset of the controllers below, or the variant rows), e.g.
 #               `--only play_inverse`
 #   --out DIR   write the round to DIR instead of the name built from the options (which each
@@ -133,6 +139,7 @@ ts=
 goals=0
 stages=0
 inner_rule=0
+mc_ratio=
 while [ $# -gt 0 ]; do
   case "$1" in
     --no-build) build=0 ;;
@@ -168,6 +175,10 @@ while [ $# -gt 0 ]; do
         { echo "tune_round.sh: --ts must be a sample time in seconds (<= 0.1), not '$ts'" >&2; exit 2; }
       shift
       ;;
+    --mc-ratio)
+      mc_ratio=$(positive_arg "$1" "${2-}" "ratio")
+      shift
+      ;;
     --only)
       [ $# -ge 2 ] || { echo "tune_round.sh: --only needs a comma-separated list of rows" >&2; exit 2; }
       only=$2
@@ -178,7 +189,7 @@ while [ $# -gt 0 ]; do
       out_override=$2
       shift
       ;;
-    *) echo "tune_round.sh: unknown option $1 (use --no-build, --all-runs, --u-max V, --command-limit V, --robust N, --third-param, --model-gap, --algorithm A, --ts TS, --inner-rule, --goals, --stages, --only C,..., --out DIR)" >&2; exit 2 ;;
+    *) echo "tune_round.sh: unknown option $1 (use --no-build, --all-runs, --u-max V, --command-limit V, --robust N, --third-param, --model-gap, --algorithm A, --ts TS, --inner-rule, --goals, --stages, --mc-ratio R, --only C,..., --out DIR)" >&2; exit 2 ;;
   esac
   shift
 done
@@ -229,6 +240,13 @@ robust_args=()
 if [ "$robust" != 0 ]; then
   robust_args=(--robust "$robust" --seed 1)
   out=${out}_robust${robust}
+fi
+mc_args=()
+if [ -n "$mc_ratio" ]; then
+  [ "$goals" = 1 ] && [ "$robust" != 0 ] ||
+    { echo "tune_round.sh: --mc-ratio applies only with --goals and --robust N (it compares the draws' p95 with each nominal band and each band with its goal)" >&2; exit 2; }
+  mc_args=(--mc-ratio "$mc_ratio")
+  out=${out}_mc${mc_ratio}
 fi
 [ "$algorithm" = cobyla ] || out=${out}_${algorithm}
 [ -z "$out_override" ] || out=$out_override
@@ -307,6 +325,7 @@ run_edits() {
 {
   q=; [ "$robust" != 0 ] && q="p90 over $robust draws of "
   f="worst band [m]"; [ "$goals" = 1 ] && f="worst band/goal [1]"
+  [ -n "$mc_ratio" ] && { q=; f="worst of band/goal and p95 over $robust draws/($mc_ratio·band) [1]"; }
   sc=; sl=; [ "$stages" = 1 ] && { sc=" tuned: ${q}worst stage change [1] |"; sl="---|"; }
   echo "| controller | start: ${q}$f | start: ${q}max abs u band [V] | tuned: ${q}$f | tuned: ${q}max abs u band [V] |$sc evaluations (failed) | tuned parameters |"
   echo "|---|---|---|---|---|---|---|$sl"
@@ -338,7 +357,7 @@ for c in $controllers; do
   echo "tune_round: $c"
   rc=0
   # shellcheck disable=SC2086
-  "$tune" "${files[@]}" ${params[$c]} --u-max "$u_max" --budget "$budget" --algorithm "$algorithm" "${goal_args[@]}" "${stage_args[@]}" "${robust_args[@]}" --out "$d" >"$d/log.txt" || rc=$?
+  "$tune" "${files[@]}" ${params[$c]} --u-max "$u_max" --budget "$budget" --algorithm "$algorithm" "${goal_args[@]}" "${stage_args[@]}" "${robust_args[@]}" "${mc_args[@]}" --out "$d" >"$d/log.txt" || rc=$?
   [ "$rc" -eq 0 ] || [ "$rc" -eq 3 ] || { cat "$d/log.txt"; exit "$rc"; }
   /usr/bin/python3 scripts/tune_plot.py "$d" >/dev/null
   /usr/bin/python3 - "$d" "$c" "$u_max" >>"$out/table.md" <<'PY'

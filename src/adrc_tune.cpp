@@ -3,7 +3,7 @@
 //   adrc-tune SCENARIO.json [SCENARIO.json ...] --param KEY=LO:HI [--param ...] --out DIR
 //             [--u-max V] [--algorithm cobyla|bobyqa|neldermead|sbplx|direct] [--budget N]
 //             [--xtol X] [--robust N [--spread S]] [--seed S] [--threads K] [--set KEY=VALUE ...]
-//             [--goal NAME=BAND ...] [--stages]
+//             [--goal NAME=BAND ...] [--stages] [--mc-ratio R]
 //
 // Objective (stated in every output): the worst, over the given scenarios, of the last phase's
 // band max|e1| [m] (the reproduction's metric and window); with --u-max, subject to the worst
@@ -17,6 +17,14 @@
 // --stages adds the constraint that every compensation stage lowers the band: over the scenarios
 // and their phases k ≥ 1 (none → Γ̃ or inverse → + Ψ̃), the worst relative change
 // band_k/band_{k−1} − 1 ≤ 0 [1] (p90 over the draws with --robust; a diverged draw counts as +10).
+// --mc-ratio R (with --robust N and --goal): the objective of issue 11's goals as a whole. Each
+// scenario also runs on its nominal plant, and the objective is the worst over the scenarios of
+// max(b0/goal, p95/(R·b0)) [1], where b0 is the nominal last-phase band and p95 the 95th
+// percentile (rank ⌈0.95·N⌉) of the N draws' bands, so ≤ 1 means every band goal is met on the
+// nominal plant and every band's p95 over the draws is within R times its nominal band (capped
+// at the failure value, so a failed candidate is never better). The constraint is then the larger
+// of the nominal runs' worst max|u| and the p90 over the draws of the worst max|u|; --stages
+// applies to the nominal runs. summary.json adds each scenario's b0, p95 and p95/b0 at the best.
 // Each tuned key must be a number key of the scenario table (adrc-sim --list-keys) that takes
 // effect in every scenario; the search starts from the first scenario's value of each key.
 // Runs on all cores (--threads). The same scenarios, keys, bounds, budget and seed give the same
@@ -170,6 +178,7 @@ int main(int argc, char** argv) {
   long budget = 100, robust = 0, seed = 1;
   unsigned threads = 0;
   bool stages = false;
+  double mc_ratio = 0;
   app.add_option("scenario", files, "scenario files (JSON; adrc-sim --print-scenario NAME writes one)")->required();
   app.add_option("--param", params, "a number key to tune and its bounds, KEY=LO:HI (repeatable)")->required()->type_name("KEY=LO:HI");
   app.add_option("--out", out, "output directory (must exist)")->required()->type_name("DIR");
@@ -189,6 +198,9 @@ int main(int argc, char** argv) {
       ->type_name("NAME=BAND");
   app.add_flag("--stages", stages, "constraint: every compensation stage lowers the band, i.e. the worst band_k/band_(k-1) - 1 "
                                    "over the scenarios' phases <= 0 (p90 over the draws with --robust)");
+  app.add_option("--mc-ratio", mc_ratio, "R > 0, with --robust and --goal: the objective is the worst over the scenarios of "
+                                       "max(nominal band/goal, p95 of the draws' bands/(R * nominal band)) [1], issue 11's goals as one number")
+      ->check(CLI::PositiveNumber);
   app.footer("Exit codes: 0 success; 2 bad usage or input; 3 no candidate met the constraints; 1 other errors (I/O).");
   try {
     app.parse(argc, argv);
@@ -220,6 +232,10 @@ int main(int argc, char** argv) {
     if (budget <= 0) throw adrc::invalid_argument("--budget must be > 0, got " + std::to_string(budget));
     if (robust < 0) throw adrc::invalid_argument("--robust must be >= 0, got " + std::to_string(robust));
     if (seed < 0) throw adrc::invalid_argument("--seed must be >= 0, got " + std::to_string(seed));
+    if (mc_ratio > 0 && robust == 0)
+      throw adrc::invalid_argument("--mc-ratio needs --robust N (the draws whose p95 it compares with the nominal band)");
+    if (mc_ratio > 0 && goals.empty())
+      throw adrc::invalid_argument("--mc-ratio needs --goal for every scenario (its objective compares each nominal band with its goal)");
     adrc::sim::MonteCarloSpec draws;  // only its seed and spread are used
     draws.seed = static_cast<std::uint64_t>(seed);
     draws.spread = adrc::sim::ParameterSpread::all(spread);
@@ -242,7 +258,9 @@ int main(int argc, char** argv) {
     if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
 
     const long n_draws = robust > 0 ? robust : 1;
-    const std::size_t jobs = scenarios.size() * static_cast<std::size_t>(n_draws);
+    const bool ratio_mode = mc_ratio > 0;
+    // With --mc-ratio, draw index n_draws is the nominal plant.
+    const std::size_t jobs = scenarios.size() * static_cast<std::size_t>(n_draws + (ratio_mode ? 1 : 0));
     auto with = [&](Scenario s, const std::vector<double>& p) {
       for (std::size_t i = 0; i < ps.size(); ++i) {
         const adrc::sim::ScenarioValue v(p[i]);
@@ -257,14 +275,20 @@ int main(int argc, char** argv) {
     // g_u of every evaluation in order, also without --u-max (then it is max|u| itself); a failed
     // candidate's stays at the failure value. The tuner evaluates one candidate at a time.
     std::vector<double> u_values;
+    // With --mc-ratio: per evaluation, each scenario's nominal band and p95 over the draws [m].
+    struct RatioDetail {
+      std::vector<double> nominal, p95;
+    };
+    std::vector<RatioDetail> ratio_details;
     auto evaluate = [&](const std::vector<double>& p) {
       u_values.push_back(opt.failure_objective);
+      if (ratio_mode) ratio_details.emplace_back();
       std::vector<double> band(jobs), umax(jobs), stage(jobs);
       adrc::sim::parallel_for(jobs, threads, [&](std::size_t j) {
         const std::size_t si = j % scenarios.size();
         const long d = static_cast<long>(j / scenarios.size());
         Scenario s = with(scenarios[si], p);
-        if (robust > 0) {
+        if (robust > 0 && d < n_draws) {
           const adrc::PlantParameters<double> t = adrc::sim::draw_parameters(draws, s.plant, d);
           const double v[8] = {t.m1, t.m2, t.k1, t.k2, t.b1, t.b2, t.ka, t.d};
           for (int i = 0; i < 8; ++i) s.truth[adrc::sim::ParameterSpread::kNames[i]] = v[i];
@@ -278,7 +302,7 @@ int main(int argc, char** argv) {
           umax[j] = r.phases.back().max_abs_u_band;
           stage[j] = worst_stage_change(r.phases, kFailedBand);
         } catch (const adrc::solver_error&) {
-          if (robust == 0) throw;  // the nominal candidate diverged: a bad candidate
+          if (robust == 0 || d == n_draws) throw;  // the nominal candidate diverged: a bad candidate
           band[j] = kFailedBand / scale[si];
           umax[j] = kFailedBand;
           stage[j] = kFailedBand;
@@ -287,7 +311,8 @@ int main(int argc, char** argv) {
       const double none = -std::numeric_limits<double>::infinity();
       std::vector<double> wb(static_cast<std::size_t>(n_draws), 0.0), wu(static_cast<std::size_t>(n_draws), 0.0),
           ws(static_cast<std::size_t>(n_draws), none);
-      for (std::size_t j = 0; j < jobs; ++j) {
+      const std::size_t n_drawn = scenarios.size() * static_cast<std::size_t>(n_draws);
+      for (std::size_t j = 0; j < n_drawn; ++j) {
         const std::size_t d = j / scenarios.size();
         wb[d] = std::max(wb[d], band[j]);
         wu[d] = std::max(wu[d], umax[j]);
@@ -299,11 +324,32 @@ int main(int argc, char** argv) {
       adrc::sim::TuneValue v;
       v.objective = robust > 0 ? percentile90(wb) : wb[0];
       // Recorded (summary, history) with or without --u-max.
-      const double u_value = (robust > 0 ? percentile90(wu) : wu[0]) - u_max;
+      double u_value = (robust > 0 ? percentile90(wu) : wu[0]) - u_max;
+      double stage_value = robust > 0 ? percentile90(ws) : ws[0];
+      if (ratio_mode) {
+        RatioDetail& detail = ratio_details.back();
+        v.objective = 0;
+        double u0 = 0;
+        stage_value = none;
+        for (std::size_t si = 0; si < scenarios.size(); ++si) {
+          const std::size_t j0 = n_drawn + si;  // the nominal run
+          std::vector<double> drawn;
+          for (long d = 0; d < n_draws; ++d) drawn.push_back(band[static_cast<std::size_t>(d) * scenarios.size() + si]);
+          std::sort(drawn.begin(), drawn.end());
+          const double p95 = adrc::sim::percentile_sorted(drawn, 0.95);
+          const double ratio = band[j0] > 0 ? p95 / (mc_ratio * band[j0]) : (p95 > 0 ? opt.failure_objective : 0.0);
+          v.objective = std::max({v.objective, band[j0], std::min(ratio, opt.failure_objective)});
+          u0 = std::max(u0, umax[j0]);
+          stage_value = std::max(stage_value, stage[j0]);
+          detail.nominal.push_back(band[j0] * scale[si]);
+          detail.p95.push_back(p95 * scale[si]);
+        }
+        u_value = std::max(u_value + u_max, u0) - u_max;
+      }
       u_values.back() = u_value;
       v.constraints.assign(static_cast<std::size_t>(opt.constraints), 0.0);
       if (u_index >= 0) v.constraints[static_cast<std::size_t>(u_index)] = u_value;
-      if (stage_index >= 0) v.constraints[static_cast<std::size_t>(stage_index)] = robust > 0 ? percentile90(ws) : ws[0];
+      if (stage_index >= 0) v.constraints[static_cast<std::size_t>(stage_index)] = stage_value;
       if (tty) std::fprintf(stderr, "\r  evaluation %ld: objective %.4g %s   ", ++count, v.objective, printed_unit.c_str());
       return v;
     };
@@ -317,7 +363,14 @@ int main(int argc, char** argv) {
     std::string goal_text;
     for (std::size_t i = 0; i < goals.size(); ++i)
       goal_text += (i ? ", " : "") + scenarios[i].name + " " + adrc::detail::format_value(goals[i]) + " m";
-    const std::string objective = std::string(robust > 0 ? "p90 over " + std::to_string(robust) + " plant draws (±" +
+    const std::string objective = ratio_mode
+        ? "the worst over the scenarios of max(b0/goal, p95/(" + adrc::detail::format_value(mc_ratio) +
+              "·b0)) [1]: b0 the nominal plant's last-phase band max|e1| [m], goal its goal (" + goal_text +
+              "), p95 the 95th percentile of that band over " + std::to_string(robust) + " plant draws (±" +
+              adrc::detail::format_value(100 * spread) + " % in m1 m2 k1 k2 b1 b2 ka d, seed " + std::to_string(seed) +
+              "); <= 1: every band goal met nominally and every p95 within " + adrc::detail::format_value(mc_ratio) +
+              "x its nominal band"
+        : std::string(robust > 0 ? "p90 over " + std::to_string(robust) + " plant draws (±" +
                                                                adrc::detail::format_value(100 * spread) + " % in m1 m2 k1 k2 b1 b2 ka d, seed " +
                                                                std::to_string(seed) + ") of " : "") +
                                   (goals.empty() ? "the worst over the scenarios of the last phase's band max|e1| [m]"
@@ -326,9 +379,10 @@ int main(int argc, char** argv) {
     std::string constraint;
     const std::string p90 = robust > 0 ? "p90 of " : "";
     if (u_max > 0)
-      constraint = p90 + "the worst max|u| over the last phase's band windows <= " + adrc::detail::format_value(u_max) + " V";
+      constraint = (ratio_mode ? "the larger of the nominal runs' and the p90 over the draws of " : p90) +
+                   "the worst max|u| over the last phase's band windows <= " + adrc::detail::format_value(u_max) + " V";
     if (stages)
-      constraint += (constraint.empty() ? "" : "; ") + p90 +
+      constraint += (constraint.empty() ? "" : "; ") + (ratio_mode ? std::string("on the nominal runs, ") : p90) +
                     "the worst band_k/band_(k-1) - 1 over the scenarios' compensation stages <= 0 [1] "
                     "(every stage lowers the band)";
     if (constraint.empty()) constraint = "none";
@@ -344,7 +398,9 @@ int main(int argc, char** argv) {
       w.end_object();
     }
     w.field("algorithm", adrc::sim::to_string(opt.algorithm)).field("budget", budget).field("xtol_rel", xtol);
-    w.field("seed", seed).field("robust_draws", robust).field("threads", static_cast<long>(threads));
+    w.field("seed", seed).field("robust_draws", robust);
+    if (ratio_mode) w.field("mc_ratio", mc_ratio);
+    w.field("threads", static_cast<long>(threads));
     w.key("scenarios").begin_array();
     for (const auto& f : files) w.value(f);
     w.end_array();
@@ -362,7 +418,19 @@ int main(int argc, char** argv) {
     w.field("feasible", first.feasible).end_object();
     w.key("best").begin_object().field("objective", res.best.objective).field("constraint", u_of(res.best_index));
     if (stages) w.field("stage_constraint", stage_of(res.best));
-    w.field("feasible", res.best_feasible).field("evaluation", res.best_index).end_object();
+    w.field("feasible", res.best_feasible).field("evaluation", res.best_index);
+    if (ratio_mode) {  // the two terms of the objective, per scenario, at the best candidate
+      const RatioDetail& detail = ratio_details.at(static_cast<std::size_t>(res.best_index - 1));
+      w.key("per_scenario").begin_array();
+      for (std::size_t i = 0; i < detail.nominal.size(); ++i) {
+        w.begin_object().field("name", scenarios[i].name).field("nominal_band", detail.nominal[i]);
+        w.field("band_over_goal", detail.nominal[i] / goals[i]).field("p95_band", detail.p95[i]);
+        if (detail.nominal[i] > 0) w.field("p95_over_nominal", detail.p95[i] / detail.nominal[i]);
+        w.end_object();
+      }
+      w.end_array();
+    }
+    w.end_object();
     long failed = 0;
     for (const auto& e : res.history) failed += !e.failure.empty();
     w.field("evaluations", res.evaluations).field("failed_candidates", failed);

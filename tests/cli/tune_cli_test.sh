@@ -98,6 +98,72 @@ s = json.load(open(f"{sys.argv[4]}/summary.json"))
 assert s["objective_unit"] == "band/goal" and s["goals"] == {"fig13_regulation_d0.01": 7e-5, "fig09_tracking_d0.01": 3e-4}, s
 assert json.load(open(f"{sys.argv[1]}/summary.json"))["objective_unit"] == "m"
 PY
+# --mc-ratio: issue 11's goals as one objective, max over the scenarios of max(b0/goal,
+# p95/(R·b0)), checked against an oracle built from the other tools for the same candidate
+# (budget 1 = the start): b0 from adrc-sim's nominal runs, the draws' bands and max|u| from
+# adrc-montecarlo's CSV for the same 10 plants (seed 7), p95 = the nearest-rank 10th of 10, and
+# the constraint max(nominal max|u|, p90 over the draws of the worst max|u|) - u_max. Two goal
+# sets make each term the worst in one case (tight goals: the band term; loose: the ratio term),
+# so that neither can be dropped unnoticed; R = 1.5 (not 2) so a hard-coded 2 fails.
+"$sim" --print-scenario fig13_regulation_d0.01 >p13r.json || exit 1
+"$mc" run --run fig13_regulation_d0.01 --n 10 --seed 7 --t-final 1.5 --out mc13.csv >/dev/null || { echo "FAIL: adrc-montecarlo fig13"; fails=$((fails + 1)); }
+mkdir -p nom r1 r2
+for f in paper.json p13r.json; do "$sim" "$f" "${short[@]}" --out nom >/dev/null || { echo "FAIL: adrc-sim $f"; fails=$((fails + 1)); }; done
+check 0 "p95/(1.5·b0)) [1]" -- paper.json p13r.json "${short[@]}" --param gains.kp1=100:200 --robust 10 --seed 7 --budget 1 \
+  --mc-ratio 1.5 --goal fig08_tracking_d0.001=1e-5 --goal fig13_regulation_d0.01=2e-5 --u-max 10 --out r1
+check 0 "p95/(1.5·b0)) [1]" -- paper.json p13r.json "${short[@]}" --param gains.kp1=100:200 --robust 10 --seed 7 --budget 1 \
+  --mc-ratio 1.5 --goal fig08_tracking_d0.001=1 --goal fig13_regulation_d0.01=1 --u-max 10 --out r2
+/usr/bin/python3 - nom mc.csv mc13.csv r1 r2 <<'PY' || fails=$((fails + 1))
+import csv, json, math, sys
+nom, mc08, mc13, r1, r2 = sys.argv[1:]
+def mc(path):
+    rows = list(csv.DictReader(l for l in open(path) if not l.startswith("#")))
+    assert len(rows) == 10 and all(r["diverged"] == "0" for r in rows), path
+    last = [c for c in ("max_abs_e1_gamma+psi", "max_abs_e1_gamma", "max_abs_e1_none") if rows[0][c]][0]
+    return [float(r[last]) for r in rows], [float(r["max_abs_u_band"]) for r in rows]
+runs = {"fig08_tracking_d0.001": mc(mc08), "fig13_regulation_d0.01": mc(mc13)}
+b0, u0 = {}, {}
+for name in runs:
+    ph = json.load(open(f"{nom}/{name}.json"))["phases"][-1]
+    b0[name], u0[name] = ph["max_abs_e1"], ph["max_abs_u_band"]
+worst_u = sorted(max(runs[n][1][d] for n in runs) for d in range(10))
+u_want = max(max(u0.values()), worst_u[8]) - 10
+for d, goals, term in ((r1, {"fig08_tracking_d0.001": 1e-5, "fig13_regulation_d0.01": 2e-5}, "band"),
+                       (r2, {"fig08_tracking_d0.001": 1.0, "fig13_regulation_d0.01": 1.0}, "ratio")):
+    band_t = {n: b0[n] / goals[n] for n in runs}
+    ratio_t = {n: sorted(runs[n][0])[9] / (1.5 * b0[n]) for n in runs}
+    want = max(max(band_t.values()), max(ratio_t.values()))
+    assert want == max((band_t if term == "band" else ratio_t).values()), (d, band_t, ratio_t)
+    row = next(csv.DictReader(open(f"{d}/history.csv")))
+    got = float(row["objective [band/goal]"])
+    assert abs(got - want) <= 1e-9 * want, (d, got, want, band_t, ratio_t)
+    assert abs(float(row["constraint [V]"]) - u_want) <= 1e-9 * abs(u_want), (d, row, u_want)
+    s = json.load(open(f"{d}/summary.json"))
+    assert s["mc_ratio"] == 1.5 and s["robust_draws"] == 10, s
+    per = {e["name"]: e for e in s["best"]["per_scenario"]}
+    for n in runs:
+        assert math.isclose(per[n]["nominal_band"], b0[n], rel_tol=1e-9), (n, per[n], b0[n])
+        assert math.isclose(per[n]["p95_over_nominal"], 1.5 * ratio_t[n], rel_tol=1e-9), (n, per[n])
+PY
+# The constraint's nominal part: on fig13 with seed 3 all 3 draws need less u than the nominal
+# plant, so the constraint is the nominal runs' max|u| (a p90-only constraint would be lower).
+"$mc" run --run fig13_regulation_d0.01 --n 3 --seed 3 --t-final 1.5 --out mc13s3.csv >/dev/null || { echo "FAIL: adrc-montecarlo seed 3"; fails=$((fails + 1)); }
+mkdir -p r3
+check 0 "p95/(1.5·b0)) [1]" -- p13r.json "${short[@]}" --param gains.kp1=100:200 --robust 3 --seed 3 --budget 1 \
+  --mc-ratio 1.5 --goal fig13_regulation_d0.01=1 --u-max 10 --out r3
+/usr/bin/python3 - nom mc13s3.csv r3 <<'PY' || fails=$((fails + 1))
+import csv, json, sys
+u0 = json.load(open(f"{sys.argv[1]}/fig13_regulation_d0.01.json"))["phases"][-1]["max_abs_u_band"]
+us = sorted(float(r["max_abs_u_band"]) for r in csv.DictReader(l for l in open(sys.argv[2]) if not l.startswith("#")))
+assert len(us) == 3 and us[2] < u0, (us, u0)  # the case has teeth: the nominal run needs the most
+got = float(next(csv.DictReader(open(f"{sys.argv[3]}/history.csv")))["constraint [V]"])
+assert abs(got - (u0 - 10)) <= 1e-9 * abs(u0 - 10), (got, u0, us)
+PY
+check 2 "--mc-ratio needs --robust N" -- paper.json "${short[@]}" --param gains.kp1=100:200 --budget 1 --mc-ratio 2 \
+  --goal fig08_tracking_d0.001=1e-4 --out bad
+check 2 "--mc-ratio needs --goal" -- paper.json "${short[@]}" --param gains.kp1=100:200 --budget 1 --robust 2 --mc-ratio 2 --out bad
+check 2 "--mc-ratio" -- paper.json "${short[@]}" --param gains.kp1=100:200 --budget 1 --robust 2 --mc-ratio 0 \
+  --goal fig08_tracking_d0.001=1e-4 --out bad
 # --stages: the constraint that every compensation stage lowers the band. Checked against the
 # phases adrc-sim writes for the same candidate (budget 1 = the start), with all three phases in
 # a short horizon: the worst band_k/band_(k-1) - 1 over the runs' stages. The two cases are

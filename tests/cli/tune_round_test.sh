@@ -193,6 +193,18 @@ PY
   done
   ls "$work/ladrc_inv$third"/ladrc_play_inverse/fig*.json >/dev/null 2>&1 || fail "ladrc_play_inverse $third wrote no files"
 done
+# --mc-ratio: only with --goals and --robust; handed to the tuner after its goals and draws, and
+# the table says what its objective is.
+expect_error "--mc-ratio applies only with --goals and --robust N" --all-runs --goals --mc-ratio 2
+expect_error "--mc-ratio applies only with --goals and --robust N" --all-runs --robust 3 --mc-ratio 2
+expect_error "--mc-ratio must be a positive ratio, not '0'" --all-runs --goals --robust 3 --mc-ratio 0
+rm -f "$work/tuner_args.txt"
+ADRC_SIM="$sim" ADRC_TUNE="$work/record_tuner.sh" bash "$script" --no-build --all-runs --goals --robust 3 --mc-ratio 2 \
+  --only ladrc --out "$work/mc" >/dev/null 2>&1
+got=$(grep -A1 -x -e --mc-ratio -e --robust "$work/tuner_args.txt" 2>/dev/null | grep -v -x -e -- | tr '\n' ' ')
+[[ $got == "--robust 3 --mc-ratio 2 " ]] || fail "--mc-ratio handed the tuner '$got'"
+grep -c -x -e --goal "$work/tuner_args.txt" 2>/dev/null | grep -q -x 8 || fail "--mc-ratio: the tuner did not get the 8 goals"
+grep -q "p95 over 3 draws/(2·band)" "$work/mc/table.md" 2>/dev/null || fail "--mc-ratio: the table does not state its objective"
 # --stages hands the tuner --stages (and without it, not).
 ADRC_SIM="$sim" ADRC_TUNE="$work/record_tuner.sh" bash "$script" --no-build --all-runs --stages --only ladrc \
   --out "$work/stages" >/dev/null 2>&1
