@@ -8,7 +8,9 @@ RERUN_DIR/<run>.txt is what `scripts/mc_rerun.py build/improved_mc/<run>.csv <se
 draws per run, seed 1). NOMINAL_DIR/<run>.json is adrc-sim's summary of the same setting on the
 nominal plant (e.g. a tune_round.sh row's `runs/`). Prints, per run, the p95 over the draws
 (mc_rerun.py's summary line, 3 digits), p95 / nominal band against the goal p95 <= 2x nominal, and
-p95 / the run's band goal; then how many ratio goals are met, and the goal objective G — the p90
+p95 / the run's band goal, and the worst draw (its band and index: a percentile cannot see one
+oscillating plant, docs/improved.md "Issue 11's goals as one objective"); then how many ratio
+goals are met, and the goal objective G — the p90
 over draws of the worst band/goal over the 8 runs (adrc-tune --goal --robust) — over the first
 N draws (default 20, the robust round's draws) and over all of them. mc_rerun.py prints bands to
 4 significant digits, so G here agrees with adrc-tune's to about 4 digits. A diverged draw is an
@@ -94,8 +96,8 @@ def main():
             fail(f"{r} has draws {sorted(d)[:5]}… ({len(d)}), not the same as the others' ({len(ids)})")
     if a.first > len(ids):
         fail(f"--first {a.first} but the tables have only {len(ids)} draws")
-    print("| run | nominal [m] | p95 [m] | p95 / nominal | goal p95 <= 2x nominal | p95 / band goal |")
-    print("|---|---|---|---|---|---|")
+    print("| run | nominal [m] | p95 [m] | p95 / nominal | goal p95 <= 2x nominal | p95 / band goal | worst draw [m] |")
+    print("|---|---|---|---|---|---|---|")
     met = 0
     for r, goal in GOALS.items():
         nom = nominal_band(f"{a.nominal_dir}/{r}.json")
@@ -103,7 +105,10 @@ def main():
         ratio = p95 / nom
         ok = ratio <= 2.0
         met += ok
-        print(f"| {r} | {nom:.3g} | {p95:.3g} | {ratio:.3g} | {'met' if ok else 'not met'} | {p95 / goal:.3g} |")
+        i_max = min(draws[r], key=lambda i: (-draws[r][i], i))  # the first draw with the largest band
+        b_max = draws[r][i_max]
+        worst_text = f"{'diverged' if math.isinf(b_max) else f'{b_max:.3g}'} (draw {i_max})"
+        print(f"| {r} | {nom:.3g} | {p95:.3g} | {ratio:.3g} | {'met' if ok else 'not met'} | {p95 / goal:.3g} | {worst_text} |")
     worst = {i: max((draws[r][i] / g, r) for r, g in GOALS.items()) for i in ids}
     first = [worst[i][0] for i in ids[: a.first]]
     print(f"ratio goals met: {met} of {len(GOALS)}")

@@ -34,11 +34,15 @@ for k, (r, g) in enumerate(zip(runs, goals)):
 PY
 out=$(/usr/bin/python3 "$script" "$work/mc" "$work/nom" --first 3 2>&1) || fail "exit $? on good input: $out"
 row() { grep -F "| $1 |" <<<"$out"; }
-[[ $(row fig09_tracking_d0.01) == "| fig09_tracking_d0.01 | 0.00012 | 0.0003 | 2.5 | not met | 1 |" ]] ||
+# The last column is each run's worst draw (the first of equal ones): fig09 all at 0.2 of its
+# goal (draw 0), fig12_exp draw 1 at 1.5x, fig08 draw 7 diverged, fig13 draw 3 at 2.0x.
+[[ $(row fig09_tracking_d0.01) == "| fig09_tracking_d0.01 | 0.00012 | 0.0003 | 2.5 | not met | 1 | 6e-05 (draw 0) |" ]] ||
   fail "fig09's row: '$(row fig09_tracking_d0.01)'"
-[[ $(row fig12_tracking_d0.01_exp) == "| fig12_tracking_d0.01_exp | 0.0002 | 0.0003 | 1.5 | met | 0.6 |" ]] ||
+[[ $(row fig12_tracking_d0.01_exp) == "| fig12_tracking_d0.01_exp | 0.0002 | 0.0003 | 1.5 | met | 0.6 | 0.00075 (draw 1) |" ]] ||
   fail "fig12_exp's row: '$(row fig12_tracking_d0.01_exp)'"
-[[ $(row fig08_tracking_d0.001) == "| fig08_tracking_d0.001 | 4e-05 | 6e-05 | 1.5 | met | 0.6 |" ]] ||
+[[ $(row fig13_regulation_d0.01) == "| fig13_regulation_d0.01 | 0.00012 | 0.00018 | 1.5 | met | 0.6 | 0.0006 (draw 3) |" ]] ||
+  fail "fig13's row: '$(row fig13_regulation_d0.01)'"
+[[ $(row fig08_tracking_d0.001) == "| fig08_tracking_d0.001 | 4e-05 | 6e-05 | 1.5 | met | 0.6 | diverged (draw 7) |" ]] ||
   fail "fig08's row: '$(row fig08_tracking_d0.001)'"
 grep -qx "ratio goals met: 7 of 8" <<<"$out" || fail "ratio count: $out"
 grep -qx "G (p90 of the worst band/goal): draws 0..2 1.5, all 10 2" <<<"$out" || fail "G: $out"
