@@ -324,12 +324,11 @@ int main(int argc, char** argv) {
       adrc::sim::TuneValue v;
       v.objective = robust > 0 ? percentile90(wb) : wb[0];
       // Recorded (summary, history) with or without --u-max.
-      double u_value = (robust > 0 ? percentile90(wu) : wu[0]) - u_max;
+      double u_worst = robust > 0 ? percentile90(wu) : wu[0];  // [V]
       double stage_value = robust > 0 ? percentile90(ws) : ws[0];
       if (ratio_mode) {
         RatioDetail& detail = ratio_details.back();
         v.objective = 0;
-        double u0 = 0;
         stage_value = none;
         for (std::size_t si = 0; si < scenarios.size(); ++si) {
           const std::size_t j0 = n_drawn + si;  // the nominal run
@@ -339,13 +338,13 @@ int main(int argc, char** argv) {
           const double p95 = adrc::sim::percentile_sorted(drawn, 0.95);
           const double ratio = band[j0] > 0 ? p95 / (mc_ratio * band[j0]) : (p95 > 0 ? opt.failure_objective : 0.0);
           v.objective = std::max({v.objective, band[j0], std::min(ratio, opt.failure_objective)});
-          u0 = std::max(u0, umax[j0]);
+          u_worst = std::max(u_worst, umax[j0]);  // the nominal runs' max|u| too
           stage_value = std::max(stage_value, stage[j0]);
           detail.nominal.push_back(band[j0] * scale[si]);
           detail.p95.push_back(p95 * scale[si]);
         }
-        u_value = std::max(u_value + u_max, u0) - u_max;
       }
+      const double u_value = u_worst - u_max;
       u_values.back() = u_value;
       v.constraints.assign(static_cast<std::size_t>(opt.constraints), 0.0);
       if (u_index >= 0) v.constraints[static_cast<std::size_t>(u_index)] = u_value;
