@@ -50,10 +50,9 @@ echo "Controller comparison (paper's ADRC, LADRC, PID, backlash inverse; rule de
 ./scripts/tune_round.sh --no-build
 # The all-runs round (one setting for all 8 runs, every controller tuned alike):
 # build/tune_round_all/ (docs/improved.md). The improved design's stored setting comes from the
-# three-parameter robust round with the goals as the objective of its layer variant row,
-# `./scripts/tune_round.sh --all-runs --robust 20 --third-param --goals --only
-# play_inverse_st_spring_layer --out build/tune_goals` (≈ 28 min; every row's robust round:
-# ≈ 3 h; not run here).
+# three-parameter robust round of its layer variant row with issue 11's goals as one objective,
+# `./scripts/tune_round.sh --all-runs --robust 40 --third-param --goals --mc-ratio 2 --only
+# play_inverse_st_spring_layer --out build/tune_mc2_40` (≈ 70 min; not run here).
 ./scripts/tune_round.sh --no-build --all-runs
 # The fair 3 V round (every row told the same ±3 V command limit; the fig12_exp goal's 3 V):
 # build/tune_round_all_u3_cmd3/ (docs/improved.md, ≈ 8 min).

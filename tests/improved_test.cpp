@@ -4,22 +4,23 @@
 // settings. Each run is simulated once and checked for both of the following.
 //
 // Regression: every phase's max|e1| against the values stored below, produced by this code
-// (`build/examples/<run> --improved`). Tolerances from a measured sensitivity, not chosen to
-// pass: perturbing kp1 by ±1e-9, ±2e-9 (relative) at the stored setting (measured 2026-12-18,
-// fifth session, at the goal-round setting) moves the CVODE bands by ≤ 0.06 %, except fig11's
-// (2.7 %, 0.4 %, 4.3 % per phase), and the experiment emulations' uncompensated bands by
-// ≤ 0.11 % and their compensated ones by up to 29 % (fig11_exp's inverse phase; at the
-// spring-model setting before it 42 %, fig12_exp's last phase; play-operator truth, 6e6
-// samples: the compensated loop is sensitive at the rounding level). Hence 1 % on the
-// simulations (10 % on fig11), 5 % on the emulations' uncompensated phase and 50 % on their
-// compensated ones.
+// (`adrc-sim` on the `<run>_improved` scenarios; the same values as the tuning round's best
+// point's runs/). Tolerances from a measured sensitivity, not chosen to pass: perturbing kp1 by
+// ±1e-9, ±2e-9 (relative) at the stored setting (measured 2026-12-22, fourteenth session, at the
+// setting of "Issue 11's goals as one objective") moves the CVODE bands by ≤ 0.06 %, except
+// fig11's uncompensated one (0.28 %), and the experiment emulations' uncompensated bands by
+// ≤ 0.03 % and their compensated ones by up to 2.8 % (fig11_exp's last phase; at the goal-round
+// setting before it 29 %, and 42 % at the spring-model setting before that; play-operator
+// truth, 6e6 samples: the compensated loop is sensitive at the rounding level). Hence 1 % on
+// the simulations (10 % on fig11, whose uncompensated band moved by 4 % over five equally valid
+// solver variants at an earlier setting, tests/regression_test.cpp), 5 % on the emulations'
+// uncompensated phase and 10 % on their compensated ones.
 //
 // Properties on the d = 0.01 m runs (independent of the values stored below): the inverse stage
 // lowers the band from no compensation, at least 4× where the gap's hysteresis or the tracking
-// motion matters (fig09, fig12_exp, fig13_exp; measured 7.4×, 7.3×, 8.0× at the stored setting;
-// 21×, 6.0×, 9.5× at the spring-model setting before it), and lowers it on fig13 (asserted
-// < 0.9×; measured 0.69×, 2.3× at the setting before: the goal round traded fig13's inverse stage
-// for the d = 0.001 runs' goals, docs/improved.md); and on all four the improved design's
+// motion matters (fig09, fig12_exp, fig13_exp; measured 6.1×, 8.0×, 8.0× at the stored setting;
+// 7.4×, 7.3×, 8.0× at the goal-round setting before it), and lowers it on fig13 (asserted
+// ratio < 0.9; measured 0.45, and 0.69 at the setting before); and on all four the improved design's
 // compensated bands are below half the paper's controller's in the same phases — the Γ̃ stage
 // that raised the error (docs/limit_cycle.md). The paper's bands are the reproduction's, as
 // stored by tests/regression_test.cpp (simulations) and measured by the same code for the
@@ -47,14 +48,14 @@ struct Stored {
 };
 
 const Stored kStored[] = {
-    {"fig08_tracking_d0.001", {1.68479e-04, 7.31619e-05, 7.34516e-05}, {0, 0, 0}},
-    {"fig09_tracking_d0.01", {1.41688e-03, 1.90731e-04, 1.97532e-04}, {2.54027e-3, 3.48720e-3, 2.90695e-3}},
-    {"fig11_regulation_d0.001", {1.74940e-05, 1.74548e-05, 1.29191e-06}, {0, 0, 0}},
-    {"fig13_regulation_d0.01", {3.84944e-04, 2.64761e-04, 2.46060e-04}, {1.02826e-3, 3.45353e-3, 2.86897e-3}},
-    {"fig10_tracking_d0.001_exp", {2.33084e-04, 3.61552e-05, 3.67305e-05}, {0, 0, 0}},
-    {"fig11_regulation_d0.001_exp", {2.06649e-04, 3.30514e-05, 2.44219e-05}, {0, 0, 0}},
-    {"fig12_tracking_d0.01_exp", {2.16122e-03, 2.94420e-04, 3.11175e-04}, {5.44243e-3, 2.90665e-3, 2.51150e-3}},
-    {"fig13_regulation_d0.01_exp", {2.15127e-03, 2.69841e-04, 2.82187e-04}, {5.42271e-3, 2.90929e-3, 2.50946e-3}},
+    {"fig08_tracking_d0.001", {2.00821e-04, 8.21758e-05, 8.25540e-05}, {0, 0, 0}},
+    {"fig09_tracking_d0.01", {1.60607e-03, 2.63568e-04, 2.65840e-04}, {2.54027e-3, 3.48720e-3, 2.90695e-3}},
+    {"fig11_regulation_d0.001", {2.62598e-05, 2.71588e-05, 2.87591e-05}, {0, 0, 0}},
+    {"fig13_regulation_d0.01", {5.86366e-04, 2.63734e-04, 2.72578e-04}, {1.02826e-3, 3.45353e-3, 2.86897e-3}},
+    {"fig10_tracking_d0.001_exp", {3.74895e-04, 7.09058e-05, 6.95456e-05}, {0, 0, 0}},
+    {"fig11_regulation_d0.001_exp", {3.49430e-04, 4.99550e-05, 5.05165e-05}, {0, 0, 0}},
+    {"fig12_tracking_d0.01_exp", {3.55947e-03, 4.44900e-04, 4.53654e-04}, {5.44243e-3, 2.90665e-3, 2.51150e-3}},
+    {"fig13_regulation_d0.01_exp", {3.54776e-03, 4.41988e-04, 4.42402e-04}, {5.42271e-3, 2.90929e-3, 2.50946e-3}},
 };
 
 class Improved : public ::testing::TestWithParam<Stored> {};
@@ -72,10 +73,10 @@ TEST_P(Improved, PhaseBandsAndTheCompensationStage) {
   const std::string name = s.run;
   for (int k = 0; k < 3; ++k) {
     double tol = 0.01;
-    if (meta.experiment) tol = k > 0 ? 0.50 : 0.05;
+    if (meta.experiment) tol = k > 0 ? 0.10 : 0.05;
     // fig11's uncompensated band is the least converged CVODE band (at an earlier setting it
-    // moved by 4 % over five equally valid solver variants, tests/regression_test.cpp); its
-    // compensated phases move by up to 6 % with kp1 (above).
+    // moved by 4 % over five equally valid solver variants, tests/regression_test.cpp, and its
+    // compensated phases by up to 4.3 % with kp1 at the goal-round setting).
     if (name == "fig11_regulation_d0.001") tol = 0.10;
     EXPECT_NEAR(res.phases[k].max_abs_e1, s.e1[k], tol * s.e1[k]) << s.run << " " << res.phases[k].name;
   }
@@ -88,8 +89,8 @@ TEST_P(Improved, PhaseBandsAndTheCompensationStage) {
   for (int k = 1; k < 3; ++k)
     EXPECT_LT(res.phases[k].max_abs_e1, 0.5 * s.paper[k]) << name << " phase " << res.phases[k].name;
   // The stage lowers the band; 4× where the gap's hysteresis or the tracking motion matters
-  // (fig13's smooth-model regulation: < 0.9×; measured 0.69× at the stored setting, 2.3× and
-  // 5.3× at the two before it).
+  // (fig13's smooth-model regulation: ratio < 0.9; measured 0.45 at the stored setting and
+  // 0.69 at the one before; the two before those lowered it 2.3× and 5.3×).
   EXPECT_LT(res.phases[1].max_abs_e1, (name == "fig13_regulation_d0.01" ? 0.9 : 0.25) * res.phases[0].max_abs_e1) << name;
 }
 

@@ -44,8 +44,8 @@ cmp -s pid.csv whole.csv && { echo "FAIL: the PID study equals the paper control
 check 2 "apply to paper_adrc, backlash_inverse and play_inverse, not to --controller ladrc" bad.csv -- run --controller ladrc --kp1 100 --out bad.csv
 check 2 "--controller must be paper_adrc, ladrc, pid, backlash_inverse, play_inverse or ladrc_play_inverse, got 'lqr'" bad.csv -- run --controller lqr --out bad.csv
 # The improved design: its setting in the spec line, and no second controller or gain with it.
-check 0 "controller=play_inverse width_ratio=0.05869718145" "" -- run "${common[@]}" --improved --out imp.csv
-head -1 imp.csv | grep -q 'kp1=400 kd1=12.35557517 .*controller=play_inverse width_ratio=0.05869718145 kappa=1000 spring_model=1 lambda_e=4.522999.* lambda_x=3.19' || { echo "FAIL: imp.csv spec line"; fails=$((fails + 1)); }
+check 0 "controller=play_inverse width_ratio=0.070806701158229" "" -- run "${common[@]}" --improved --out imp.csv
+head -1 imp.csv | grep -q 'kp1=344.780021621053 kd1=6.03959522826678 .*controller=play_inverse width_ratio=0.070806701158229 kappa=1000 spring_model=1 lambda_e=4.522999.* lambda_x=3.19' || { echo "FAIL: imp.csv spec line"; fails=$((fails + 1)); }
 # The one-count layer is the sampled model's only (the continuous study's line does not name it).
 grep -q encoder_layer imp.csv && { echo "FAIL: the continuous study names the encoder layer"; fails=$((fails + 1)); }
 check 0 "encoder_layer=1" "" -- run "${common[@]}" --improved --model sampled --out imps.csv

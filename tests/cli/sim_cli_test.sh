@@ -181,7 +181,7 @@ w = math.sqrt(406.6530612 + g["kp2"])
 zeta = (3.530612245 + g["kd2"]) / (2 * w)
 assert 40 < w < 89.1, w
 assert abs(zeta - 1.0001) < 2e-4, zeta
-assert g["kp1"] == 400.0 and abs(g["kd1"] - 12.35557517) < 1e-12, g
+assert g["kp1"] == 344.7800216210527 and g["kd1"] == 6.039595228266782, g
 PY
 "$tool" --print-scenario fig12_tracking_d0.01_exp --inner-gains-for-ts 0.00442 --set gains.kd2=99 >inner_set.json
 grep -q '"kd2": 99' inner_set.json || { echo "FAIL: --set did not win over --inner-gains-for-ts"; fails=$((fails + 1)); }

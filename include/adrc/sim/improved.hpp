@@ -5,13 +5,13 @@
 // (play_inverse.spring_model, ψm = −k2/m1·clamp(Δx − p̂, ±d/2) [m/s²]; design 6) and, on a
 // quantized measurement (the sampled emulations' encoder), the observers' switching regularized at
 // one count: φ(e) = e/(|e| + ε), ε = sampled.encoder_resolution [m] (design 9; the CVODE runs keep
-// their tanh). The values were found by the three-parameter robust all-runs round with both on
-// and the goals as the objective,
-// `./scripts/tune_round.sh --all-runs --robust 20 --third-param --goals --only play_inverse_st_spring_layer`
-// (kp1, w/d and the outer damping kd1 of (35); COBYLA, 40 evaluations; objective the p90 over
-// 20 seeded ±10 % plants of the worst last-phase band/goal ratio over the 8 runs, p90 max|u| ≤
-// 10 V), adopted by the rule written before it ran (docs/improved.md, "The goals as the
-// objective"). λ is not tuned:
+// their tanh). The values (the tuner's best point to the last digit) were found by the
+// three-parameter robust all-runs round with both on and issue 11's goals as one objective,
+// `./scripts/tune_round.sh --all-runs --robust 40 --third-param --goals --mc-ratio 2 --only play_inverse_st_spring_layer`
+// (kp1, w/d and the outer damping kd1 of (35); COBYLA, 40 evaluations; objective the worst over
+// the 8 runs of max(nominal band/goal, p95 over 40 seeded ±10 % plants/(2·nominal band)),
+// max|u| ≤ 10 V on the nominal plant and in the draws' p90), adopted by the rule written before
+// it ran (docs/improved.md, "Issue 11's goals as one objective"). λ is not tuned:
 // Levant's rule λ = 1.5·sqrt(c/1.1) from each observer's own c, stated before any result. Every
 // other parameter is the paper run's. Kept apart from adrc/sim/scenario.hpp so that tools which
 // only run the design do not compile the scenario-file machinery.
@@ -32,10 +32,11 @@ struct ImprovedSetting {
   /// fifth session; apply_improved_switching).
   bool encoder_layer;
 };
-// Until 2026-12-18 (fifth session): {397.8725991, 13.30749804, 0.01270592727, 4.523, 3.198, true, false};
+// Until 2026-12-22 (fourteenth session): {400.0, 12.35557517, 0.05869718145, 4.523, 3.198, true, true};
+// until 2026-12-18 (fifth session): {397.8725991, 13.30749804, 0.01270592727, 4.523, 3.198, true, false};
 // until 2026-12-18 (third session): {318.9873985, 8.608743401, 0.02201968395, 4.523, 3.198, false, false}.
 //                                               kp1  kd1          w/d            λe     λx     ψm    layer
-inline constexpr ImprovedSetting kImprovedSetting{400.0, 12.35557517, 0.05869718145, 4.523, 3.198, true, true};
+inline constexpr ImprovedSetting kImprovedSetting{344.7800216210527, 6.039595228266782, 0.07080670115822896, 4.523, 3.198, true, true};
 
 /// The improved design's observer switching on a run with solver settings `s`: the one-count
 /// boundary layer on a quantized measurement (use_encoder_layer), when the setting has it.
