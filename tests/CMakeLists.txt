@@ -92,6 +92,10 @@ add_test(NAME cli.creep_at_rest
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/creep_at_rest_test.sh ${PROJECT_SOURCE_DIR}/scripts/creep_at_rest.py
           ${CMAKE_CURRENT_BINARY_DIR}/cli-creep-at-rest)
 set_tests_properties(cli.creep_at_rest PROPERTIES LABELS cli)
+add_test(NAME cli.stage_windows
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/stage_windows_test.sh ${PROJECT_SOURCE_DIR}/scripts/stage_windows.py
+          ${CMAKE_CURRENT_BINARY_DIR}/cli-stage-windows)
+set_tests_properties(cli.stage_windows PROPERTIES LABELS cli)
 add_test(NAME cli.mc_goals
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mc_goals_test.sh ${PROJECT_SOURCE_DIR}/scripts/mc_goals.py
           ${CMAKE_CURRENT_BINARY_DIR}/cli-mc-goals)
