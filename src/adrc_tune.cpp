@@ -3,7 +3,7 @@
 //   adrc-tune SCENARIO.json [SCENARIO.json ...] --param KEY=LO:HI [--param ...] --out DIR
 //             [--u-max V] [--algorithm cobyla|bobyqa|neldermead|sbplx|direct] [--budget N]
 //             [--xtol X] [--robust N [--spread S]] [--seed S] [--threads K] [--set KEY=VALUE ...]
-//             [--goal NAME=BAND ...] [--stages] [--mc-ratio R]
+//             [--goal NAME=BAND ...] [--stages] [--mc-ratio R] [--progress]
 //
 // Objective (stated in every output): the worst, over the given scenarios, of the last phase's
 // band max|e1| [m] (the reproduction's metric and window); with --u-max, subject to the worst
@@ -27,6 +27,8 @@
 // applies to the nominal runs. summary.json adds each scenario's b0, p95 and p95/b0 at the best.
 // Each tuned key must be a number key of the scenario table (adrc-sim --list-keys) that takes
 // effect in every scenario; the search starts from the first scenario's value of each key.
+// --progress prints one line per evaluation on stderr (number, objective, max|u|, seconds so far),
+// flushed, also when stderr is not a terminal (a terminal otherwise gets one rewritten line).
 // Runs on all cores (--threads). The same scenarios, keys, bounds, budget and seed give the same
 // result.
 //
@@ -42,6 +44,7 @@
 #include <adrc/sim/tuner.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -177,7 +180,7 @@ int main(int argc, char** argv) {
   double u_max = 0, xtol = 1e-4, spread = 0.1;
   long budget = 100, robust = 0, seed = 1;
   unsigned threads = 0;
-  bool stages = false;
+  bool stages = false, progress = false;
   double mc_ratio = 0;
   app.add_option("scenario", files, "scenario files (JSON; adrc-sim --print-scenario NAME writes one)")->required();
   app.add_option("--param", params, "a number key to tune and its bounds, KEY=LO:HI (repeatable)")->required()->type_name("KEY=LO:HI");
@@ -201,6 +204,8 @@ int main(int argc, char** argv) {
   app.add_option("--mc-ratio", mc_ratio, "R > 0, with --robust and --goal: the objective is the worst over the scenarios of "
                                        "max(nominal band/goal, p95 of the draws' bands/(R * nominal band)) [1], issue 11's goals as one number")
       ->check(CLI::PositiveNumber);
+  app.add_flag("--progress", progress, "one line per evaluation on stderr (its number, objective, max|u| and the seconds since the "
+                                       "search began), also when stderr is not a terminal, e.g. a long round's log");
   app.footer("Exit codes: 0 success; 2 bad usage or input; 3 no candidate met the constraints; 1 other errors (I/O).");
   try {
     app.parse(argc, argv);
@@ -269,7 +274,10 @@ int main(int argc, char** argv) {
       }
       return s;
     };
-    const bool tty = ::isatty(STDERR_FILENO) != 0;
+    // On a terminal without --progress: one line rewritten per evaluation. With --progress: one
+    // full line each, flushed, so that a redirected long round shows how far it is.
+    const bool tty = !progress && ::isatty(STDERR_FILENO) != 0;
+    const auto search_start = std::chrono::steady_clock::now();
     const std::string printed_unit = goals.empty() ? "m" : std::string("(") + unit + ")";
     long count = 0;
     // g_u of every evaluation in order, also without --u-max (then it is max|u| itself); a failed
@@ -349,7 +357,14 @@ int main(int argc, char** argv) {
       v.constraints.assign(static_cast<std::size_t>(opt.constraints), 0.0);
       if (u_index >= 0) v.constraints[static_cast<std::size_t>(u_index)] = u_value;
       if (stage_index >= 0) v.constraints[static_cast<std::size_t>(stage_index)] = stage_value;
-      if (tty) std::fprintf(stderr, "\r  evaluation %ld: objective %.4g %s   ", ++count, v.objective, printed_unit.c_str());
+      ++count;
+      if (tty) std::fprintf(stderr, "\r  evaluation %ld: objective %.4g %s   ", count, v.objective, printed_unit.c_str());
+      if (progress) {
+        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - search_start).count();
+        std::fprintf(stderr, "adrc-tune: evaluation %ld of %ld: objective %.6g %s, max|u| %.4g V, %.1f s\n", count, budget,
+                     v.objective, printed_unit.c_str(), u_worst, elapsed);
+        std::fflush(stderr);
+      }
       return v;
     };
     std::vector<adrc::sim::TuneParameter> boxes;

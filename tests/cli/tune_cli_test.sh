@@ -50,6 +50,26 @@ PY
 check 0 "best (evaluation" -- ladrc.json "${short[@]}" --param ladrc.omega_c=10:30 --param ladrc.omega_ci=60:120 \
   --budget 6 --out b
 cmp -s <(cut -d, -f1-5 a/history.csv) <(cut -d, -f1-5 b/history.csv) || { echo "FAIL: the same search gave another history"; fails=$((fails + 1)); }
+# --progress: one flushed line per evaluation on stderr, a file here (not a terminal), each with
+# its number, the budget and the objective that history.csv records for that evaluation.
+mkdir -p p
+check 0 "adrc-tune: evaluation 3 of 3: objective" -- ladrc.json "${short[@]}" --param ladrc.omega_c=10:30 --budget 3 \
+  --progress --out p
+/usr/bin/python3 - err.txt p/history.csv <<'PY' || fails=$((fails + 1))
+import csv, re, sys
+lines = [l for l in open(sys.argv[1]) if l.startswith("adrc-tune: evaluation")]
+rows = list(csv.DictReader(open(sys.argv[2])))
+assert len(lines) == len(rows) == 3, (lines, len(rows))
+for i, (l, r) in enumerate(zip(lines, rows), 1):
+    m = re.match(r"adrc-tune: evaluation (\d+) of 3: objective (\S+) m, max\|u\| (\S+) V, (\S+) s$", l.strip())
+    assert m and int(m.group(1)) == i, l
+    want = float(r["objective [m]"])
+    assert abs(float(m.group(2)) - want) <= 1e-5 * want, (l, want)
+    assert float(m.group(4)) >= 0, l
+PY
+# Without --progress a file gets no evaluation lines.
+check 0 "best (evaluation" -- ladrc.json "${short[@]}" --param ladrc.omega_c=10:30 --budget 2 --out p
+grep -q "evaluation 1" err.txt && { echo "FAIL: evaluation lines without --progress"; fails=$((fails + 1)); }
 # Robust mode: the p90 over seeded plant draws, stated in the summary; repeatable.
 check 0 "objective: p90 over 3 plant draws" -- ladrc.json "${short[@]}" --param ladrc.omega_c=10:30 --robust 3 --budget 2 --out b
 grep -q '"robust_draws": 3' b/summary.json || { echo "FAIL: robust summary"; fails=$((fails + 1)); }
