@@ -111,7 +111,8 @@
 #                            boxes; with --third-param the inverse's play_inverse.width_ratio
 #                            [0.01, 0.5] (the play-inverse rows' key and box) is its third, in
 #                            place of the ladrc row's omega_o. --model-gap does not apply to it.
-# Each controller's adrc-tune outputs and history.png go to <out>/<controller>/, the round's
+# Each controller's adrc-tune outputs and history.png go to <out>/<controller>/ (its per-evaluation
+# lines, adrc-tune --progress, to <out>/<controller>/progress.txt as the round runs), the round's
 # table to <out>/table.md, every tuned setting on every run of the round to <out>/per_run.md.
 # A few minutes on 2 cores (the all-runs round ≈ 8 min).
 set -euo pipefail
@@ -357,7 +358,10 @@ for c in $controllers; do
   echo "tune_round: $c"
   rc=0
   # shellcheck disable=SC2086
-  "$tune" "${files[@]}" ${params[$c]} --u-max "$u_max" --budget "$budget" --algorithm "$algorithm" "${goal_args[@]}" "${stage_args[@]}" "${robust_args[@]}" "${mc_args[@]}" --out "$d" >"$d/log.txt" || rc=$?
+  "$tune" "${files[@]}" ${params[$c]} --u-max "$u_max" --budget "$budget" --algorithm "$algorithm" "${goal_args[@]}" "${stage_args[@]}" "${robust_args[@]}" "${mc_args[@]}" --progress --out "$d" >"$d/log.txt" 2>"$d/progress.txt" || rc=$?
+  # The per-evaluation lines stay in progress.txt (tail -f it during a long round); anything
+  # else the tuner said on stderr (an error, "no candidate met the constraints") is passed on.
+  grep -v '^adrc-tune: evaluation ' "$d/progress.txt" >&2 || true
   [ "$rc" -eq 0 ] || [ "$rc" -eq 3 ] || { cat "$d/log.txt"; exit "$rc"; }
   /usr/bin/python3 scripts/tune_plot.py "$d" >/dev/null
   /usr/bin/python3 - "$d" "$c" "$u_max" >>"$out/table.md" <<'PY'

@@ -213,5 +213,17 @@ grep -q "worst stage change" "$work/stages/table.md" 2>/dev/null || fail "--stag
 ADRC_SIM="$sim" ADRC_TUNE="$work/record_tuner.sh" bash "$script" --no-build --all-runs --only ladrc \
   --out "$work/nostages" >/dev/null 2>&1
 ! grep -q -x -e --stages "$work/tuner_args.txt" 2>/dev/null || fail "--stages handed to the tuner without the option"
+# Every row's tuner runs with --progress; its evaluation lines go to the row's progress.txt, and
+# anything else it prints on stderr reaches the script's stderr.
+grep -q -x -e --progress "$work/tuner_args.txt" 2>/dev/null || fail "--progress was not handed to the tuner"
+printf '#!/usr/bin/env bash\necho "adrc-tune: evaluation 1 of 1: objective 1 m, max|u| 1 V, 0.0 s" >&2\necho "adrc-tune: error: stand-in" >&2\nexit 1\n' \
+  >"$work/progress_tuner.sh"
+chmod +x "$work/progress_tuner.sh"
+err=$(ADRC_SIM="$sim" ADRC_TUNE="$work/progress_tuner.sh" bash "$script" --no-build --all-runs --only ladrc \
+  --out "$work/progress" 2>&1 >/dev/null)
+grep -q -x "adrc-tune: evaluation 1 of 1: objective 1 m, max|u| 1 V, 0.0 s" "$work/progress/ladrc/progress.txt" 2>/dev/null ||
+  fail "the evaluation line is not in the row's progress.txt"
+[[ $err == *"adrc-tune: error: stand-in"* ]] || fail "the tuner's error did not reach stderr: '$err'"
+[[ $err == *"evaluation 1 of 1"* ]] && fail "an evaluation line reached stderr: '$err'"
 [[ $fails == 0 ]] && echo "tune_round: all checks passed" || echo "$fails failure(s)"
 exit $((fails != 0))
