@@ -152,6 +152,12 @@ TEST(PlayInverseLadrc, OptionsItDoesNotReadAndABadSwitchTimeAreRefusedByName) {
   p.gap_rate = 1.0;
   expect_error(p, 0.0, "gap_rate");
   p = {};
+  p.outer_gap_ref = 0.001;  // design 16's options act on the cascade's (35), which LADRC has not
+  expect_error(p, 0.0, "outer_gap_ref");
+  p = {};
+  p.deflection_limit = 0.005;
+  expect_error(p, 0.0, "deflection_limit");
+  p = {};
   p.width_ratio = -0.1;
   expect_error(p, 0.0, "width_ratio");
   expect_error({}, std::numeric_limits<double>::quiet_NaN(), "inverse_on");

@@ -344,6 +344,99 @@ TEST(PlayInverseModel, OptionsThatCannotWorkTogetherAreNamed) {
   expect_named(p, "residual_at_rest");
 }
 
+// Design 16 (docs/improved.md): the outer gains scaled by the crossing time, kp1·d_ref/d and
+// kd1·√(d_ref/d), by hand on the asymmetric plant (d = 2 mm, d_ref = 0.5 mm: kp1 140 → 35,
+// kd1 4.3 → 2.15, the inner gains untouched), in both forms and through cast().
+TEST(PlayInverseDesign16, OuterGainsScaleByTheCrossingTimeByHand) {
+  const adrc::ClosedLoopConfig<double> c = adrc_test::asymmetric_config({adrc::Switching::Tanh, 1e-4});
+  adrc::PlayInverseParameters p{0.1, 700.0};
+  p.outer_gap_ref = 0.0005;
+  const adrc::PlayInverseAdrc<double> scaled(c.nominal, c.gains, c.observer, c.filter, c.phi, {}, p);
+  EXPECT_NEAR(scaled.paper().cascade().gains().kp1, 35.0, 1e-12);
+  EXPECT_NEAR(scaled.paper().cascade().gains().kd1, 2.15, 1e-12);
+  EXPECT_DOUBLE_EQ(scaled.paper().cascade().gains().kp2, 6900.0);
+  EXPECT_DOUBLE_EQ(scaled.paper().cascade().gains().kd2, 163.0);
+  const auto z = state(0.0004);
+  const adrc::Measurement<double> y{0.0011, 0.0052};
+  const double e1 = y.y2 - kRef.r, e2 = z(adrc::PaperAdrc<double>::kX4Hat) - kRef.rd;
+  const double x1r0 =
+      0.42 / 69.5 * (69.5 / 0.42 * kRef.r + 2.13 / 0.42 * kRef.rd + kRef.rdd - 35.0 * e1 - 2.15 * e2);  // (35)
+  EXPECT_NEAR(scaled.signals(5.0, z, y, kRef).x1r, x1r0, 1e-15);  // before the inverse's time
+  // The same controller built with the scaled gains and no scaling gives the same u and rates.
+  adrc::ControllerGains<double> g = c.gains;
+  g.kp1 = 35.0;
+  g.kd1 = 2.15;
+  const adrc::PlayInverseAdrc<double> direct(c.nominal, g, c.observer, c.filter, c.phi, {},
+                                             adrc::PlayInverseParameters{0.1, 700.0});
+  const adrc::PlayInverseAdrc<double> unscaled = make();
+  for (double t : {5.0, 30.0, 45.0}) {
+    const auto a = scaled.evaluate(t, z, y, kRef), b = direct.evaluate(t, z, y, kRef);
+    EXPECT_NEAR(a.u, b.u, 1e-11) << t;
+    for (int i = 0; i < 10; ++i) EXPECT_NEAR(a.zdot(i), b.zdot(i), 1e-9) << i << " t " << t;
+    EXPECT_NEAR(scaled.discretize(1e-4).step(t, z, y, kRef).u, direct.discretize(1e-4).step(t, z, y, kRef).u, 1e-11);
+    EXPECT_GT(std::abs(a.u - unscaled.evaluate(t, z, y, kRef).u), 1e-3) << t;  // the scaling does act
+  }
+  // cast() rebuilds from the gains as given: scaled once, not twice.
+  EXPECT_NEAR(scaled.cast<double>().paper().cascade().gains().kp1, 35.0, 1e-12);
+  EXPECT_NEAR(scaled.cast<double>().evaluate(30.0, z, y, kRef).u, scaled.evaluate(30.0, z, y, kRef).u, 1e-12);
+  // At d_ref = d the gains are the given ones.
+  p.outer_gap_ref = c.nominal.d;
+  const adrc::PlayInverseAdrc<double> same(c.nominal, c.gains, c.observer, c.filter, c.phi, {}, p);
+  EXPECT_NEAR(same.paper().cascade().gains().kp1, 140.0, 1e-12);
+  EXPECT_NEAR(same.paper().cascade().gains().kd1, 4.3, 1e-12);
+}
+
+// Design 16's deflection bound: x1r0 is clamped to x3 ± L before the inverse, by hand, with the
+// demand beyond +L, inside and beyond −L, before and after the inverse's time and in the sampled
+// form; the inner law (36) then sees the bounded x1r.
+TEST(PlayInverseDesign16, DeflectionDemandIsBoundedBeforeTheInverseByHand) {
+  const adrc::ClosedLoopConfig<double> c = adrc_test::asymmetric_config({adrc::Switching::Tanh, 1e-4});
+  adrc::PlayInverseParameters p{0.1, 700.0};
+  p.deflection_limit = 0.003;
+  const adrc::PlayInverseAdrc<double> bounded(c.nominal, c.gains, c.observer, c.filter, c.phi, {}, p);
+  const adrc::PlayInverseAdrc<double> free = make();
+  const double d = 0.002, w = d / 10, L = 0.003, p_hat = 0.0004;
+  const auto z = state(p_hat);
+  int clamped = 0;
+  for (double x3 : {-0.02, 0.0052, 0.03}) {
+    const adrc::Measurement<double> y{0.0011, x3};
+    const double x1r0 = unshifted(free, z, y);
+    const double lim = std::clamp(x1r0, x3 - L, x3 + L);
+    if (std::abs(lim - x1r0) > 1e-3) ++clamped;
+    EXPECT_NEAR(bounded.signals(5.0, z, y, kRef).x1r, lim, 1e-15) << x3;
+    EXPECT_NEAR(bounded.signals(30.0, z, y, kRef).x1r, lim + d / 2 * std::tanh((lim - x3 + p_hat) / w), 1e-15) << x3;
+    EXPECT_NEAR(bounded.discretize(1e-4).signals(5.0, z, y, kRef).x1r, lim, 1e-15) << x3;
+    if (std::abs(lim - x1r0) < 1e-15) {  // inside the bound: the same controller
+      EXPECT_DOUBLE_EQ(bounded.evaluate(30.0, z, y, kRef).u, free.evaluate(30.0, z, y, kRef).u);
+    } else {  // (36) with the bounded x1r: u moves by m1/ka·((k1 + k2)/m1 + kp2)·Δx1r
+      const double dx = lim - x1r0;
+      const double du = 0.55 / 1.31 * ((c.nominal.k1 + 69.5) / 0.55 + 6900.0) * dx;
+      EXPECT_NEAR(bounded.evaluate(5.0, z, y, kRef).u - free.evaluate(5.0, z, y, kRef).u, du, 1e-9) << x3;
+    }
+  }
+  EXPECT_EQ(clamped, 2);  // the two outer cases bind, the middle one does not
+}
+
+TEST(PlayInverseDesign16, BadOptionsAreNamed) {
+  const adrc::ClosedLoopConfig<double> c = adrc_test::asymmetric_config({adrc::Switching::Tanh, 1e-4});
+  auto expect_named = [&](adrc::PlayInverseParameters p, const std::string& key) {
+    try {
+      adrc::PlayInverseAdrc<double>(c.nominal, c.gains, c.observer, c.filter, c.phi, {}, p);
+      FAIL() << key;
+    } catch (const adrc::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  };
+  for (double bad : {-1e-3, std::nan("")}) {
+    adrc::PlayInverseParameters p{0.1, 700.0};
+    p.outer_gap_ref = bad;
+    expect_named(p, "outer_gap_ref");
+    p = adrc::PlayInverseParameters{0.1, 700.0};
+    p.deflection_limit = bad;
+    expect_named(p, "deflection_limit");
+  }
+}
+
 TEST(PlayInverse, BadParametersAreNamed) {
   EXPECT_THROW(make(-0.1), adrc::invalid_argument);
   EXPECT_THROW(make(0.0), adrc::invalid_argument);

@@ -78,6 +78,9 @@ struct PlayModelInput {
   Scalar deflection_hat = Scalar(0);
   /// d̂/d of an inverse with an online gap estimate [–]; 1 = the nominal gap.
   Scalar gap_scale = Scalar(1);
+  /// Bound L on the outer loop's deflection demand |x1r0 − x3| before the inverse [m]; 0 = none
+  /// (adrc/play_inverse_adrc.hpp, deflection_limit).
+  double deflection_limit = 0.0;
   /// ψm [m/s²]: the modelled part of Ψ, the spring-2 force the linear model of (36) and (27)
   /// misses, −k2/m1·(Δx − p̂) (adrc/play_inverse_adrc.hpp); 0 = none (the paper).
   Scalar spring_correction = Scalar(0);
@@ -152,6 +155,11 @@ class CascadedController {
     out.e1 = in.y2 - in.ref.r;
     out.e2_hat = in.x4_hat - in.ref.rd;
     out.x1r = virtual_reference(in.ref, out.e1, out.e2_hat, comp.gamma && !in.play.omit_gamma ? in.gamma_hat : Scalar(0));
+    if (in.play.deflection_limit > 0.0) {  // a nested saturation of the outer loop's demand
+      const Scalar lim = static_cast<Scalar>(in.play.deflection_limit);
+      if (out.x1r > in.y2 + lim) out.x1r = in.y2 + lim;
+      if (out.x1r < in.y2 - lim) out.x1r = in.y2 - lim;
+    }
     if (inverse_.enabled() && comp.inverse) {
       using std::tanh;
       out.x1r += p_.d * in.play.gap_scale / Scalar(2) *

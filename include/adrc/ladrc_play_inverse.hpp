@@ -173,6 +173,10 @@ class PlayInverseLadrc {
     if (p.gap_rate != d.gap_rate) refuse("gap_rate", p.gap_rate, "gap-estimate adaptation rate [1/s]");
     if (p.gap_bound != d.gap_bound) refuse("gap_bound", p.gap_bound, "gap-estimate bound [-]");
     if (p.gap_until != d.gap_until) refuse("gap_until", p.gap_until, "gap-estimate freeze time [s]");
+    if (p.outer_gap_ref != d.outer_gap_ref)
+      refuse("outer_gap_ref", p.outer_gap_ref, "gap at which the cascade's kp1, kd1 are given [m]");
+    if (p.deflection_limit != d.deflection_limit)
+      refuse("deflection_limit", p.deflection_limit, "bound on the cascade's deflection demand [m]");
   }
 
  private:

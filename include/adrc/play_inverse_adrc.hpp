@@ -61,6 +61,22 @@
 // (ṙ and r̈ never vanish together); on a smooth pulse it switches at the transitions' starts
 // and ends, which SmoothPulseReference::edges() reports, so u is continuous between events.
 //
+// Crossing-time scaling of the outer gains (optional, outer_gap_ref > 0; off by default;
+// docs/improved.md, design 16). Crossing the gap moves m1 over d while spring 2's force is held:
+// at an acceleration a that the voltage leaves, that takes τ = 2·√(d/a) [s], a delay in the outer
+// loop. Keeping ωn1·τ and ζ1 the same at every gap gives ωn1 ∝ d^(−1/2), i.e.
+//   kp1(d) = kp1·d_ref/d [1/s²],  kd1(d) = kd1·√(d_ref/d) [1/s],   d_ref = outer_gap_ref [m],
+// with gains.kp1, gains.kd1 the gains at the gap d_ref and d the nominal gap. One setting then
+// serves both gaps of the paper's runs. Why: within a ±3 V command limit the d = 0.01 m
+// emulations need an outer loop slow against the crossing (ωn1 ≈ 6 rad/s), and the d = 1 mm runs
+// need the fast one (ωn1 ≈ 19 rad/s).
+// Deflection-demand bound (optional, deflection_limit L > 0 [m]; off by default). Before the
+// inverse, x1r0 ← clamp(x1r0, x3 − L, x3 + L): the outer loop asks spring 2 for at most k2·L.
+// This is a nested saturation (Teel 1992). Under a command limit, a large outer error otherwise
+// becomes a demand that the limited inner loop follows late, and the cascade can fall into a
+// cycle of centimetres (measured in docs/improved.md). Rule: L = 2 × the largest deflection that
+// the paper's references' feedforward asks for, max|m2·r̈ + b2·ṙ|/k2 = 2.49e-3 m (the smooth
+// 1 cm pulse in 0.5 s; the sine needs 2.45e-4 m), so L = 5e-3 m.
 // Online gap estimate (optional, gap_rate γ > 0; off by default). Observer (28)'s drift is
 // k2/m2·(x1 − x3), so with m2·ẍ3 = −k2·p − b2·ẋ3 its filtered injection is
 // Γ̂ ≈ k2/m2·(Δx − p) − b2/m2·ẋ3, and
@@ -80,6 +96,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <string>
 #include <vector>
@@ -114,6 +131,12 @@ struct PlayInverseParameters {
   double residual_filter_ratio = 1.0;
   /// With gamma_residual: the rest enters (35) only while ṙ = r̈ = 0 (header comment).
   bool residual_at_rest = false;
+  /// d_ref [m]: gains.kp1 and gains.kd1 are the outer gains at this gap, scaled to the nominal
+  /// gap by the crossing time (header comment), >= 0; 0 = off (the gains as given).
+  double outer_gap_ref = 0.0;
+  /// L [m]: the outer loop's deflection demand |x1r0 − x3| is clamped to L before the inverse
+  /// (header comment), >= 0; 0 = none (rule 5e-3 when on).
+  double deflection_limit = 0.0;
 
   void validate() const {
     detail::require_positive("PlayInverseParameters", "width_ratio", width_ratio, "inverse smoothing width w/d [-]");
@@ -123,6 +146,10 @@ struct PlayInverseParameters {
     if (!(gap_bound > 0.0 && gap_bound < 1.0))
       detail::fail("PlayInverseParameters", "gap_bound", gap_bound, "gap-estimate bound beta [-]", "in (0, 1)");
     detail::require_nonnegative("PlayInverseParameters", "gap_until", gap_until, "gap-estimate freeze time [s], 0 = none");
+    detail::require_nonnegative("PlayInverseParameters", "outer_gap_ref", outer_gap_ref,
+                                "gap at which kp1, kd1 are given [m], 0 = off");
+    detail::require_nonnegative("PlayInverseParameters", "deflection_limit", deflection_limit,
+                                "bound on the outer deflection demand [m], 0 = none");
     detail::require_positive("PlayInverseParameters", "residual_filter_ratio", residual_filter_ratio,
                              "residual Gamma_hat filter cut-off over omega_c [-]");
     if (residual_filter_ratio != 1.0 && !gamma_residual)
@@ -137,6 +164,18 @@ struct PlayInverseParameters {
   }
   /// w = (w/d)·σ·d [m] for a nominal gap d [m].
   double width(double d) const { return width_ratio * (gap_scale * d); }
+  /// The outer gains the controller uses at the nominal gap d [m]: kp1·d_ref/d and
+  /// kd1·√(d_ref/d) with outer_gap_ref = d_ref > 0 (header comment); `gains` as given when off.
+  template <typename Scalar>
+  ControllerGains<Scalar> outer_gains(const ControllerGains<Scalar>& gains, double d) const {
+    if (!(outer_gap_ref > 0.0)) return gains;
+    detail::require_positive("PlayInverseParameters::outer_gains", "d", d, "nominal gap [m]");
+    ControllerGains<Scalar> g = gains;
+    const double ratio = outer_gap_ref / d;
+    g.kp1 = gains.kp1 * Scalar(ratio);
+    g.kd1 = gains.kd1 * Scalar(std::sqrt(ratio));
+    return g;
+  }
 };
 
 template <typename Scalar_ = double>
@@ -160,7 +199,8 @@ class PlayInverseAdrc {
                   const PlayInverseParameters& p = {})
       : p_((p.validate(), p)),
         schedule_(schedule),
-        adrc_(nominal, gains, observer, filter, phi, inner_schedule(schedule, p),
+        gains_(gains),
+        adrc_(nominal, p.outer_gains(gains, detail::value_of(nominal.d)), observer, filter, phi, inner_schedule(schedule, p),
               BacklashInverse{p.width(detail::value_of(nominal.d))}, 1.0,
               p.gamma_residual ? p.residual_filter_ratio : 1.0),
         half_gap_(Scalar(p.gap_scale) * nominal.d / Scalar(2)),
@@ -231,7 +271,7 @@ class PlayInverseAdrc {
   template <typename T>
   PlayInverseAdrc<T> cast() const {
     const PaperAdrc<T> a = adrc_.template cast<T>();
-    return PlayInverseAdrc<T>(a.nominal(), a.cascade().gains(), a.observer_gains(), a.filter_parameters(), a.phi(),
+    return PlayInverseAdrc<T>(a.nominal(), gains_.template cast<T>(), a.observer_gains(), a.filter_parameters(), a.phi(),
                               schedule_, p_);
   }
 
@@ -297,6 +337,7 @@ class PlayInverseAdrc {
     m.omit_gamma = p_.residual_at_rest && !(detail::value_of(ref.rd) == 0.0 && detail::value_of(ref.rdd) == 0.0);
     m.deflection_hat = p;
     m.gap_scale = gap_ratio(h);
+    m.deflection_limit = p_.deflection_limit;
     if (p_.spring_model || p_.gamma_residual) {
       const Scalar q = std::min(h, std::max(Scalar(-h), Scalar(y.y2 - y.y1 - p)));
       if (p_.spring_model) m.spring_correction = -k2_m1_ * q;
@@ -339,6 +380,7 @@ class PlayInverseAdrc {
 
   PlayInverseParameters p_;
   CompensationSchedule schedule_;
+  ControllerGains<Scalar> gains_;  // as given (kp1, kd1 at outer_gap_ref when it is on); adrc_ has the scaled ones
   PaperAdrc<Scalar> adrc_;
   Scalar half_gap_;          // the model's half gap σ·d/2 [m] (the estimate's centre)
   Scalar nominal_half_gap_;  // d/2 [m]

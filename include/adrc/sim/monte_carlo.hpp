@@ -138,6 +138,14 @@ struct MonteCarloSpec {
         line += buf;
         if (pi.residual_at_rest) line += " residual_at_rest=1";
       }
+      if (pi.outer_gap_ref > 0.0) {
+        std::snprintf(buf, sizeof buf, " outer_gap_ref=%.15g", pi.outer_gap_ref);
+        line += buf;
+      }
+      if (pi.deflection_limit > 0.0) {
+        std::snprintf(buf, sizeof buf, " deflection_limit=%.15g", pi.deflection_limit);
+        line += buf;
+      }
     }
     if (controller.kind == ControllerKind::BacklashInverse &&
         controller.inverse_width_ratio != ControllerSpec{}.inverse_width_ratio) {  // not the rule's

@@ -416,6 +416,9 @@ inline void baseline_parameter_fields(JsonWriter& w, const ControllerSpec& c, co
     w.field("spring_model", c.play_inverse.spring_model).field("gamma_residual", c.play_inverse.gamma_residual);
     w.field("residual_filter_ratio", c.play_inverse.residual_filter_ratio)
         .field("residual_at_rest", c.play_inverse.residual_at_rest);
+    // Design 16's options: the crossing-time scaling of the outer gains (and the gains it gives
+    // at this run's nominal gap) and the bound on the deflection demand.
+    w.field("outer_gap_ref", c.play_inverse.outer_gap_ref).field("deflection_limit", c.play_inverse.deflection_limit);
   }
   if (c.kind == ControllerKind::BacklashInverse)
     w.field("inverse_width", c.inverse_width_ratio * nominal.d)
@@ -497,6 +500,10 @@ inline std::string summary_json(const RunResult& r) {
   w.key("controller").begin_object();
   w.field("kind", to_string(r.controller.kind));
   baseline_parameter_fields(w, r.controller, c.nominal);
+  if (r.controller.kind == ControllerKind::PlayInverse) {  // the outer gains (35) uses at this nominal gap
+    const ControllerGains<double> g = r.controller.play_inverse.outer_gains(c.gains, c.nominal.d);
+    w.field("outer_kp1", g.kp1).field("outer_kd1", g.kd1);
+  }
   w.end_object();
   if (has_paper_cascade(r.controller.kind)) {
     w.key("gains").begin_object();

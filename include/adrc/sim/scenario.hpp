@@ -590,6 +590,10 @@ const std::vector<ScenarioKey>& scenario_keys() {
                        [](Scenario& s) -> bool& { return s.controller.play_inverse.residual_at_rest; }));
       play_key(number("play_inverse.residual_filter_ratio", "-", "with gamma_residual: the Gamma_hat filter's cut-off over omega_c (rule 0.1); 1 = the Psi_hat filter's",
                       C::Positive, [](Scenario& s) -> double& { return s.controller.play_inverse.residual_filter_ratio; }));
+      play_key(number("play_inverse.outer_gap_ref", "m", "gains.kp1 and gains.kd1 are the outer gains at this gap; the controller uses kp1*ref/d and kd1*sqrt(ref/d) at its nominal gap d (crossing-time scaling); 0 = off",
+                      C::NonNegative, [](Scenario& s) -> double& { return s.controller.play_inverse.outer_gap_ref; }));
+      play_key(number("play_inverse.deflection_limit", "m", "bound L on the outer loop's deflection demand |x1r0 - x3| before the inverse (nested saturation; rule 5e-3 when on); 0 = none",
+                      C::NonNegative, [](Scenario& s) -> double& { return s.controller.play_inverse.deflection_limit; }));
       play_key(number("play_inverse.gap_rate", "1/s", "adaptation rate of the online gap estimate from q = m2/k2*Gamma_hat + b2/k2*x4_hat; 0 = off (rule 1)",
                       C::NonNegative, [](Scenario& s) -> double& { return s.controller.play_inverse.gap_rate; }));
       play_key(number("play_inverse.gap_bound", "-", "the gap estimate stays within (1 +- bound)*gap_scale*d, in (0, 1) (rule 0.2)",
