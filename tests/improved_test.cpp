@@ -151,4 +151,38 @@ TEST(ImprovedOptions, ResidualAtRestActsOnlyWhereTheReferenceMoves) {
   EXPECT_GT(after, 1e-6);
 }
 
+
+// Design 16's options through the scenario layer (docs/improved.md): outer_gap_ref = 1 mm on a
+// d = 10 mm run is the same loop as the gains kp1/10, kd1/√10 given directly (CVODE, 1 s with the
+// switches moved to 0.2 s and 0.4 s); a deflection bound far above any demand changes nothing,
+// and a bound of 0.1 mm changes u.
+TEST(ImprovedOptions, Design16ScalesTheOuterGainsByTheRunsGapAndBoundsTheDemand) {
+  auto run = [](double kp1, double kd1, double gap_ref, double limit) {
+    adrc::sim::Scenario s = adrc::sim::named_scenario("fig09_tracking_d0.01_improved");
+    s.schedule.gamma_on = 0.2;
+    s.schedule.psi_on = 0.4;
+    s.simulation.t_final = 1.0;
+    s.gains.kp1 = kp1;
+    s.gains.kd1 = kd1;
+    s.controller.play_inverse.outer_gap_ref = gap_ref;
+    s.controller.play_inverse.deflection_limit = limit;
+    adrc::sim::RunOutput out;
+    return adrc::sim::run_scenario(s, out).rows;
+  };
+  auto largest_difference = [](const auto& a, const auto& b) {
+    EXPECT_EQ(a.size(), b.size());
+    double m = 0.0;
+    for (std::size_t k = 0; k < std::min(a.size(), b.size()); ++k) m = std::max(m, std::abs(a[k].u - b[k].u));
+    return m;
+  };
+  const auto scaled = run(344.78, 26.0, 0.001, 0.0);
+  const auto direct = run(34.478, 26.0 / std::sqrt(10.0), 0.0, 0.0);
+  const auto unscaled = run(344.78, 26.0, 0.0, 0.0);
+  ASSERT_GT(scaled.size(), 100u);
+  EXPECT_LT(largest_difference(scaled, direct), 1e-6);
+  EXPECT_GT(largest_difference(scaled, unscaled), 1e-2);
+  EXPECT_EQ(largest_difference(run(344.78, 26.0, 0.0, 1.0), unscaled), 0.0);
+  EXPECT_GT(largest_difference(run(344.78, 26.0, 0.0, 1e-4), unscaled), 1e-2);
+}
+
 }  // namespace
