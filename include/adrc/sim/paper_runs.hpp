@@ -416,8 +416,9 @@ inline void baseline_parameter_fields(JsonWriter& w, const ControllerSpec& c, co
     w.field("spring_model", c.play_inverse.spring_model).field("gamma_residual", c.play_inverse.gamma_residual);
     w.field("residual_filter_ratio", c.play_inverse.residual_filter_ratio)
         .field("residual_at_rest", c.play_inverse.residual_at_rest);
-    // Design 16's options: the crossing-time scaling of the outer gains (and the gains it gives
-    // at this run's nominal gap) and the bound on the deflection demand.
+    // Design 16's options: the gap at which kp1, kd1 are given (the crossing-time scaling; the
+    // gains it gives at this run's gap are summary_json's outer_kp1, outer_kd1) and the bound on
+    // the deflection demand.
     w.field("outer_gap_ref", c.play_inverse.outer_gap_ref).field("deflection_limit", c.play_inverse.deflection_limit);
   }
   if (c.kind == ControllerKind::BacklashInverse)
