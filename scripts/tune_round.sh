@@ -75,6 +75,10 @@
 #               met on the nominal plant and every Monte Carlo ratio goal (p95 ≤ R× nominal,
 #               R = 2 in the issue) met over the draws; max|u| is the larger of the nominal runs'
 #               and the draws' p90. (N + 1)·8 simulations per evaluation. Writes <out>_mc<R>/.
+#   --box KEY=LO:HI  every row of the round that tunes KEY searches it in [LO, HI] instead of the
+#               box above (LO < HI, finite); a KEY that no row of the round tunes exits 2. For a
+#               rule that reruns a row whose point ended on a bound (docs/improved.md, "The paper's
+#               ADRC with kp1's box widened"). Writes <out>_box/.
 #   --only C,…  only these rows (a subset of the controllers below, or the variant rows), e.g.
 #               `--only play_inverse`
 #   --out DIR   write the round to DIR instead of the name built from the options (which each
@@ -141,6 +145,7 @@ goals=0
 stages=0
 inner_rule=0
 mc_ratio=
+boxes=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --no-build) build=0 ;;
@@ -180,6 +185,16 @@ while [ $# -gt 0 ]; do
       mc_ratio=$(positive_arg "$1" "${2-}" "ratio")
       shift
       ;;
+    --box)
+      [ $# -ge 2 ] && [[ $2 =~ ^[a-z_0-9]+\.[a-z_0-9]+=[^:=]+:[^:=]+$ ]] ||
+        { echo "tune_round.sh: --box needs KEY=LO:HI (e.g. gains.kp1=5:400), not '${2-}'" >&2; exit 2; }
+      b=${2#*=}
+      /usr/bin/python3 -c 'import math,sys; lo,hi=map(float,sys.argv[1:]); sys.exit(0 if math.isfinite(lo) and math.isfinite(hi) and lo < hi else 1)' \
+        "${b%%:*}" "${b#*:}" 2>/dev/null ||
+        { echo "tune_round.sh: --box $2: the bounds must be finite numbers with LO < HI" >&2; exit 2; }
+      boxes+=("$2")
+      shift
+      ;;
     --only)
       [ $# -ge 2 ] || { echo "tune_round.sh: --only needs a comma-separated list of rows" >&2; exit 2; }
       only=$2
@@ -190,7 +205,7 @@ while [ $# -gt 0 ]; do
       out_override=$2
       shift
       ;;
-    *) echo "tune_round.sh: unknown option $1 (use --no-build, --all-runs, --u-max V, --command-limit V, --robust N, --third-param, --model-gap, --algorithm A, --ts TS, --inner-rule, --goals, --stages, --mc-ratio R, --only C,..., --out DIR)" >&2; exit 2 ;;
+    *) echo "tune_round.sh: unknown option $1 (use --no-build, --all-runs, --u-max V, --command-limit V, --robust N, --third-param, --model-gap, --algorithm A, --ts TS, --inner-rule, --goals, --stages, --mc-ratio R, --box KEY=LO:HI, --only C,..., --out DIR)" >&2; exit 2 ;;
   esac
   shift
 done
@@ -250,6 +265,7 @@ if [ -n "$mc_ratio" ]; then
   out=${out}_mc${mc_ratio}
 fi
 [ "$algorithm" = cobyla ] || out=${out}_${algorithm}
+[ ${#boxes[@]} = 0 ] || out=${out}_box
 [ -z "$out_override" ] || out=$out_override
 controllers="paper_adrc ladrc pid backlash_inverse paper_alpha play_inverse play_inverse_st"
 cascade_variants="play_inverse_st_spring play_inverse_st_slowres play_inverse_st_spring_layer play_inverse_st_spring_layer_slowres play_inverse_st_spring_layer_restres play_inverse_st_spring_layer_lambda play_inverse_st_spring_layer_restres_lambda play_inverse_st_spring_layer_order1"
@@ -260,8 +276,6 @@ if [ -n "$only" ]; then
   done
   controllers=${only//,/ }
 fi
-rm -rf "$out"
-mkdir -p "$out"
 sim=${ADRC_SIM:-build/src/adrc-sim}
 tune=${ADRC_TUNE:-build/src/adrc-tune}
 declare -A params=(
@@ -290,6 +304,22 @@ fi
 for c in play_inverse_st_spring_layer_lambda play_inverse_st_spring_layer_restres_lambda; do
   params[$c]+=" --param observer.lambda_e=0:13.57 --param observer.lambda_x=0:9.594"
 done
+# --box: the rows that tune KEY get [LO, HI] for it.
+for b in "${boxes[@]}"; do
+  key=${b%%=*}
+  found=0
+  for c in $controllers; do
+    new=
+    for w in ${params[$c]}; do
+      [[ $w == "$key="* ]] && { w=$b; found=1; }
+      new+="${new:+ }$w"
+    done
+    params[$c]=$new
+  done
+  [ "$found" = 1 ] || { echo "tune_round.sh: --box: no row of this round tunes $key (rows: $controllers)" >&2; exit 2; }
+done
+rm -rf "$out"
+mkdir -p "$out"
 # Scenario edits of a row beyond its controller's rule (printed into its scenario files).
 st_edits="--set observer.lambda_e=4.523 --set observer.lambda_x=3.198"
 spring_edits="--set play_inverse.spring_model=true"

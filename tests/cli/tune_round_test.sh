@@ -225,5 +225,17 @@ grep -q -x "adrc-tune: evaluation 1 of 1: objective 1 m, max|u| 1 V, 0.0 s" "$wo
   fail "the evaluation line is not in the row's progress.txt"
 [[ $err == *"adrc-tune: error: stand-in"* ]] || fail "the tuner's error did not reach stderr: '$err'"
 [[ $err == *"evaluation 1 of 1"* ]] && fail "an evaluation line reached stderr: '$err'"
+# --box KEY=LO:HI: the rows that tune KEY get that box and every other key keeps its own; malformed
+# or inverted boxes and a key no row of the round tunes exit 2 naming it.
+expect_error "--box needs KEY=LO:HI" --all-runs --only paper_adrc --box gains.kp1
+expect_error "--box needs KEY=LO:HI" --all-runs --only paper_adrc --box gains.kp1=5
+expect_error "--box gains.kp1=400:5: the bounds must be finite numbers with LO < HI" --all-runs --only paper_adrc --box gains.kp1=400:5
+expect_error "--box gains.kp1=5:nan: the bounds must be finite" --all-runs --only paper_adrc --box gains.kp1=5:nan
+expect_error "--box: no row of this round tunes gains.kp1" --all-runs --only ladrc --box gains.kp1=5:400
+rm -f "$work/tuner_args.txt"
+ADRC_SIM="$sim" ADRC_TUNE="$work/record_tuner.sh" bash "$script" --no-build --all-runs --third-param --only paper_adrc \
+  --box gains.kp1=5:400 --out "$work/box" >/dev/null 2>&1
+got=$(grep -A1 -x -e --param "$work/tuner_args.txt" 2>/dev/null | grep -v -x -e --param -e -- | sort | tr '\n' ' ')
+[[ $got == "filter.omega_c=5:200 gains.kd1=1:40 gains.kp1=5:400 " ]] || fail "--box handed the tuner '$got'"
 [[ $fails == 0 ]] && echo "tune_round: all checks passed" || echo "$fails failure(s)"
 exit $((fails != 0))
