@@ -151,7 +151,6 @@ TEST(ImprovedOptions, ResidualAtRestActsOnlyWhereTheReferenceMoves) {
   EXPECT_GT(after, 1e-6);
 }
 
-
 // Design 16's options through the scenario layer (docs/improved.md): outer_gap_ref = 1 mm on a
 // d = 10 mm run is the same loop as the gains kp1/10, kd1/√10 given directly (CVODE, 1 s with the
 // switches moved to 0.2 s and 0.4 s); a deflection bound far above any demand changes nothing,
