@@ -108,6 +108,13 @@
 #   play_inverse_st_spring_layer_order1  play_inverse_st_spring_layer with both filters (34)
 #                            first-order, filter.order = 1 (docs/improved.md, "A first-order
 #                            filter"), the same keys and boxes
+#   play_inverse_st_spring_layer_d18  design 18 (docs/improved.md): play_inverse_st_spring_layer
+#                            with design 16's options (outer_gap_ref = 1 mm, deflection_limit =
+#                            5 mm), the Γ residual at residual_filter_ratio = 0.3, and the
+#                            slew-limited crossing (crossing_accel = 3.6 m/s², crossing_time =
+#                            0.01 s), starting from design 16's rule start kp1 = 344.78,
+#                            kd1 = 26, w/d = 0.03 (at d_ref = 1 mm) instead of the rule's
+#                            defaults; the same keys and boxes. Meant for `--command-limit 3`.
 # and one variant of the LADRC row (docs/improved.md, "LADRC with the play inverse"):
 #   ladrc_play_inverse       LADRC with the improved design's play model and inverse
 #                            (controller.kind = ladrc_play_inverse, adrc/ladrc_play_inverse.hpp)
@@ -268,7 +275,7 @@ fi
 [ ${#boxes[@]} = 0 ] || out=${out}_box
 [ -z "$out_override" ] || out=$out_override
 controllers="paper_adrc ladrc pid backlash_inverse paper_alpha play_inverse play_inverse_st"
-cascade_variants="play_inverse_st_spring play_inverse_st_slowres play_inverse_st_spring_layer play_inverse_st_spring_layer_slowres play_inverse_st_spring_layer_restres play_inverse_st_spring_layer_lambda play_inverse_st_spring_layer_restres_lambda play_inverse_st_spring_layer_order1"
+cascade_variants="play_inverse_st_spring play_inverse_st_slowres play_inverse_st_spring_layer play_inverse_st_spring_layer_slowres play_inverse_st_spring_layer_restres play_inverse_st_spring_layer_lambda play_inverse_st_spring_layer_restres_lambda play_inverse_st_spring_layer_order1 play_inverse_st_spring_layer_d18"
 variants="$cascade_variants ladrc_play_inverse"
 if [ -n "$only" ]; then
   for c in ${only//,/ }; do
@@ -335,6 +342,7 @@ declare -A edits=(
   [play_inverse_st_spring_layer_lambda]="$st_edits $spring_edits"
   [play_inverse_st_spring_layer_restres_lambda]="$st_edits $spring_edits $restres_edits"
   [play_inverse_st_spring_layer_order1]="$st_edits $spring_edits --set filter.order=1"
+  [play_inverse_st_spring_layer_d18]="$st_edits $spring_edits --set play_inverse.gamma_residual=true --set play_inverse.residual_filter_ratio=0.3 --set play_inverse.outer_gap_ref=0.001 --set play_inverse.deflection_limit=0.005 --set play_inverse.crossing_accel=3.6 --set play_inverse.crossing_time=0.01 --set gains.kp1=344.78 --set gains.kd1=26 --set play_inverse.width_ratio=0.03"
 )
 # Edits of one run of a row (after the row's): on the emulations, --ts's sample time and
 # discretization, and the layer variants' one-count boundary layer.

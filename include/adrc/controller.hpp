@@ -91,6 +91,11 @@ struct PlayModelInput {
   /// Leave Γ̃ out of (35) in this evaluation although its switch is on (a Γ̃ residual scheduled
   /// by the reference's motion, adrc/play_inverse_adrc.hpp); false = the switch alone decides.
   bool omit_gamma = false;
+  /// Slew-limited crossing (adrc/play_inverse_adrc.hpp, crossing_accel): the inverse's shift
+  /// across the gap is replaced by the controller's limited state `shift_state` [m]; false = the
+  /// shift as computed.
+  bool shift_limited = false;
+  Scalar shift_state = Scalar(0);
 };
 
 /// What the controller reads in one evaluation.
@@ -113,6 +118,9 @@ struct ControllerOutput {
   Scalar e2_hat;  ///< x̃4 − ṙ [m/s]
   Scalar e3;      ///< x1 − x1r [m]
   Scalar u;       ///< control (36) [V]
+  /// The backlash inverse's shift of x1r [m] as computed (0 when off); with
+  /// PlayModelInput::shift_limited, x1r carries the limited state instead and this is its target.
+  Scalar shift = Scalar(0);
 };
 
 template <typename Scalar = double>
@@ -160,11 +168,13 @@ class CascadedController {
       if (out.x1r > in.y2 + lim) out.x1r = in.y2 + lim;
       if (out.x1r < in.y2 - lim) out.x1r = in.y2 - lim;
     }
+    out.shift = Scalar(0);
     if (inverse_.enabled() && comp.inverse) {
       using std::tanh;
-      out.x1r += p_.d * in.play.gap_scale / Scalar(2) *
-                 tanh((out.x1r - in.y2 + in.play.deflection_hat) / Scalar(inverse_.width));
+      out.shift = p_.d * in.play.gap_scale / Scalar(2) *
+                  tanh((out.x1r - in.y2 + in.play.deflection_hat) / Scalar(inverse_.width));
     }
+    out.x1r += in.play.shift_limited ? in.play.shift_state : out.shift;
     out.e3 = in.y1 - out.x1r;
     const Scalar psi = comp.psi ? Scalar(in.psi_hat + in.play.spring_correction) : Scalar(0);
     out.u = detail::clamp_limit(control(in.y2, out.x1r, out.e3, in.e4_hat, psi), g_.u_limit);

@@ -177,6 +177,10 @@ class PlayInverseLadrc {
       refuse("outer_gap_ref", p.outer_gap_ref, "gap at which the cascade's kp1, kd1 are given [m]");
     if (p.deflection_limit != d.deflection_limit)
       refuse("deflection_limit", p.deflection_limit, "bound on the cascade's deflection demand [m]");
+    if (p.crossing_accel != d.crossing_accel)
+      refuse("crossing_accel", p.crossing_accel, "acceleration of the cascade's slew-limited crossing [m/s^2]");
+    if (p.crossing_time != d.crossing_time)
+      refuse("crossing_time", p.crossing_time, "time constant of the cascade's slew-limited crossing [s]");
   }
 
  private:

@@ -92,6 +92,19 @@
 // gap_until > 0 [s] holds ĥ from that time on (learn, then compensate with a fixed d̂): on the
 // smooth model (4) the contact cluster of |q| = |sat(Δx)| lies below d/2 and an estimate that
 // keeps adapting drifts down with it (measured in docs/improved.md, "Online gap estimate").
+// Slew-limited crossing (optional, crossing_accel a > 0 [m/s²]; off by default; docs/improved.md,
+// design 18). Under a command limit, the inverse's shift s = d/2·tanh(·) jumps by d when the
+// demand changes side, the inner loop saturates, and m1 reaches the far side at speed: the
+// crossing cycle that coexists with the tracking one under ±3 V. The shift that enters x1r is
+// instead the state s̄ [m] (z10), which follows s no faster than the mean speed of a crossing at
+// acceleration a (accelerate over d/2, decelerate over d/2: time 2·√(d/a), mean speed √(a·d)/2):
+//   ds̄/dt = v·tanh((s − s̄)/(v·Tf)),  v = √(a·σ·d)/2 [m/s],  Tf = crossing_time [s] > 0,
+// a first-order lag Tf for small differences and the rate v for large ones, continuous in the
+// state; sampled: one explicit Euler step per sample (ts ≤ Tf, so that it does not overshoot). x1r0, the
+// outer loop's small-signal path, is not delayed. Rule (stated before the rounds): a = 3.6 m/s²,
+// design 16's estimate of what 3 V leaves, (3·ka − k1·|x1|)/m1 at a 1 cm plateau; Tf = 10 ms,
+// about the inner loop's 1/ωn2 = 11.5 ms. The state exists only in the SlewLimited = true form
+// (PlayInverseAdrc<Scalar, true>, 11 states), so that the 10-state form is unchanged.
 #pragma once
 
 #include <Eigen/Core>
@@ -137,6 +150,11 @@ struct PlayInverseParameters {
   /// L [m]: the outer loop's deflection demand |x1r0 − x3| is clamped to L before the inverse
   /// (header comment), >= 0; 0 = none (rule 5e-3 when on).
   double deflection_limit = 0.0;
+  /// a [m/s²]: the inverse's shift is slew-limited to the mean speed √(a·σ·d)/2 of a crossing at
+  /// acceleration a (header comment), >= 0; 0 = off (rule 3.6 when on). Needs the 11-state form.
+  double crossing_accel = 0.0;
+  /// Tf [s]: the slew-limited shift's time constant for small differences, > 0 (rule 0.01).
+  double crossing_time = 0.01;
 
   void validate() const {
     detail::require_positive("PlayInverseParameters", "width_ratio", width_ratio, "inverse smoothing width w/d [-]");
@@ -150,6 +168,10 @@ struct PlayInverseParameters {
                                 "gap at which kp1, kd1 are given [m], 0 = off");
     detail::require_nonnegative("PlayInverseParameters", "deflection_limit", deflection_limit,
                                 "bound on the outer deflection demand [m], 0 = none");
+    detail::require_nonnegative("PlayInverseParameters", "crossing_accel", crossing_accel,
+                                "acceleration of the slew-limited crossing [m/s^2], 0 = off");
+    detail::require_positive("PlayInverseParameters", "crossing_time", crossing_time,
+                             "time constant of the slew-limited crossing [s]");
     detail::require_positive("PlayInverseParameters", "residual_filter_ratio", residual_filter_ratio,
                              "residual Gamma_hat filter cut-off over omega_c [-]");
     if (residual_filter_ratio != 1.0 && !gamma_residual)
@@ -178,14 +200,17 @@ struct PlayInverseParameters {
   }
 };
 
-template <typename Scalar_ = double>
+/// SlewLimited: the form with the slew-limited crossing's state z10 (crossing_accel > 0; header
+/// comment); the 10-state form refuses crossing_accel > 0 and the 11-state one needs it.
+template <typename Scalar_ = double, bool SlewLimited = false>
 class PlayInverseAdrc {
  public:
   using Scalar = Scalar_;
-  static constexpr int kStates = 10;
-  using State = Eigen::Matrix<Scalar, 10, 1>;
+  static constexpr int kStates = SlewLimited ? 11 : 10;
+  using State = Eigen::Matrix<Scalar, kStates, 1>;
   static constexpr int kDeflection = 8;
   static constexpr int kGapHat = 9;
+  static constexpr int kShift = 10;  ///< the slew-limited shift s̄ [m] (SlewLimited only)
 
   static std::vector<std::string> signal_names() {
     return {"x3_hat [m]", "x4_hat [m/s]", "e3_hat [m]", "e4_hat [m/s]", "Gamma_hat [m/s^2]", "Psi_hat [m/s^2]",
@@ -197,7 +222,7 @@ class PlayInverseAdrc {
                   const ObserverGains<Scalar>& observer, const ButterworthParameters<Scalar>& filter,
                   const SwitchingFunction<Scalar>& phi, const CompensationSchedule& schedule,
                   const PlayInverseParameters& p = {})
-      : p_((p.validate(), p)),
+      : p_((p.validate(), check_form(p), p)),
         schedule_(schedule),
         gains_(gains),
         adrc_(nominal, p.outer_gains(gains, detail::value_of(nominal.d)), observer, filter, phi, inner_schedule(schedule, p),
@@ -213,12 +238,13 @@ class PlayInverseAdrc {
   const PaperAdrc<Scalar>& paper() const { return adrc_; }
   const PlayInverseParameters& parameters() const { return p_; }
 
-  ControllerEval<Scalar, 10> evaluate(const Scalar& t, const State& z, const Measurement<Scalar>& y,
+  ControllerEval<Scalar, kStates> evaluate(const Scalar& t, const State& z, const Measurement<Scalar>& y,
                                       const ReferenceSample<Scalar>& ref) const {
     const Scalar p = z(kDeflection);
     const Scalar h = half_gap_hat(z);
-    const PaperAdrcEval<Scalar> e = adrc_.evaluate_all(t, z.template head<8>(), y, ref, model_input(p, y, h, ref));
-    ControllerEval<Scalar, 10> out;
+    const PaperAdrcEval<Scalar> e = adrc_.evaluate_all(t, z.template head<8>(), y, ref, model_input(p, y, h, ref, z));
+    ControllerEval<Scalar, kStates> out;
+    if constexpr (SlewLimited) out.zdot(kShift) = shift_rate(e.ctrl.shift, z(kShift));
     out.u = e.ctrl.u;
     out.zdot.template head<8>() = e.zdot;
     out.zdot(kDeflection) = Scalar(p_.kappa) * exact_dead_zone(Scalar(y.y2 - y.y1 - p), Scalar(Scalar(2) * h));
@@ -229,7 +255,7 @@ class PlayInverseAdrc {
   RecordedSignals<8> signals(const Scalar& t, const State& z, const Measurement<Scalar>& y,
                              const ReferenceSample<Scalar>& ref) const {
     const Scalar h = half_gap_hat(z);
-    return record(adrc_.law(t, z.template head<8>(), y, ref, model_input(z(kDeflection), y, h, ref)), z, z(kDeflection), h);
+    return record(adrc_.law(t, z.template head<8>(), y, ref, model_input(z(kDeflection), y, h, ref, z)), z, z(kDeflection), h);
   }
 
   /// The half-gap estimate ĥ [m] in state z: σ·d/2 + z9, z9 clamped to ±β·σ·d/2 (header comment).
@@ -261,17 +287,18 @@ class PlayInverseAdrc {
     return e;
   }
   double position_tolerance() const { return adrc_.position_tolerance(); }
-  Eigen::Matrix<double, 10, 1> absolute_tolerance() const {
-    Eigen::Matrix<double, 10, 1> a;
-    a << adrc_.absolute_tolerance(), adrc_.position_tolerance(), adrc_.position_tolerance();
+  Eigen::Matrix<double, kStates, 1> absolute_tolerance() const {
+    Eigen::Matrix<double, kStates, 1> a;
+    a.template head<10>() << adrc_.absolute_tolerance(), adrc_.position_tolerance(), adrc_.position_tolerance();
+    if constexpr (SlewLimited) a(kShift) = adrc_.position_tolerance();
     return a;
   }
   void require_continuous(const char* who) const { adrc_.require_continuous(who); }
 
   template <typename T>
-  PlayInverseAdrc<T> cast() const {
+  PlayInverseAdrc<T, SlewLimited> cast() const {
     const PaperAdrc<T> a = adrc_.template cast<T>();
-    return PlayInverseAdrc<T>(a.nominal(), gains_.template cast<T>(), a.observer_gains(), a.filter_parameters(), a.phi(),
+    return PlayInverseAdrc<T, SlewLimited>(a.nominal(), gains_.template cast<T>(), a.observer_gains(), a.filter_parameters(), a.phi(),
                               schedule_, p_);
   }
 
@@ -289,18 +316,22 @@ class PlayInverseAdrc {
                 ts)),
           zoh_gamma_(c.adrc_.gamma_filter_parameters(), ts) {
       require_discretizable("PlayInverseAdrc::discretize", method, c.adrc_.phi());
+      if (SlewLimited && detail::value_of(ts) > c.p_.crossing_time)
+        detail::fail("PlayInverseAdrc::discretize", "ts", detail::value_of(ts), "sample time [s]",
+                     "<= play_inverse.crossing_time (the Euler step of the slew-limited shift overshoots otherwise)");
     }
-    SampledEval<Scalar, 10> step(const Scalar& t, const State& z, const Measurement<Scalar>& y,
+    SampledEval<Scalar, kStates> step(const Scalar& t, const State& z, const Measurement<Scalar>& y,
                                  const ReferenceSample<Scalar>& ref) const {
       const Scalar h = c_.half_gap_hat(z);
       const Scalar p = c_.play_update(z(kDeflection), y, h);
       Eigen::Matrix<Scalar, 8, 1> z8 = z.template head<8>();
-      const SampledStep<Scalar> e = sampled_update(c_.adrc_, zoh_, method_, ts_, t, z8, y, ref, c_.model_input(p, y, h, ref), &zoh_gamma_);
-      SampledEval<Scalar, 10> s;
+      const SampledStep<Scalar> e = sampled_update(c_.adrc_, zoh_, method_, ts_, t, z8, y, ref, c_.model_input(p, y, h, ref, z), &zoh_gamma_);
+      SampledEval<Scalar, kStates> s;
       s.u = e.ctrl.u;
       s.next.template head<8>() = z8;
       s.next(kDeflection) = p;
       s.next(kGapHat) = c_.next_gap_state(t, z, ts_);
+      if constexpr (SlewLimited) s.next(kShift) = z(kShift) + ts_ * c_.shift_rate(e.ctrl.shift, z(kShift));
       return s;
     }
     /// The signals step() computes at t_k from z_k and y_k (p̂ after this sample's update).
@@ -308,7 +339,7 @@ class PlayInverseAdrc {
                                const ReferenceSample<Scalar>& ref) const {
       const Scalar h = c_.half_gap_hat(z);
       const Scalar p = c_.play_update(z(kDeflection), y, h);
-      return c_.record(c_.adrc_.law(t, z.template head<8>(), y, ref, c_.model_input(p, y, h, ref)), z, p, h);
+      return c_.record(c_.adrc_.law(t, z.template head<8>(), y, ref, c_.model_input(p, y, h, ref, z)), z, p, h);
     }
     SampledDiscretization discretization() const { return method_; }
 
@@ -332,8 +363,12 @@ class PlayInverseAdrc {
   /// q̂ = clamp(Δx − p̂, −h, h), and with residual_at_rest whether the reference ref moves
   /// (header comment).
   PlayModelInput<Scalar> model_input(const Scalar& p, const Measurement<Scalar>& y, const Scalar& h,
-                                     const ReferenceSample<Scalar>& ref) const {
+                                     const ReferenceSample<Scalar>& ref, const State& z) const {
     PlayModelInput<Scalar> m;
+    if constexpr (SlewLimited) {
+      m.shift_limited = true;
+      m.shift_state = z(kShift);
+    }
     m.omit_gamma = p_.residual_at_rest && !(detail::value_of(ref.rd) == 0.0 && detail::value_of(ref.rdd) == 0.0);
     m.deflection_hat = p;
     m.gap_scale = gap_ratio(h);
@@ -345,6 +380,14 @@ class PlayInverseAdrc {
     }
     return m;
   }
+  /// v [m/s] of the slew-limited crossing, √(a·σ·d)/2 (header comment; 0 when off).
+  double crossing_speed() const { return std::sqrt(p_.crossing_accel * 2.0 * detail::value_of(half_gap_)) / 2.0; }
+  /// ds̄/dt [m/s] toward the inverse's shift s [m] from s̄ [m] (header comment).
+  Scalar shift_rate(const Scalar& s, const Scalar& sbar) const {
+    using std::tanh;
+    const Scalar v = Scalar(crossing_speed());
+    return v * tanh((s - sbar) / (v * Scalar(p_.crossing_time)));
+  }
   /// z9 one sample of ts [s] after t [s]: an explicit Euler step of dĥ/dt, clamped (header comment).
   Scalar next_gap_state(const Scalar& t, const State& z, const Scalar& ts) const {
     if (!(p_.gap_rate > 0.0)) return z(kGapHat);
@@ -352,6 +395,15 @@ class PlayInverseAdrc {
   }
 
  private:
+  static void check_form(const PlayInverseParameters& p) {
+    if (SlewLimited && !(p.crossing_accel > 0.0))
+      detail::fail("PlayInverseAdrc", "crossing_accel", p.crossing_accel,
+                   "acceleration of the slew-limited crossing [m/s^2]", "> 0 in the slew-limited form (11 states)");
+    if (!SlewLimited && p.crossing_accel > 0.0)
+      detail::fail("PlayInverseAdrc", "crossing_accel", p.crossing_accel,
+                   "acceleration of the slew-limited crossing [m/s^2]",
+                   "0 in the 10-state form (use PlayInverseAdrc<Scalar, true>)");
+  }
   static CompensationSchedule inner_schedule(const CompensationSchedule& s, const PlayInverseParameters& p) {
     s.validate();
     CompensationSchedule in = s;

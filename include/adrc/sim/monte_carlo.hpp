@@ -146,6 +146,10 @@ struct MonteCarloSpec {
         std::snprintf(buf, sizeof buf, " deflection_limit=%.15g", pi.deflection_limit);
         line += buf;
       }
+      if (pi.crossing_accel > 0.0) {
+        std::snprintf(buf, sizeof buf, " crossing_accel=%.15g crossing_time=%.15g", pi.crossing_accel, pi.crossing_time);
+        line += buf;
+      }
     }
     if (controller.kind == ControllerKind::BacklashInverse &&
         controller.inverse_width_ratio != ControllerSpec{}.inverse_width_ratio) {  // not the rule's

@@ -345,8 +345,12 @@ RunResult run_config(const PaperRun& meta, const ClosedLoopConfig<double>& cfg,
       run_control_loop(CascadedPid<double>(res.config.nominal, controller.pid));
     } else if (controller.kind == ControllerKind::PlayInverse) {
       const ClosedLoopConfig<double>& c = res.config;
-      run_control_loop(PlayInverseAdrc<double>(c.nominal, c.gains, c.observer, c.filter, c.phi, c.schedule,
-                                               controller.play_inverse));
+      if (controller.play_inverse.crossing_accel > 0.0)  // design 18's slew-limited crossing (11 states)
+        run_control_loop(PlayInverseAdrc<double, true>(c.nominal, c.gains, c.observer, c.filter, c.phi, c.schedule,
+                                                       controller.play_inverse));
+      else
+        run_control_loop(PlayInverseAdrc<double>(c.nominal, c.gains, c.observer, c.filter, c.phi, c.schedule,
+                                                 controller.play_inverse));
     } else if (controller.kind == ControllerKind::BacklashInverse) {
       // The paper's loop with the inverse and without Γ̃; the metrics keep the run's phases.
       ClosedLoopConfig<double> c = res.config;
@@ -420,6 +424,8 @@ inline void baseline_parameter_fields(JsonWriter& w, const ControllerSpec& c, co
     // gains it gives at this run's gap are summary_json's outer_kp1, outer_kd1) and the bound on
     // the deflection demand.
     w.field("outer_gap_ref", c.play_inverse.outer_gap_ref).field("deflection_limit", c.play_inverse.deflection_limit);
+    // Design 18's slew-limited crossing (0 = off).
+    w.field("crossing_accel", c.play_inverse.crossing_accel).field("crossing_time", c.play_inverse.crossing_time);
   }
   if (c.kind == ControllerKind::BacklashInverse)
     w.field("inverse_width", c.inverse_width_ratio * nominal.d)

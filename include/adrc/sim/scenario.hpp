@@ -594,6 +594,10 @@ const std::vector<ScenarioKey>& scenario_keys() {
                       C::NonNegative, [](Scenario& s) -> double& { return s.controller.play_inverse.outer_gap_ref; }));
       play_key(number("play_inverse.deflection_limit", "m", "bound L on the outer loop's deflection demand |x1r0 - x3| before the inverse (nested saturation; rule 5e-3 when on); 0 = none",
                       C::NonNegative, [](Scenario& s) -> double& { return s.controller.play_inverse.deflection_limit; }));
+      play_key(number("play_inverse.crossing_accel", "m/s^2", "the inverse's shift across the gap is slew-limited to the mean speed sqrt(a*gap_scale*d)/2 of a crossing at this acceleration (design 18; rule 3.6 when on); 0 = off",
+                      C::NonNegative, [](Scenario& s) -> double& { return s.controller.play_inverse.crossing_accel; }));
+      play_key(number("play_inverse.crossing_time", "s", "with crossing_accel: the slew-limited shift's time constant for small differences (rule 0.01); sampled runs need solver.ts <= it",
+                      C::Positive, [](Scenario& s) -> double& { return s.controller.play_inverse.crossing_time; }));
       play_key(number("play_inverse.gap_rate", "1/s", "adaptation rate of the online gap estimate from q = m2/k2*Gamma_hat + b2/k2*x4_hat; 0 = off (rule 1)",
                       C::NonNegative, [](Scenario& s) -> double& { return s.controller.play_inverse.gap_rate; }));
       play_key(number("play_inverse.gap_bound", "-", "the gap estimate stays within (1 +- bound)*gap_scale*d, in (0, 1) (rule 0.2)",
