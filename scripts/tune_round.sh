@@ -115,6 +115,8 @@
 #                            0.01 s), starting from design 16's rule start kp1 = 344.78,
 #                            kd1 = 26, w/d = 0.03 (at d_ref = 1 mm) instead of the rule's
 #                            defaults; the same keys and boxes. Meant for `--command-limit 3`.
+#   play_inverse_st_spring_layer_d18_off  the same row without the slew-limited crossing
+#                            (crossing_accel = 0): design 18's ablation, the same start
 # and one variant of the LADRC row (docs/improved.md, "LADRC with the play inverse"):
 #   ladrc_play_inverse       LADRC with the improved design's play model and inverse
 #                            (controller.kind = ladrc_play_inverse, adrc/ladrc_play_inverse.hpp)
@@ -275,7 +277,7 @@ fi
 [ ${#boxes[@]} = 0 ] || out=${out}_box
 [ -z "$out_override" ] || out=$out_override
 controllers="paper_adrc ladrc pid backlash_inverse paper_alpha play_inverse play_inverse_st"
-cascade_variants="play_inverse_st_spring play_inverse_st_slowres play_inverse_st_spring_layer play_inverse_st_spring_layer_slowres play_inverse_st_spring_layer_restres play_inverse_st_spring_layer_lambda play_inverse_st_spring_layer_restres_lambda play_inverse_st_spring_layer_order1 play_inverse_st_spring_layer_d18"
+cascade_variants="play_inverse_st_spring play_inverse_st_slowres play_inverse_st_spring_layer play_inverse_st_spring_layer_slowres play_inverse_st_spring_layer_restres play_inverse_st_spring_layer_lambda play_inverse_st_spring_layer_restres_lambda play_inverse_st_spring_layer_order1 play_inverse_st_spring_layer_d18 play_inverse_st_spring_layer_d18_off"
 variants="$cascade_variants ladrc_play_inverse"
 if [ -n "$only" ]; then
   for c in ${only//,/ }; do
@@ -332,6 +334,7 @@ st_edits="--set observer.lambda_e=4.523 --set observer.lambda_x=3.198"
 spring_edits="--set play_inverse.spring_model=true"
 slowres_edits="--set play_inverse.gamma_residual=true --set play_inverse.residual_filter_ratio=0.1"
 restres_edits="$slowres_edits --set play_inverse.residual_at_rest=true"
+d18_edits="$st_edits $spring_edits --set play_inverse.gamma_residual=true --set play_inverse.residual_filter_ratio=0.3 --set play_inverse.outer_gap_ref=0.001 --set play_inverse.deflection_limit=0.005 --set play_inverse.crossing_accel=3.6 --set play_inverse.crossing_time=0.01 --set gains.kp1=344.78 --set gains.kd1=26 --set play_inverse.width_ratio=0.03"
 declare -A edits=(
   [play_inverse_st]="$st_edits"
   [play_inverse_st_spring]="$st_edits $spring_edits"
@@ -342,7 +345,8 @@ declare -A edits=(
   [play_inverse_st_spring_layer_lambda]="$st_edits $spring_edits"
   [play_inverse_st_spring_layer_restres_lambda]="$st_edits $spring_edits $restres_edits"
   [play_inverse_st_spring_layer_order1]="$st_edits $spring_edits --set filter.order=1"
-  [play_inverse_st_spring_layer_d18]="$st_edits $spring_edits --set play_inverse.gamma_residual=true --set play_inverse.residual_filter_ratio=0.3 --set play_inverse.outer_gap_ref=0.001 --set play_inverse.deflection_limit=0.005 --set play_inverse.crossing_accel=3.6 --set play_inverse.crossing_time=0.01 --set gains.kp1=344.78 --set gains.kd1=26 --set play_inverse.width_ratio=0.03"
+  [play_inverse_st_spring_layer_d18]="$d18_edits"
+  [play_inverse_st_spring_layer_d18_off]="$d18_edits --set play_inverse.crossing_accel=0"
 )
 # Edits of one run of a row (after the row's): on the emulations, --ts's sample time and
 # discretization, and the layer variants' one-count boundary layer.

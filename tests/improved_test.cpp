@@ -184,4 +184,34 @@ TEST(ImprovedOptions, Design16ScalesTheOuterGainsByTheRunsGapAndBoundsTheDemand)
   EXPECT_GT(largest_difference(run(344.78, 26.0, 0.0, 1e-4), unscaled), 1e-2);
 }
 
+// Design 18's slew-limited crossing through the scenario layer (docs/improved.md): on the sampled
+// fig12_exp (1 s, the switches moved to 0.2 s and 0.4 s) crossing_accel > 0 runs the 11-state form,
+// which moves u, and a sample time above crossing_time is refused with the key named.
+TEST(ImprovedOptions, Design18SlewLimitsTheCrossingAndRefusesASampleTimeAboveItsTimeConstant) {
+  auto scenario = [](double accel) {
+    adrc::sim::Scenario s = adrc::sim::named_scenario("fig12_tracking_d0.01_exp_improved");
+    s.schedule.gamma_on = 0.2;
+    s.schedule.psi_on = 0.4;
+    s.simulation.t_final = 1.0;
+    s.controller.play_inverse.crossing_accel = accel;
+    return s;
+  };
+  adrc::sim::RunOutput out;
+  const auto off = adrc::sim::run_scenario(scenario(0.0), out).rows;
+  const auto on = adrc::sim::run_scenario(scenario(3.6), out).rows;
+  ASSERT_EQ(off.size(), on.size());
+  ASSERT_GT(on.size(), 100u);
+  double du = 0.0;
+  for (std::size_t k = 0; k < on.size(); ++k) du = std::max(du, std::abs(on[k].u - off[k].u));
+  EXPECT_GT(du, 1e-2);
+  adrc::sim::Scenario s = scenario(3.6);
+  s.controller.play_inverse.crossing_time = 0.5 * s.solver.euler_ts;
+  try {
+    adrc::sim::run_scenario(s, out);
+    ADD_FAILURE() << "a sample time above crossing_time was accepted";
+  } catch (const adrc::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("crossing_time"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace

@@ -158,6 +158,12 @@ TEST(PlayInverseLadrc, OptionsItDoesNotReadAndABadSwitchTimeAreRefusedByName) {
   p.deflection_limit = 0.005;
   expect_error(p, 0.0, "deflection_limit");
   p = {};
+  p.crossing_accel = 3.6;  // design 18's slew-limited crossing: the cascade's inverse shift
+  expect_error(p, 0.0, "crossing_accel");
+  p = {};
+  p.crossing_time = 0.02;
+  expect_error(p, 0.0, "crossing_time");
+  p = {};
   p.width_ratio = -0.1;
   expect_error(p, 0.0, "width_ratio");
   expect_error({}, std::numeric_limits<double>::quiet_NaN(), "inverse_on");

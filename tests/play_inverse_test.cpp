@@ -437,6 +437,88 @@ TEST(PlayInverseDesign16, BadOptionsAreNamed) {
   }
 }
 
+// Design 18's slew-limited crossing (adrc/play_inverse_adrc.hpp): the shift that enters x1r is
+// the state s̄ = z10, and ds̄/dt = v·tanh((s − s̄)/(v·Tf)) with v = √(a·d)/2 toward the inverse's
+// shift s, by hand from the 10-state form's x1r (s = its x1r − x1r0); with s̄ = s the two forms give
+// the same u and the same rates.
+adrc::PlayInverseAdrc<double, true> make_slew(double accel, double tf) {
+  const adrc::ClosedLoopConfig<double> c = adrc_test::asymmetric_config({adrc::Switching::Tanh, 1e-4});
+  adrc::PlayInverseParameters p{0.1, 700.0};
+  p.crossing_accel = accel;
+  p.crossing_time = tf;
+  return adrc::PlayInverseAdrc<double, true>(c.nominal, c.gains, c.observer, c.filter, c.phi, {}, p);
+}
+
+adrc::PlayInverseAdrc<double, true>::State slew_state(double p_hat, double sbar) {
+  adrc::PlayInverseAdrc<double, true>::State z;
+  z << state(p_hat), sbar;
+  return z;
+}
+
+TEST(PlayInverseDesign18, ShiftFollowsTheInverseNoFasterThanTheCrossingSpeedByHand) {
+  const double a = 3.6, tf = 0.01, d = 0.002;
+  const auto slew = make_slew(a, tf);
+  const auto free = make();
+  const double v = std::sqrt(a * d) / 2;  // 0.0424 m/s: d in 2·√(d/a) = 47 ms
+  EXPECT_NEAR(slew.crossing_speed(), v, 1e-15);
+  const double p_hat = 0.0034;  // inside the band Δx ± d/2 = 4.1 ± 1 mm: the sampled play update keeps it
+  const adrc::Measurement<double> y{0.0011, 0.0052};
+  const auto z10 = state(p_hat);
+  const double x1r0 = unshifted(free, z10, y);
+  const double s = free.signals(30.0, z10, y, kRef).x1r - x1r0;  // the inverse's shift (t ≥ gamma_on)
+  ASSERT_GT(std::abs(s), 1e-4);
+  const double far = s > 0 ? -d / 2 : d / 2;  // the other side: |s − s̄| > d/2 > v·Tf = 0.42 mm
+  for (double sbar : {far, s - 1e-5, s, 0.0, -far}) {
+    const auto z = slew_state(p_hat, sbar);
+    EXPECT_NEAR(slew.signals(30.0, z, y, kRef).x1r, x1r0 + sbar, 1e-15) << sbar;
+    const auto e = slew.evaluate(30.0, z, y, kRef);
+    const double rate = v * std::tanh((s - sbar) / (v * tf));
+    EXPECT_NEAR(e.zdot(10), rate, 1e-12) << sbar;
+    EXPECT_LE(std::abs(e.zdot(10)), v);
+    if (sbar == far) EXPECT_GT(std::abs(e.zdot(10)), 0.99 * v);  // rate-limited
+    // The sampled form: one explicit Euler step of the same rate, the same x1r.
+    const auto step = slew.discretize(1e-3).step(30.0, z, y, kRef);
+    EXPECT_NEAR(step.next(10), sbar + 1e-3 * rate, 1e-15) << sbar;
+    EXPECT_NEAR(slew.discretize(1e-3).signals(30.0, z, y, kRef).x1r, x1r0 + sbar, 1e-15) << sbar;
+  }
+  // Small differences: a first-order lag of Tf.
+  EXPECT_NEAR(slew.evaluate(30.0, slew_state(p_hat, s - 1e-6), y, kRef).zdot(10), 1e-6 / tf, 1e-9);
+  // s̄ = s: the 10-state form's u and rates.
+  const auto same = slew.evaluate(30.0, slew_state(p_hat, s), y, kRef);
+  const auto ref = free.evaluate(30.0, z10, y, kRef);
+  EXPECT_NEAR(same.u, ref.u, 1e-12);
+  for (int i = 0; i < 10; ++i) EXPECT_NEAR(same.zdot(i), ref.zdot(i), 1e-9) << i;
+  EXPECT_NEAR(same.zdot(10), 0.0, 1e-12);
+  // Before the inverse's time the shift's target is 0: s̄ decays toward it, and it still enters x1r.
+  const auto before = slew.evaluate(5.0, slew_state(p_hat, 3e-4), y, kRef);
+  EXPECT_NEAR(before.zdot(10), v * std::tanh(-3e-4 / (v * tf)), 1e-12);
+  EXPECT_NEAR(slew.signals(5.0, slew_state(p_hat, 3e-4), y, kRef).x1r, x1r0 + 3e-4, 1e-15);
+  // cast() keeps the form.
+  EXPECT_NEAR(slew.cast<double>().evaluate(30.0, slew_state(p_hat, 0.0), y, kRef).zdot(10),
+              slew.evaluate(30.0, slew_state(p_hat, 0.0), y, kRef).zdot(10), 1e-15);
+}
+
+TEST(PlayInverseDesign18, EachFormRefusesTheOtherOneAndBadValuesAreNamed) {
+  const adrc::ClosedLoopConfig<double> c = adrc_test::asymmetric_config({adrc::Switching::Tanh, 1e-4});
+  auto named = [](auto&& build, const std::string& key) {
+    try {
+      build();
+      ADD_FAILURE() << key << " accepted";
+    } catch (const adrc::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  };
+  adrc::PlayInverseParameters on{0.1, 700.0};
+  on.crossing_accel = 3.6;
+  named([&] { adrc::PlayInverseAdrc<double>(c.nominal, c.gains, c.observer, c.filter, c.phi, {}, on); }, "crossing_accel");
+  named([&] { adrc::PlayInverseAdrc<double, true>(c.nominal, c.gains, c.observer, c.filter, c.phi, {}, {0.1, 700.0}); },
+        "crossing_accel");
+  for (double bad : {-1.0, std::nan("")}) named([&] { make_slew(bad, 0.01); }, "crossing_accel");
+  for (double bad : {0.0, -0.01, std::nan("")}) named([&] { make_slew(3.6, bad); }, "crossing_time");
+  named([&] { make_slew(3.6, 0.01).discretize(0.02); }, "crossing_time");  // the Euler step would overshoot
+  EXPECT_NO_THROW(make_slew(3.6, 0.01).discretize(0.01));
+}
+
 TEST(PlayInverse, BadParametersAreNamed) {
   EXPECT_THROW(make(-0.1), adrc::invalid_argument);
   EXPECT_THROW(make(0.0), adrc::invalid_argument);

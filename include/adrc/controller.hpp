@@ -18,6 +18,9 @@
 // Modelled part of Ψ (ours, adrc/play_inverse_adrc.hpp; 0 by default): with a play model of the
 // gap, (36) uses Ψ̃ + ψm in place of Ψ̃, ψm = PlayModelInput::spring_correction [m/s²], under the
 // same switch.
+// Slew-limited crossing (ours, adrc/play_inverse_adrc.hpp's crossing_accel; off by default):
+// with PlayModelInput::shift_limited, x1r = x1r0 + s̄ with s̄ the controller's limited state in
+// place of the inverse's shift; ControllerOutput::shift reports the shift as computed, s̄'s target.
 // All model coefficients are the nominal plant parameters.
 //
 // With exact Γ, Ψ, x4 and e4 these laws give the error dynamics
