@@ -100,8 +100,8 @@
 // acceleration a (accelerate over d/2, decelerate over d/2: time 2·√(d/a), mean speed √(a·d)/2):
 //   ds̄/dt = v·tanh((s − s̄)/(v·Tf)),  v = √(a·σ·d)/2 [m/s],  Tf = crossing_time [s] > 0,
 // a first-order lag Tf for small differences and the rate v for large ones, continuous in the
-// state; sampled: one explicit Euler step per sample (ts ≤ Tf, so that it does not overshoot). x1r0, the
-// outer loop's small-signal path, is not delayed. Rule (stated before the rounds): a = 3.6 m/s²,
+// state; sampled: one explicit Euler step per sample (ts ≤ Tf, so that it does not overshoot).
+// x1r0, the outer loop's small-signal path, is not delayed. Rule (stated before the rounds): a = 3.6 m/s²,
 // design 16's estimate of what 3 V leaves, (3·ka − k1·|x1|)/m1 at a 1 cm plateau; Tf = 10 ms,
 // about the inner loop's 1/ωn2 = 11.5 ms. The state exists only in the SlewLimited = true form
 // (PlayInverseAdrc<Scalar, true>, 11 states), so that the 10-state form is unchanged.
@@ -239,7 +239,7 @@ class PlayInverseAdrc {
   const PlayInverseParameters& parameters() const { return p_; }
 
   ControllerEval<Scalar, kStates> evaluate(const Scalar& t, const State& z, const Measurement<Scalar>& y,
-                                      const ReferenceSample<Scalar>& ref) const {
+                                           const ReferenceSample<Scalar>& ref) const {
     const Scalar p = z(kDeflection);
     const Scalar h = half_gap_hat(z);
     const PaperAdrcEval<Scalar> e = adrc_.evaluate_all(t, z.template head<8>(), y, ref, model_input(p, y, h, ref, z));
@@ -298,8 +298,8 @@ class PlayInverseAdrc {
   template <typename T>
   PlayInverseAdrc<T, SlewLimited> cast() const {
     const PaperAdrc<T> a = adrc_.template cast<T>();
-    return PlayInverseAdrc<T, SlewLimited>(a.nominal(), gains_.template cast<T>(), a.observer_gains(), a.filter_parameters(), a.phi(),
-                              schedule_, p_);
+    return PlayInverseAdrc<T, SlewLimited>(a.nominal(), gains_.template cast<T>(), a.observer_gains(),
+                                           a.filter_parameters(), a.phi(), schedule_, p_);
   }
 
   /// The sampled form at sample time ts [s] > 0 (header comment): the exact play operator, then
@@ -321,7 +321,7 @@ class PlayInverseAdrc {
                      "<= play_inverse.crossing_time (the Euler step of the slew-limited shift overshoots otherwise)");
     }
     SampledEval<Scalar, kStates> step(const Scalar& t, const State& z, const Measurement<Scalar>& y,
-                                 const ReferenceSample<Scalar>& ref) const {
+                                      const ReferenceSample<Scalar>& ref) const {
       const Scalar h = c_.half_gap_hat(z);
       const Scalar p = c_.play_update(z(kDeflection), y, h);
       Eigen::Matrix<Scalar, 8, 1> z8 = z.template head<8>();
