@@ -475,7 +475,9 @@ TEST(PlayInverseDesign18, ShiftFollowsTheInverseNoFasterThanTheCrossingSpeedByHa
     const double rate = v * std::tanh((s - sbar) / (v * tf));
     EXPECT_NEAR(e.zdot(10), rate, 1e-12) << sbar;
     EXPECT_LE(std::abs(e.zdot(10)), v);
-    if (sbar == far) EXPECT_GT(std::abs(e.zdot(10)), 0.99 * v);  // rate-limited
+    if (sbar == far) {
+      EXPECT_GT(std::abs(e.zdot(10)), 0.99 * v);  // rate-limited
+    }
     // The sampled form: one explicit Euler step of the same rate, the same x1r.
     const auto step = slew.discretize(1e-3).step(30.0, z, y, kRef);
     EXPECT_NEAR(step.next(10), sbar + 1e-3 * rate, 1e-15) << sbar;
