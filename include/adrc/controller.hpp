@@ -171,7 +171,6 @@ class CascadedController {
       if (out.x1r > in.y2 + lim) out.x1r = in.y2 + lim;
       if (out.x1r < in.y2 - lim) out.x1r = in.y2 - lim;
     }
-    out.shift = Scalar(0);
     if (inverse_.enabled() && comp.inverse) {
       using std::tanh;
       out.shift = p_.d * in.play.gap_scale / Scalar(2) *

@@ -233,7 +233,9 @@ class PlayInverseAdrc {
         m2_k2_(nominal.m2 / nominal.k2),
         k2_m1_(nominal.k2 / nominal.m1),
         k2_m2_(nominal.k2 / nominal.m2),
-        b2_k2_(nominal.b2 / nominal.k2) {}
+        b2_k2_(nominal.b2 / nominal.k2),
+        crossing_speed_(std::sqrt(p.crossing_accel * 2.0 * detail::value_of(half_gap_)) / 2.0),
+        crossing_lag_(crossing_speed_ * p.crossing_time) {}
 
   const PaperAdrc<Scalar>& paper() const { return adrc_; }
   const PlayInverseParameters& parameters() const { return p_; }
@@ -381,12 +383,11 @@ class PlayInverseAdrc {
     return m;
   }
   /// v [m/s] of the slew-limited crossing, √(a·σ·d)/2 (header comment; 0 when off).
-  double crossing_speed() const { return std::sqrt(p_.crossing_accel * 2.0 * detail::value_of(half_gap_)) / 2.0; }
+  double crossing_speed() const { return crossing_speed_; }
   /// ds̄/dt [m/s] toward the inverse's shift s [m] from s̄ [m] (header comment).
   Scalar shift_rate(const Scalar& s, const Scalar& sbar) const {
     using std::tanh;
-    const Scalar v = Scalar(crossing_speed());
-    return v * tanh((s - sbar) / (v * Scalar(p_.crossing_time)));
+    return Scalar(crossing_speed_) * tanh((s - sbar) / Scalar(crossing_lag_));
   }
   /// z9 one sample of ts [s] after t [s]: an explicit Euler step of dĥ/dt, clamped (header comment).
   Scalar next_gap_state(const Scalar& t, const State& z, const Scalar& ts) const {
@@ -437,6 +438,7 @@ class PlayInverseAdrc {
   Scalar half_gap_;          // the model's half gap σ·d/2 [m] (the estimate's centre)
   Scalar nominal_half_gap_;  // d/2 [m]
   Scalar m2_k2_, k2_m1_, k2_m2_, b2_k2_;  // nominal m2/k2 [s²] and b2/k2 [s] of q, k2/m1 [1/s²] of ψm
+  double crossing_speed_, crossing_lag_;  // v = √(a·σ·d)/2 [m/s] and v·Tf [m] of the slew-limited shift
 };
 
 }  // namespace adrc
