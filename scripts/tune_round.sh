@@ -117,6 +117,15 @@
 #                            defaults; the same keys and boxes. Meant for `--command-limit 3`.
 #   play_inverse_st_spring_layer_d18_off  the same row without the slew-limited crossing
 #                            (crossing_accel = 0): design 18's ablation, the same start
+#   play_inverse_st_spring_layer_d18_shape  design 18 with its outer gains fixed at round D18's
+#                            result (kp1 = 337.32, kd1 = 25.78 at d_ref = 1 mm) and the three keys
+#                            that shape the crossing tuned instead: play_inverse.width_ratio
+#                            [0.01, 0.5] (the rows' box), play_inverse.gap_scale [0.8, 1.3] (the
+#                            --model-gap box) and play_inverse.crossing_accel [0.9, 7.2] m/s² (a
+#                            quarter to twice the rule's 3.6), from w/d = 0.01 (docs/improved.md,
+#                            "Design 18's crossing shape": fig09's band is the inverse's width),
+#                            σ = 1 and a = 3.6. Three keys, the same budget; --third-param does
+#                            not change them. Meant for `--command-limit 3`.
 # and one variant of the LADRC row (docs/improved.md, "LADRC with the play inverse"):
 #   ladrc_play_inverse       LADRC with the improved design's play model and inverse
 #                            (controller.kind = ladrc_play_inverse, adrc/ladrc_play_inverse.hpp)
@@ -277,7 +286,7 @@ fi
 [ ${#boxes[@]} = 0 ] || out=${out}_box
 [ -z "$out_override" ] || out=$out_override
 controllers="paper_adrc ladrc pid backlash_inverse paper_alpha play_inverse play_inverse_st"
-cascade_variants="play_inverse_st_spring play_inverse_st_slowres play_inverse_st_spring_layer play_inverse_st_spring_layer_slowres play_inverse_st_spring_layer_restres play_inverse_st_spring_layer_lambda play_inverse_st_spring_layer_restres_lambda play_inverse_st_spring_layer_order1 play_inverse_st_spring_layer_d18 play_inverse_st_spring_layer_d18_off"
+cascade_variants="play_inverse_st_spring play_inverse_st_slowres play_inverse_st_spring_layer play_inverse_st_spring_layer_slowres play_inverse_st_spring_layer_restres play_inverse_st_spring_layer_lambda play_inverse_st_spring_layer_restres_lambda play_inverse_st_spring_layer_order1 play_inverse_st_spring_layer_d18 play_inverse_st_spring_layer_d18_off play_inverse_st_spring_layer_d18_shape"
 variants="$cascade_variants ladrc_play_inverse"
 if [ -n "$only" ]; then
   for c in ${only//,/ }; do
@@ -310,6 +319,8 @@ if [ "$third" = 1 ]; then
   params[ladrc_play_inverse]+=" --param play_inverse.width_ratio=0.01:0.5"
   params[pid]+=" --param pid.n_filter=2:40"
 fi
+# design 18's crossing shape: its own three keys, with or without --third-param (header)
+params[play_inverse_st_spring_layer_d18_shape]="--param play_inverse.width_ratio=0.01:0.5 --param play_inverse.gap_scale=0.8:1.3 --param play_inverse.crossing_accel=0.9:7.2"
 for c in play_inverse_st_spring_layer_lambda play_inverse_st_spring_layer_restres_lambda; do
   params[$c]+=" --param observer.lambda_e=0:13.57 --param observer.lambda_x=0:9.594"
 done
@@ -347,6 +358,7 @@ declare -A edits=(
   [play_inverse_st_spring_layer_order1]="$st_edits $spring_edits --set filter.order=1"
   [play_inverse_st_spring_layer_d18]="$d18_edits"
   [play_inverse_st_spring_layer_d18_off]="$d18_edits --set play_inverse.crossing_accel=0"
+  [play_inverse_st_spring_layer_d18_shape]="$d18_edits --set gains.kp1=337.32 --set gains.kd1=25.78 --set play_inverse.width_ratio=0.01"
 )
 # Edits of one run of a row (after the row's): on the emulations, --ts's sample time and
 # discretization, and the layer variants' one-count boundary layer.
