@@ -370,20 +370,31 @@ BENCHMARK_CAPTURE(BM_ControllerStep, pid, adrc::CascadedPid<double>{})->Name("Co
 BENCHMARK_CAPTURE(BM_LoopRhs, ladrc, loop_of(adrc::CascadedLadrc<double>{}))->Name("LoopRhs/ladrc");
 BENCHMARK_CAPTURE(BM_LoopRhs, pid, loop_of(adrc::CascadedPid<double>{}))->Name("LoopRhs/pid");
 BENCHMARK_CAPTURE(BM_LoopRhs, backlash_inverse, backlash_inverse_loop())->Name("LoopRhs/backlash_inverse");
-// The improved design (docs/improved.md): the paper's controller + the play-model inverse (9 states).
+// The improved design (docs/improved.md): the paper's controller + the play-model inverse (10 states; 11 with the slew-limited crossing).
 // The play-model inverse at the paper's gains and the rule's width (play_inverse), and at the
 // improved design's stored setting (adrc/sim/improved.hpp; improved): the same structure, with
 // kp1, w/d and the super-twisting observers' λ set, so their difference is the setting's cost.
-adrc::PlayInverseAdrc<double> play_inverse_controller(bool stored_setting) {
+// SlewLimited: design 18's 11-state form (the slew-limited crossing, adrc/play_inverse_adrc.hpp)
+// at the stored setting with its rule's a = 3.6 m/s² and Tf = 10 ms (improved_slew): its
+// difference from `improved` is the option's cost.
+template <bool SlewLimited = false>
+adrc::PlayInverseAdrc<double, SlewLimited> play_inverse_controller(bool stored_setting) {
   adrc::ClosedLoopConfig<double> c = sim::paper_config(sim::paper_run(kRun), sim::SolverSettings{});
   sim::ControllerSpec spec;
   if (stored_setting) sim::apply_improved(spec, c.gains, c.observer);
-  return adrc::PlayInverseAdrc<double>(c.nominal, c.gains, c.observer, c.filter, c.phi, c.schedule, spec.play_inverse);
+  if constexpr (SlewLimited) {
+    spec.play_inverse.crossing_accel = 3.6;
+    spec.play_inverse.crossing_time = 0.01;
+  }
+  return adrc::PlayInverseAdrc<double, SlewLimited>(c.nominal, c.gains, c.observer, c.filter, c.phi, c.schedule,
+                                                    spec.play_inverse);
 }
 BENCHMARK_CAPTURE(BM_LoopRhs, play_inverse, loop_of(play_inverse_controller(false)))->Name("LoopRhs/play_inverse");
 BENCHMARK_CAPTURE(BM_ControllerStep, play_inverse, play_inverse_controller(false))->Name("ControllerStep/play_inverse");
 BENCHMARK_CAPTURE(BM_LoopRhs, improved, loop_of(play_inverse_controller(true)))->Name("LoopRhs/improved");
 BENCHMARK_CAPTURE(BM_ControllerStep, improved, play_inverse_controller(true))->Name("ControllerStep/improved");
+BENCHMARK_CAPTURE(BM_LoopRhs, improved_slew, loop_of(play_inverse_controller<true>(true)))->Name("LoopRhs/improved_slew");
+BENCHMARK_CAPTURE(BM_ControllerStep, improved_slew, play_inverse_controller<true>(true))->Name("ControllerStep/improved_slew");
 BENCHMARK(BM_ControllerUpdate<double>)->Name("ControllerUpdate/double");
 BENCHMARK(BM_ControllerUpdate<float>)->Name("ControllerUpdate/float");
 BENCHMARK(BM_Rhs)->Name("Rhs");
