@@ -370,7 +370,8 @@ BENCHMARK_CAPTURE(BM_ControllerStep, pid, adrc::CascadedPid<double>{})->Name("Co
 BENCHMARK_CAPTURE(BM_LoopRhs, ladrc, loop_of(adrc::CascadedLadrc<double>{}))->Name("LoopRhs/ladrc");
 BENCHMARK_CAPTURE(BM_LoopRhs, pid, loop_of(adrc::CascadedPid<double>{}))->Name("LoopRhs/pid");
 BENCHMARK_CAPTURE(BM_LoopRhs, backlash_inverse, backlash_inverse_loop())->Name("LoopRhs/backlash_inverse");
-// The improved design (docs/improved.md): the paper's controller + the play-model inverse (10 states; 11 with the slew-limited crossing).
+// The improved design (docs/improved.md): the paper's controller + the play-model inverse (10
+// states; 11 with the slew-limited crossing).
 // The play-model inverse at the paper's gains and the rule's width (play_inverse), and at the
 // improved design's stored setting (adrc/sim/improved.hpp; improved): the same structure, with
 // kp1, w/d and the super-twisting observers' λ set, so their difference is the setting's cost.
