@@ -214,4 +214,43 @@ TEST(ImprovedOptions, Design18SlewLimitsTheCrossingAndRefusesASampleTimeAboveIts
   }
 }
 
+// The deflection-filter gap estimate through the scenario layer (adrc/play_inverse_adrc.hpp,
+// docs/improved.md): on the hysteretic emulation with a true gap 6 % wider than the nominal one,
+// the recorded d̂ rises from its start 0.9·d to the true gap (within 1 %, what the encoder's
+// 4.4 µm steps and the parameter error leave; a property of the estimate, not a stored value).
+// The harness builds it in design 18's form only, and says so by name otherwise.
+TEST(ImprovedOptions, DeflectionFilterGapEstimateFindsAWiderTrueGapOnTheEmulation) {
+  adrc::sim::Scenario s = adrc::sim::named_scenario("fig12_tracking_d0.01_exp_improved");
+  s.schedule.gamma_on = 1.0;
+  s.schedule.psi_on = 50.0;
+  s.simulation.t_final = 20.0;
+  // Round D18's loop (docs/improved.md, design 18) with the sharp inverse of its hand points.
+  s.gains.kp1 = 337.32;
+  s.gains.kd1 = 25.78;
+  s.gains.u_limit = 3.0;
+  s.controller.play_inverse.outer_gap_ref = 0.001;
+  s.controller.play_inverse.deflection_limit = 0.005;
+  s.controller.play_inverse.gamma_residual = true;
+  s.controller.play_inverse.residual_filter_ratio = 0.3;
+  s.controller.play_inverse.width_ratio = 0.01;
+  s.controller.play_inverse.crossing_accel = 2.5;
+  s.controller.play_inverse.gap_rate = 1.0;
+  s.controller.play_inverse.gap_bound = 0.1;
+  s.controller.play_inverse.gap_filter = 50.0;
+  const double d = s.plant.d;
+  s.truth["d"] = 1.06 * d;
+  adrc::sim::RunOutput out;
+  const auto rows = adrc::sim::run_scenario(s, out).rows;
+  ASSERT_GT(rows.size(), 100u);
+  EXPECT_NEAR(rows.front().s[7], 0.9 * d, 1e-12);  // gap_hat [m] starts at (1 − β)·d
+  EXPECT_NEAR(rows.back().s[7], 1.06 * d, 0.01 * 1.06 * d);
+  s.controller.play_inverse.crossing_accel = 0.0;
+  try {
+    adrc::sim::run_scenario(s, out);
+    ADD_FAILURE() << "the deflection-filter estimate was accepted outside design 18's form";
+  } catch (const adrc::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("gap_filter"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace

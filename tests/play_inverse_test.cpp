@@ -670,4 +670,155 @@ TEST(PlayInverseGap, SampledEstimateConvergesToAConstantContactSignal) {
   EXPECT_NEAR(c.half_gap_hat(z), 1.08 * h, 1e-6 * h);
 }
 
+// The deflection-filter gap estimate (adrc/play_inverse_adrc.hpp, GapFilter form, 15 states after
+// design 18's 11): q_f = ψ + m2/k2·χ̈ + b2/k2·χ̇ with χ̈ = a²·(x3 − χ) − 2a·χ̇, the rise-only
+// envelope dĥ/dt = γ·max(0, |q_f| − ĥ) from ĥ(0) = (1 − β)·σ·d/2 to the cap (1 + β)·σ·d/2, and the
+// filters' exact step, all by hand on the asymmetric nominal plant (m2 = 0.42, k2 = 69.5,
+// b2 = 2.13, d = 2 mm); then a synthetic play contact whose gap the estimate must find from below.
+using GapFilterForm = adrc::PlayInverseAdrc<double, true, true>;
+
+adrc::PlayInverseParameters gap_filter_parameters(double a = 37.0, double gamma = 1.7, double beta = 0.1) {
+  adrc::PlayInverseParameters p{0.1, 700.0, gamma, beta};
+  p.crossing_accel = 3.6;
+  p.gap_filter = a;
+  return p;
+}
+
+GapFilterForm make_gap_filter(const adrc::PlayInverseParameters& p = gap_filter_parameters()) {
+  const adrc::ClosedLoopConfig<double> c = adrc_test::asymmetric_config({adrc::Switching::Tanh, 1e-4});
+  return GapFilterForm(c.nominal, c.gains, c.observer, c.filter, c.phi, {}, p);
+}
+
+GapFilterForm::State gap_filter_state(double gap_state, double chi, double chi_dot, double psi, double psi_dot) {
+  GapFilterForm::State z;
+  z << state(0.0004, gap_state), 1e-4, chi, chi_dot, psi, psi_dot;
+  return z;
+}
+
+TEST(PlayInverseGapFilter, RatesAndTheFilteredOffsetAreTheHandComputedOnes) {
+  const double a = 37.0, gamma = 1.7, h = adrc_test::asymmetric_nominal().d / 2;
+  const auto c = make_gap_filter();
+  static_assert(GapFilterForm::kStates == 15 && GapFilterForm::kFilter == 11);
+  EXPECT_DOUBLE_EQ(c.half_gap_hat(gap_filter_state(0.0, 0, 0, 0, 0)), 0.9 * h);  // starts at (1 − β)·d/2
+  const adrc::Measurement<double> y{0.0011, 0.0047};
+  const double chi = 0.0046, chi_dot = 0.012, psi = 0.00317, psi_dot = -0.003;  // q_f ≈ −d/2
+  const double chi_dd = a * a * (y.y2 - chi) - 2 * a * chi_dot;
+  const double qf = psi + 0.42 / 69.5 * chi_dd + 2.13 / 69.5 * chi_dot;
+  for (double gap_state : {0.0, 0.05 * h}) {
+    const auto z = gap_filter_state(gap_state, chi, chi_dot, psi, psi_dot);
+    EXPECT_NEAR(c.filtered_offset(z, y), qf, 1e-15);
+    const auto e = c.evaluate(5.0, z, y, kRef);
+    EXPECT_NEAR(e.zdot(11), chi_dot, 1e-15);
+    EXPECT_NEAR(e.zdot(12), chi_dd, 1e-12);
+    EXPECT_NEAR(e.zdot(13), psi_dot, 1e-15);
+    EXPECT_NEAR(e.zdot(14), a * a * (y.y2 - y.y1 - psi) - 2 * a * psi_dot, 1e-12);
+    const double hh = 0.9 * h + gap_state;
+    EXPECT_NEAR(e.zdot(9), gamma * std::max(0.0, std::abs(qf) - hh), 1e-15) << gap_state;
+  }
+  ASSERT_GT(std::abs(qf), 0.95 * h);  // the state above asks for a rise ...
+  ASSERT_LT(std::abs(qf), 1.1 * h);
+  EXPECT_GT(c.evaluate(5.0, gap_filter_state(0.0, chi, chi_dot, psi, psi_dot), y, kRef).zdot(9), 0.0);
+  // ... which it never does below |q_f| (rise only), nor at the cap 2β·d/2 above the start.
+  EXPECT_EQ(c.evaluate(5.0, gap_filter_state(std::abs(qf) - 0.9 * h + 1e-6, chi, chi_dot, psi, psi_dot), y, kRef).zdot(9), 0.0);
+  EXPECT_EQ(c.evaluate(5.0, gap_filter_state(0.2 * h, chi, chi_dot, psi, psi_dot), y, kRef).zdot(9), 0.0);
+  // The first 11 rates and u are the slew form's at the same ĥ: the filter only feeds the estimate.
+  adrc::PlayInverseParameters slew_p = gap_filter_parameters();
+  slew_p.gap_filter = 0.0;
+  slew_p.gap_rate = 0.0;
+  slew_p.gap_bound = 0.2;
+  const adrc::ClosedLoopConfig<double> cfg = adrc_test::asymmetric_config({adrc::Switching::Tanh, 1e-4});
+  const adrc::PlayInverseAdrc<double, true> slew(cfg.nominal, cfg.gains, cfg.observer, cfg.filter, cfg.phi, {}, slew_p);
+  adrc::PlayInverseAdrc<double, true>::State z11 = gap_filter_state(0.0, chi, chi_dot, psi, psi_dot).head<11>();
+  z11(9) = -0.1 * h;  // the same half gap 0.9·d/2 in the slew form's centred estimate
+  const auto e = c.evaluate(30.0, gap_filter_state(0.0, chi, chi_dot, psi, psi_dot), y, kRef);
+  const auto es = slew.evaluate(30.0, z11, y, kRef);
+  EXPECT_NEAR(e.u, es.u, 1e-12);
+  for (int i = 0; i < 11; ++i) {
+    if (i != 9) {
+      EXPECT_NEAR(e.zdot(i), es.zdot(i), 1e-9) << i;
+    }
+  }
+}
+
+TEST(PlayInverseGapFilter, SampledFilterStepIsTheExactSolutionForAHeldInput) {
+  // χ̈ = a²·(u − χ) − 2a·χ̇ with u held: χ(t) = u + (χ0 − u + (χ̇0 + a·(χ0 − u))·t)·e^(−a·t).
+  const double a = 37.0, ts = 2.5e-3;  // a·ts = 0.09: an Euler step would be 0.4 % off here
+  const auto c = make_gap_filter();
+  const adrc::Measurement<double> y{0.0011, 0.0047};
+  const double chi0 = 0.0031, v0 = 0.02, psi0 = 0.0041, w0 = -0.01;
+  const auto n = c.discretize(ts).step(5.0, gap_filter_state(0.0, chi0, v0, psi0, w0), y, kRef).next;
+  auto exact = [&](double x0, double v, double u) {
+    const double E = std::exp(-a * ts), c1 = x0 - u, c2 = v + a * c1;
+    return std::pair<double, double>{u + (c1 + c2 * ts) * E, (c2 - a * (c1 + c2 * ts)) * E};
+  };
+  const auto [x3f, v3f] = exact(chi0, v0, y.y2);
+  const auto [dxf, vdf] = exact(psi0, w0, y.y2 - y.y1);
+  EXPECT_NEAR(n(11), x3f, 1e-15);
+  EXPECT_NEAR(n(12), v3f, 1e-13);
+  EXPECT_NEAR(n(13), dxf, 1e-15);
+  EXPECT_NEAR(n(14), vdf, 1e-13);
+}
+
+TEST(PlayInverseGapFilter, FindsASyntheticPlayContactsGapFromBelowAndStopsAtItsCap) {
+  // m2's motion x3 = A·sin(ωt) driven through spring 2 in contact, switching side every half
+  // period: Δx − p = ±h_true with p = −(m2·ẍ3 + b2·ẋ3)/k2 (the nominal plant, so q is exact).
+  // F's impulse response a²·t·e^(−a·t) is positive, so |F[q]| ≤ h_true: the estimate rises to
+  // h_true and not above it, up to what sampling adds. The sampled form filters the staircase of
+  // x3, which s²·F passes with gain a², so q_f is off by at most m2/k2·a²·max|ẋ3|·ts/2 (3.9e-6 m
+  // here, 0.4 % of h_true).
+  const double h = adrc_test::asymmetric_nominal().d / 2, ts = 1e-4, A = 0.004, w = 1.3;
+  auto run = [&](double ratio) {
+    const auto c = make_gap_filter(gap_filter_parameters(50.0, 1.0, 0.1));
+    const auto disc = c.discretize(ts);
+    auto z = gap_filter_state(0.0, 0, 0, 0, 0);
+    double highest = 0.0;
+    for (int k = 0; k < 150000; ++k) {  // 15 s
+      const double t = k * ts, x3 = A * std::sin(w * t), v3 = A * w * std::cos(w * t), a3 = -w * w * x3;
+      const double p = -(0.42 * a3 + 2.13 * v3) / 69.5, side = std::cos(w * t) >= 0 ? 1.0 : -1.0;
+      const adrc::Measurement<double> y{x3 - (p + side * ratio * h), x3};
+      z = disc.step(5.0, z, y, kRef).next;
+      highest = std::max(highest, c.half_gap_hat(z));
+    }
+    return std::pair<double, double>{c.half_gap_hat(z), highest};
+  };
+  const double staircase = 0.42 / 69.5 * 50.0 * 50.0 * A * w * ts / 2;
+  const auto [wide, wide_max] = run(1.06);
+  EXPECT_NEAR(wide, 1.06 * h, staircase);
+  EXPECT_LE(wide_max, 1.06 * h + staircase);
+  EXPECT_GT(wide, 1.05 * h);                       // from 0.9·h: it did rise
+  EXPECT_NEAR(run(1.3).first, 1.1 * h, 1e-12);     // the cap (1 + β)·d/2
+  EXPECT_NEAR(run(0.8).first, 0.9 * h, staircase);  // rise only: it stays at its start
+}
+
+TEST(PlayInverseGapFilter, FormsAndOptionsRefuseEachOtherByName) {
+  const adrc::ClosedLoopConfig<double> c = adrc_test::asymmetric_config({adrc::Switching::Tanh, 1e-4});
+  auto named = [](auto&& build, const std::string& key) {
+    try {
+      build();
+      ADD_FAILURE() << key << " accepted";
+    } catch (const adrc::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  };
+  const adrc::PlayInverseParameters on = gap_filter_parameters();
+  named([&] { adrc::PlayInverseAdrc<double, true>(c.nominal, c.gains, c.observer, c.filter, c.phi, {}, on); }, "gap_filter");
+  adrc::PlayInverseParameters off = on;
+  off.gap_filter = 0.0;
+  named([&] { make_gap_filter(off); }, "gap_filter");
+  adrc::PlayInverseParameters no_rate = on;
+  no_rate.gap_rate = 0.0;
+  named([&] { make_gap_filter(no_rate); }, "gap_filter");
+  for (double bad : {-1.0, std::nan("")}) {
+    adrc::PlayInverseParameters b = on;
+    b.gap_filter = bad;
+    named([&] { make_gap_filter(b); }, "gap_filter");
+  }
+  adrc::PlayInverseParameters residual = on;  // it does not read Γ̂, so the Γ residual may run with it
+  residual.gamma_residual = true;
+  residual.residual_filter_ratio = 0.3;
+  EXPECT_NO_THROW(make_gap_filter(residual));
+  residual.gap_filter = 0.0;
+  named([&] { residual.validate(); }, "gap_rate");
+}
+
 }  // namespace

@@ -105,6 +105,34 @@
 // design 16's estimate of what 3 V leaves, (3·ka − k1·|x1|)/m1 at a 1 cm plateau; Tf = 10 ms,
 // about the inner loop's 1/ωn2 = 11.5 ms. The state exists only in the SlewLimited = true form
 // (PlayInverseAdrc<Scalar, true>, 11 states), so that the 10-state form is unchanged.
+// Deflection-filter gap estimate (optional, gap_filter a > 0 [1/s] with gap_rate γ > 0; off by
+// default; docs/improved.md, "A gap estimate from a deflection filter"). The estimate above reads
+// Γ̂, which the Γ residual replaces, and on the smooth model its cluster drifts down. This one
+// reads neither: m2's equation m2·ẍ3 = −k2·p − b2·ẋ3 (the play model's held deflection p, eq. (2))
+// gives the gap offset from the measured positions alone,
+//   q = Δx + m2/k2·ẍ3 + b2/k2·ẋ3 = Δx − p   [m]   (nominal m2, k2, b2),
+// which is ±d/2 exactly while the gap is dragged, whatever the force. Each signal passes the same
+// critically damped low-pass F(s) = a²/(s + a)², so q_f = F[q] = F[Δx] + m2/k2·F[ẍ3] + b2/k2·F[ẋ3]
+// needs no derivative of a measurement: states (χ, χ̇) with χ̈ = a²·(x3 − χ) − 2a·χ̇ give F[x3],
+// F[ẋ3] = χ̇, F[ẍ3] = χ̈, and (ψ, ψ̇) likewise F[Δx] = ψ (z11..z14 after the form's others).
+// Since F is linear and q is constant in contact, q_f = d/2 after the filter's transient; a
+// parameter error enters as (1 − (k2/m2)_true/(k2/m2)_nominal)·p, a fraction of the deflection the
+// force needs (≤ 2.5e-4 m on the paper's sines; up to 2.5e-3 m on the 1 cm pulses), and an encoder
+// step δ of x3 passes s²·F with gain a², a transient of m2/k2·a²·δ (7e-5 m, 1.4 % of d/2, for the
+// emulations' 4.4 µm at a = 50 1/s). Away from contact |q| < d/2, and on the smooth
+// model (4) |q| = |Δx − sat(Δx)| < d/2 everywhere. So the half gap is the upper envelope of |q_f|,
+// learned from below:
+//   dĥ/dt = γ·max(0, |q_f| − ĥ),   ĥ(0) = (1 − β)·σ·d/2,   ĥ ≤ (1 + β)·σ·d/2,
+// rising only (a plant at rest inside its gap, or a smooth contact, does not pull it down);
+// sampled: the filters' exact (ZOH) discretization, one explicit Euler step of ĥ, then the clamp.
+// The rest is as for the estimate above: d̂ = 2ĥ in the play model and the inverse's amplitude,
+// gap_until freezes it, and it may run with gamma_residual (it does not read Γ̂).
+// Rule: a = 50 1/s, the paper's ωc for (34); γ = 1 1/s, the estimate above's; β = 0.1, the ±10 %
+// of the paper's uncertainty (the Monte Carlo's). It was fixed after a throwaway prototype's hand
+// points (a = 50, γ = 1, the same start; docs/improved.md lists them) and before the round that
+// tunes the inverse around it. The states exist only in the GapFilter = true form (4 more
+// states), so the other forms are unchanged; the harness (adrc/sim/paper_runs.hpp) builds it
+// with SlewLimited only.
 #pragma once
 
 #include <Eigen/Core>
@@ -155,6 +183,9 @@ struct PlayInverseParameters {
   double crossing_accel = 0.0;
   /// Tf [s]: the slew-limited shift's time constant for small differences, > 0 (rule 0.01).
   double crossing_time = 0.01;
+  /// a [1/s]: with gap_rate > 0, the gap estimate reads the deflection filter (header comment)
+  /// instead of Γ̂, >= 0; 0 = off (rule 50 when on). Needs the GapFilter form.
+  double gap_filter = 0.0;
 
   void validate() const {
     detail::require_positive("PlayInverseParameters", "width_ratio", width_ratio, "inverse smoothing width w/d [-]");
@@ -180,9 +211,14 @@ struct PlayInverseParameters {
     if (residual_at_rest && !gamma_residual)
       detail::fail("PlayInverseParameters", "residual_at_rest", 1.0, "residual only at a reference at rest [bool]",
                    "false unless gamma_residual is on (it has no effect)");
-    if (gamma_residual && gap_rate > 0.0)
+    detail::require_nonnegative("PlayInverseParameters", "gap_filter", gap_filter,
+                                "deflection-filter bandwidth of the gap estimate [1/s], 0 = off");
+    if (gap_filter > 0.0 && !(gap_rate > 0.0))
+      detail::fail("PlayInverseParameters", "gap_filter", gap_filter, "deflection-filter bandwidth of the gap estimate [1/s]",
+                   "0 unless gap_rate > 0 (it feeds the gap estimate, which is off)");
+    if (gamma_residual && gap_rate > 0.0 && !(gap_filter > 0.0))
       detail::fail("PlayInverseParameters", "gap_rate", gap_rate, "gap-estimate adaptation rate [1/s]",
-                   "0 with gamma_residual: the estimate reads the full Gamma_hat, which the residual replaces");
+                   "0 with gamma_residual unless gap_filter > 0: the estimate reads the full Gamma_hat, which the residual replaces");
   }
   /// w = (w/d)·σ·d [m] for a nominal gap d [m].
   double width(double d) const { return width_ratio * (gap_scale * d); }
@@ -202,15 +238,19 @@ struct PlayInverseParameters {
 
 /// SlewLimited: the form with the slew-limited crossing's state z10 (crossing_accel > 0; header
 /// comment); the 10-state form refuses crossing_accel > 0 and the 11-state one needs it.
-template <typename Scalar_ = double, bool SlewLimited = false>
+/// GapFilter: the form with the deflection filter's 4 states (gap_filter > 0; header comment),
+/// after z10 when SlewLimited; the other forms refuse gap_filter > 0 and this one needs it.
+template <typename Scalar_ = double, bool SlewLimited = false, bool GapFilter = false>
 class PlayInverseAdrc {
  public:
   using Scalar = Scalar_;
-  static constexpr int kStates = SlewLimited ? 11 : 10;
+  static constexpr int kStates = 10 + (SlewLimited ? 1 : 0) + (GapFilter ? 4 : 0);
   using State = Eigen::Matrix<Scalar, kStates, 1>;
   static constexpr int kDeflection = 8;
   static constexpr int kGapHat = 9;
   static constexpr int kShift = 10;  ///< the slew-limited shift s̄ [m] (SlewLimited only)
+  /// The deflection filter (GapFilter only): χ = F[x3] [m], χ̇ [m/s], ψ = F[Δx] [m], ψ̇ [m/s].
+  static constexpr int kFilter = SlewLimited ? 11 : 10;
 
   static std::vector<std::string> signal_names() {
     return {"x3_hat [m]", "x4_hat [m/s]", "e3_hat [m]", "e4_hat [m/s]", "Gamma_hat [m/s^2]", "Psi_hat [m/s^2]",
@@ -229,6 +269,7 @@ class PlayInverseAdrc {
               BacklashInverse{p.width(detail::value_of(nominal.d))}, 1.0,
               p.gamma_residual ? p.residual_filter_ratio : 1.0),
         half_gap_(Scalar(p.gap_scale) * nominal.d / Scalar(2)),
+        gap_start_(GapFilter ? Scalar(Scalar(1) - Scalar(p.gap_bound)) * half_gap_ : half_gap_),
         nominal_half_gap_(nominal.d / Scalar(2)),
         m2_k2_(nominal.m2 / nominal.k2),
         k2_m1_(nominal.k2 / nominal.m1),
@@ -250,7 +291,13 @@ class PlayInverseAdrc {
     out.u = e.ctrl.u;
     out.zdot.template head<8>() = e.zdot;
     out.zdot(kDeflection) = Scalar(p_.kappa) * exact_dead_zone(Scalar(y.y2 - y.y1 - p), Scalar(Scalar(2) * h));
-    out.zdot(kGapHat) = gap_rate(t, z);
+    out.zdot(kGapHat) = gap_rate(t, z, y);
+    if constexpr (GapFilter) {
+      out.zdot(kFilter) = z(kFilter + 1);
+      out.zdot(kFilter + 1) = filter_accel(z(kFilter), z(kFilter + 1), Scalar(y.y2));
+      out.zdot(kFilter + 2) = z(kFilter + 3);
+      out.zdot(kFilter + 3) = filter_accel(z(kFilter + 2), z(kFilter + 3), Scalar(y.y2 - y.y1));
+    }
     return out;
   }
 
@@ -260,8 +307,15 @@ class PlayInverseAdrc {
     return record(adrc_.law(t, z.template head<8>(), y, ref, model_input(z(kDeflection), y, h, ref, z)), z, z(kDeflection), h);
   }
 
-  /// The half-gap estimate ĥ [m] in state z: σ·d/2 + z9, z9 clamped to ±β·σ·d/2 (header comment).
-  Scalar half_gap_hat(const State& z) const { return half_gap_ + clamp_gap_state(z(kGapHat)); }
+  /// The half-gap estimate ĥ [m] in state z: σ·d/2 + z9, z9 clamped to ±β·σ·d/2 (header comment);
+  /// in the GapFilter form (1 − β)·σ·d/2 + z9, z9 clamped to [0, 2β·σ·d/2].
+  Scalar half_gap_hat(const State& z) const { return gap_start_ + clamp_gap_state(z(kGapHat)); }
+  /// q_f = F[Δx] + m2/k2·F[ẍ3] + b2/k2·F[ẋ3] [m] from the deflection filter's states and the
+  /// measurement y (GapFilter only; header comment).
+  Scalar filtered_offset(const State& z, const Measurement<Scalar>& y) const {
+    static_assert(GapFilter, "the deflection filter exists only in the GapFilter form");
+    return z(kFilter + 2) + m2_k2_ * filter_accel(z(kFilter), z(kFilter + 1), Scalar(y.y2)) + b2_k2_ * z(kFilter + 1);
+  }
   /// q = m2/k2·Γ̂ + b2/k2·x̂4 [m], the deflection beyond the held one (header comment).
   Scalar contact_deflection(const State& z) const {
     using A = PaperAdrc<Scalar>;
@@ -269,10 +323,15 @@ class PlayInverseAdrc {
   }
   /// dĥ/dt [m/s] at time t [s] (header comment), 0 when the estimate is off, frozen
   /// (t >= gap_until) or would leave its bounds.
-  Scalar gap_rate(const Scalar& t, const State& z) const {
+  Scalar gap_rate(const Scalar& t, const State& z, const Measurement<Scalar>& y) const {
     if (!(p_.gap_rate > 0.0) || (p_.gap_until > 0.0 && detail::value_of(t) >= p_.gap_until)) return Scalar(0);
     using std::abs;
     const Scalar h = half_gap_hat(z);
+    if constexpr (GapFilter) {  // the upper envelope of |q_f|, from below (header comment)
+      if (z(kGapHat) >= Scalar(2) * gap_state_bound()) return Scalar(0);
+      return Scalar(p_.gap_rate) * std::max(Scalar(0), Scalar(abs(filtered_offset(z, y)) - h));
+    }
+    (void)y;
     const Scalar dev = abs(contact_deflection(z)) - h;
     const Scalar s = dev / (Scalar(0.1) * h);
     const Scalar rate = Scalar(p_.gap_rate) * std::max(Scalar(0), Scalar(Scalar(1) - s * s)) * dev;
@@ -293,14 +352,18 @@ class PlayInverseAdrc {
     Eigen::Matrix<double, kStates, 1> a;
     a.template head<10>() << adrc_.absolute_tolerance(), adrc_.position_tolerance(), adrc_.position_tolerance();
     if constexpr (SlewLimited) a(kShift) = adrc_.position_tolerance();
+    if constexpr (GapFilter) {  // positions as the positions, rates as the observer's x4_hat
+      a(kFilter) = a(kFilter + 2) = adrc_.position_tolerance();
+      a(kFilter + 1) = a(kFilter + 3) = adrc_.absolute_tolerance()(PaperAdrc<Scalar>::kX4Hat);
+    }
     return a;
   }
   void require_continuous(const char* who) const { adrc_.require_continuous(who); }
 
   template <typename T>
-  PlayInverseAdrc<T, SlewLimited> cast() const {
+  PlayInverseAdrc<T, SlewLimited, GapFilter> cast() const {
     const PaperAdrc<T> a = adrc_.template cast<T>();
-    return PlayInverseAdrc<T, SlewLimited>(a.nominal(), gains_.template cast<T>(), a.observer_gains(),
+    return PlayInverseAdrc<T, SlewLimited, GapFilter>(a.nominal(), gains_.template cast<T>(), a.observer_gains(),
                                            a.filter_parameters(), a.phi(), schedule_, p_);
   }
 
@@ -316,7 +379,8 @@ class PlayInverseAdrc {
           zoh_(c.adrc_.filter_parameters(),
                (detail::require_positive("PlayInverseAdrc::discretize", "ts", detail::value_of(ts), "sample time [s]"),
                 ts)),
-          zoh_gamma_(c.adrc_.gamma_filter_parameters(), ts) {
+          zoh_gamma_(c.adrc_.gamma_filter_parameters(), ts),
+          filter_step_(GapFilter ? CriticalZoh(c.p_.gap_filter, detail::value_of(ts)) : CriticalZoh{}) {
       require_discretizable("PlayInverseAdrc::discretize", method, c.adrc_.phi());
       if (SlewLimited && detail::value_of(ts) > c.p_.crossing_time)
         detail::fail("PlayInverseAdrc::discretize", "ts", detail::value_of(ts), "sample time [s]",
@@ -332,8 +396,12 @@ class PlayInverseAdrc {
       s.u = e.ctrl.u;
       s.next.template head<8>() = z8;
       s.next(kDeflection) = p;
-      s.next(kGapHat) = c_.next_gap_state(t, z, ts_);
+      s.next(kGapHat) = c_.next_gap_state(t, z, ts_, y);
       if constexpr (SlewLimited) s.next(kShift) = z(kShift) + ts_ * c_.shift_rate(e.ctrl.shift, z(kShift));
+      if constexpr (GapFilter) {
+        filter_step_.advance(z(kFilter), z(kFilter + 1), Scalar(y.y2), s.next(kFilter), s.next(kFilter + 1));
+        filter_step_.advance(z(kFilter + 2), z(kFilter + 3), Scalar(y.y2 - y.y1), s.next(kFilter + 2), s.next(kFilter + 3));
+      }
       return s;
     }
     /// The signals step() computes at t_k from z_k and y_k (p̂ after this sample's update).
@@ -346,10 +414,26 @@ class PlayInverseAdrc {
     SampledDiscretization discretization() const { return method_; }
 
    private:
+    /// The exact (ZOH) step of χ̈ = a²·(u − χ) − 2a·χ̇ over ts with u held: with E = e^(−a·ts),
+    /// χ' = E·((1 + a·ts)·χ + ts·χ̇) + (1 − E·(1 + a·ts))·u and χ̇' = E·(−a²·ts·χ + (1 − a·ts)·χ̇) + a²·ts·E·u.
+    struct CriticalZoh {
+      double a11 = 0, a12 = 0, a21 = 0, a22 = 0, b1 = 0, b2 = 0;
+      CriticalZoh() = default;
+      CriticalZoh(double a, double ts) {
+        const double at = a * ts, E = std::exp(-at);
+        a11 = E * (1.0 + at), a12 = E * ts, a21 = -E * a * a * ts, a22 = E * (1.0 - at);
+        b1 = 1.0 - a11, b2 = a * a * ts * E;
+      }
+      void advance(const Scalar& x, const Scalar& v, const Scalar& u, Scalar& x_next, Scalar& v_next) const {
+        x_next = Scalar(a11) * x + Scalar(a12) * v + Scalar(b1) * u;
+        v_next = Scalar(a21) * x + Scalar(a22) * v + Scalar(b2) * u;
+      }
+    };
     PlayInverseAdrc c_;
     Scalar ts_;
     SampledDiscretization method_;
     DiscreteButterworthLowPass2<Scalar> zoh_, zoh_gamma_;  // the Ψ̃ filter's ZOH form, the Γ̃ filter's
+    CriticalZoh filter_step_;                               // the deflection filter's (GapFilter only)
   };
   Discrete discretize(Scalar ts, SampledDiscretization method = SampledDiscretization::Euler) const {
     return Discrete(*this, ts, method);
@@ -390,9 +474,9 @@ class PlayInverseAdrc {
     return Scalar(crossing_speed_) * tanh((s - sbar) / Scalar(crossing_lag_));
   }
   /// z9 one sample of ts [s] after t [s]: an explicit Euler step of dĥ/dt, clamped (header comment).
-  Scalar next_gap_state(const Scalar& t, const State& z, const Scalar& ts) const {
+  Scalar next_gap_state(const Scalar& t, const State& z, const Scalar& ts, const Measurement<Scalar>& y) const {
     if (!(p_.gap_rate > 0.0)) return z(kGapHat);
-    return clamp_gap_state(Scalar(z(kGapHat) + Scalar(ts * gap_rate(t, z))));
+    return clamp_gap_state(Scalar(z(kGapHat) + Scalar(ts * gap_rate(t, z, y))));
   }
 
  private:
@@ -404,6 +488,17 @@ class PlayInverseAdrc {
       detail::fail("PlayInverseAdrc", "crossing_accel", p.crossing_accel,
                    "acceleration of the slew-limited crossing [m/s^2]",
                    "0 in the 10-state form (use PlayInverseAdrc<Scalar, true>)");
+    if (GapFilter && !(p.gap_filter > 0.0))
+      detail::fail("PlayInverseAdrc", "gap_filter", p.gap_filter, "deflection-filter bandwidth of the gap estimate [1/s]",
+                   "> 0 in the GapFilter form (4 more states)");
+    if (!GapFilter && p.gap_filter > 0.0)
+      detail::fail("PlayInverseAdrc", "gap_filter", p.gap_filter, "deflection-filter bandwidth of the gap estimate [1/s]",
+                   "0 unless the form is GapFilter (PlayInverseAdrc<Scalar, SlewLimited, true>)");
+  }
+  /// χ̈ [m/s²] of the critically damped filter a²/(s + a)² at state (x, v) and input u (header comment).
+  Scalar filter_accel(const Scalar& x, const Scalar& v, const Scalar& u) const {
+    const Scalar a = Scalar(p_.gap_filter);
+    return a * a * (u - x) - Scalar(2) * a * v;
   }
   static CompensationSchedule inner_schedule(const CompensationSchedule& s, const PlayInverseParameters& p) {
     s.validate();
@@ -414,10 +509,12 @@ class PlayInverseAdrc {
   }
   /// d̂/d for the cascade's inverse amplitude (ControllerInput::gap_scale), from ĥ [m].
   Scalar gap_ratio(const Scalar& h) const { return h / nominal_half_gap_; }
-  /// β·σ·d/2 [m]: the bound on z9 = ĥ − σ·d/2.
+  /// β·σ·d/2 [m]: the bound on z9 = ĥ − σ·d/2 (on z9 = ĥ − (1 − β)·σ·d/2 ∈ [0, 2β·σ·d/2] in the
+  /// GapFilter form).
   Scalar gap_state_bound() const { return Scalar(p_.gap_bound) * half_gap_; }
   Scalar clamp_gap_state(const Scalar& v) const {
     const Scalar b = gap_state_bound();
+    if constexpr (GapFilter) return std::min(Scalar(Scalar(2) * b), std::max(Scalar(0), v));
     return std::min(b, std::max(Scalar(-b), v));
   }
   RecordedSignals<8> record(const PaperAdrcLaw<Scalar>& l, const State& z, const Scalar& p, const Scalar& h) const {
@@ -436,6 +533,7 @@ class PlayInverseAdrc {
   ControllerGains<Scalar> gains_;  // as given (kp1, kd1 at outer_gap_ref when it is on); adrc_ has the scaled ones
   PaperAdrc<Scalar> adrc_;
   Scalar half_gap_;          // the model's half gap σ·d/2 [m] (the estimate's centre)
+  Scalar gap_start_;         // ĥ at z9 = 0 [m]: σ·d/2, or (1 − β)·σ·d/2 in the GapFilter form
   Scalar nominal_half_gap_;  // d/2 [m]
   Scalar m2_k2_, k2_m1_, k2_m2_, b2_k2_;  // nominal m2/k2 [s²] and b2/k2 [s] of q, k2/m1 [1/s²] of ψm
   double crossing_speed_, crossing_lag_;  // v = √(a·σ·d)/2 [m/s] and v·Tf [m] of the slew-limited shift

@@ -345,9 +345,16 @@ RunResult run_config(const PaperRun& meta, const ClosedLoopConfig<double>& cfg,
       run_control_loop(CascadedPid<double>(res.config.nominal, controller.pid));
     } else if (controller.kind == ControllerKind::PlayInverse) {
       const ClosedLoopConfig<double>& c = res.config;
-      if (controller.play_inverse.crossing_accel > 0.0)  // design 18's slew-limited crossing (11 states)
-        run_control_loop(PlayInverseAdrc<double, true>(c.nominal, c.gains, c.observer, c.filter, c.phi, c.schedule,
-                                                       controller.play_inverse));
+      const PlayInverseParameters& pi = controller.play_inverse;
+      if (pi.gap_filter > 0.0 && !(pi.crossing_accel > 0.0))  // the harness builds three of the four forms
+        detail::fail("simulate", "play_inverse.gap_filter", pi.gap_filter,
+                     "deflection-filter bandwidth of the gap estimate [1/s]",
+                     "0 unless play_inverse.crossing_accel > 0 (the harness runs the deflection-filter estimate "
+                     "in the slew-limited form only)");
+      if (pi.gap_filter > 0.0)  // the deflection-filter gap estimate in design 18's form (15 states)
+        run_control_loop(PlayInverseAdrc<double, true, true>(c.nominal, c.gains, c.observer, c.filter, c.phi, c.schedule, pi));
+      else if (pi.crossing_accel > 0.0)  // design 18's slew-limited crossing (11 states)
+        run_control_loop(PlayInverseAdrc<double, true>(c.nominal, c.gains, c.observer, c.filter, c.phi, c.schedule, pi));
       else
         run_control_loop(PlayInverseAdrc<double>(c.nominal, c.gains, c.observer, c.filter, c.phi, c.schedule,
                                                  controller.play_inverse));
@@ -426,6 +433,8 @@ inline void baseline_parameter_fields(JsonWriter& w, const ControllerSpec& c, co
     w.field("outer_gap_ref", c.play_inverse.outer_gap_ref).field("deflection_limit", c.play_inverse.deflection_limit);
     // Design 18's slew-limited crossing (0 = off).
     w.field("crossing_accel", c.play_inverse.crossing_accel).field("crossing_time", c.play_inverse.crossing_time);
+    // The deflection-filter gap estimate's bandwidth (0 = the estimate reads Γ̂, when gap_rate > 0).
+    w.field("gap_filter", c.play_inverse.gap_filter);
   }
   if (c.kind == ControllerKind::BacklashInverse)
     w.field("inverse_width", c.inverse_width_ratio * nominal.d)

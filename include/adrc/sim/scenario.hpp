@@ -602,6 +602,8 @@ const std::vector<ScenarioKey>& scenario_keys() {
                       C::NonNegative, [](Scenario& s) -> double& { return s.controller.play_inverse.gap_rate; }));
       play_key(number("play_inverse.gap_bound", "-", "the gap estimate stays within (1 +- bound)*gap_scale*d, in (0, 1) (rule 0.2)",
                       C::Positive, [](Scenario& s) -> double& { return s.controller.play_inverse.gap_bound; }));
+      play_key(number("play_inverse.gap_filter", "1/s", "with gap_rate: the gap estimate reads the deflection filter q = F[dx + m2/k2*x3'' + b2/k2*x3'] of this bandwidth instead of Gamma_hat, and learns the upper envelope of |q| from (1 - gap_bound)*gap_scale*d (rule 50); needs crossing_accel > 0; 0 = off",
+                      C::NonNegative, [](Scenario& s) -> double& { return s.controller.play_inverse.gap_filter; }));
       play_key(number("play_inverse.gap_until", "s", "the gap estimate adapts before this time and is held after it; 0 = always adapts",
                       C::NonNegative, [](Scenario& s) -> double& { return s.controller.play_inverse.gap_until; }));
     }
