@@ -500,16 +500,19 @@ TEST(PlayInverseDesign18, ShiftFollowsTheInverseNoFasterThanTheCrossingSpeedByHa
               slew.evaluate(30.0, slew_state(p_hat, 0.0), y, kRef).zdot(10), 1e-15);
 }
 
+// build() must throw adrc::invalid_argument naming `key`.
+template <typename Build>
+void named(Build&& build, const std::string& key) {
+  try {
+    build();
+    ADD_FAILURE() << key << " accepted";
+  } catch (const adrc::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+  }
+}
+
 TEST(PlayInverseDesign18, EachFormRefusesTheOtherOneAndBadValuesAreNamed) {
   const adrc::ClosedLoopConfig<double> c = adrc_test::asymmetric_config({adrc::Switching::Tanh, 1e-4});
-  auto named = [](auto&& build, const std::string& key) {
-    try {
-      build();
-      ADD_FAILURE() << key << " accepted";
-    } catch (const adrc::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
-    }
-  };
   adrc::PlayInverseParameters on{0.1, 700.0};
   on.crossing_accel = 3.6;
   named([&] { adrc::PlayInverseAdrc<double>(c.nominal, c.gains, c.observer, c.filter, c.phi, {}, on); }, "crossing_accel");
@@ -792,14 +795,6 @@ TEST(PlayInverseGapFilter, FindsASyntheticPlayContactsGapFromBelowAndStopsAtItsC
 
 TEST(PlayInverseGapFilter, FormsAndOptionsRefuseEachOtherByName) {
   const adrc::ClosedLoopConfig<double> c = adrc_test::asymmetric_config({adrc::Switching::Tanh, 1e-4});
-  auto named = [](auto&& build, const std::string& key) {
-    try {
-      build();
-      ADD_FAILURE() << key << " accepted";
-    } catch (const adrc::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
-    }
-  };
   const adrc::PlayInverseParameters on = gap_filter_parameters();
   named([&] { adrc::PlayInverseAdrc<double, true>(c.nominal, c.gains, c.observer, c.filter, c.phi, {}, on); }, "gap_filter");
   adrc::PlayInverseParameters off = on;

@@ -168,47 +168,35 @@ for row in play_inverse_st_spring_layer_lambda play_inverse_st_spring_layer_rest
   want=$(tr ' ' '\n' <<<"$want" | sort | tr '\n' ' ')
   [[ $got == "$want" ]] || fail "$row handed the tuner the parameters '$got', want '$want'"
 done
-# Design 18's crossing-shape row: its own three keys and boxes with or without --third-param, and
-# its files at round D18's gains with the slew limit on, from w/d = 0.01.
-for third in "" --third-param; do
+# The rows at round D18's gains: the crossing-shape row's three keys and boxes with or without
+# --third-param, and its files at those gains with the slew limit on, from w/d = 0.01; the
+# gap-filter row the same keys and boxes, its files with the deflection-filter estimate at its
+# rule and the start a = 2.5. check_d18_row ROW TAG THIRD CONDITION (a Python expression in s, p).
+check_d18_row() {
+  local row=$1 tag=$2 third=$3 cond=$4
   rm -f "$work/tuner_args.txt"
   ADRC_SIM="$sim" ADRC_TUNE="$work/record_tuner.sh" bash "$script" --no-build --all-runs $third --command-limit 3 \
-    --only play_inverse_st_spring_layer_d18_shape --out "$work/shape$third" >/dev/null 2>&1
+    --only "$row" --out "$work/$tag$third" >/dev/null 2>&1
   got=$(grep -A1 -x -e --param "$work/tuner_args.txt" 2>/dev/null | grep -v -x -e --param -e -- | sort | tr '\n' ' ')
   want="play_inverse.crossing_accel=0.9:7.2 play_inverse.gap_scale=0.8:1.3 play_inverse.width_ratio=0.01:0.5 "
-  [[ $got == "$want" ]] || fail "d18_shape $third handed the tuner '$got', want '$want'"
-  for f in "$work/shape$third"/play_inverse_st_spring_layer_d18_shape/fig*.json; do
-    /usr/bin/python3 - "$f" <<'PY' || fail "d18_shape $third: $f"
+  [[ $got == "$want" ]] || fail "$row $third handed the tuner '$got', want '$want'"
+  for f in "$work/$tag$third/$row"/fig*.json; do
+    /usr/bin/python3 - "$f" "$cond" <<'PY' || fail "$row $third: $f"
 import json, sys
 s = json.load(open(sys.argv[1]))
 p = s["play_inverse"]
 ok = s["gains"]["kp1"] == 337.32 and s["gains"]["kd1"] == 25.78 and s["gains"]["u_limit"] == 3
-ok = ok and p["width_ratio"] == 0.01 and p["crossing_accel"] == 3.6 and p["gap_scale"] == 1
+ok = ok and p["width_ratio"] == 0.01 and p["gap_scale"] == 1 and eval(sys.argv[2])
 sys.exit(0 if ok else 1)
 PY
   done
-  ls "$work/shape$third"/play_inverse_st_spring_layer_d18_shape/fig*.json >/dev/null 2>&1 || fail "d18_shape $third wrote no files"
+  ls "$work/$tag$third/$row"/fig*.json >/dev/null 2>&1 || fail "$row $third wrote no files"
+}
+for third in "" --third-param; do
+  check_d18_row play_inverse_st_spring_layer_d18_shape shape "$third" 'p["crossing_accel"] == 3.6 and p["gap_rate"] == 0'
 done
-# The gap-filter row: the d18_shape row's keys and boxes, its files with the deflection-filter
-# estimate at its rule and the start a = 2.5.
-rm -f "$work/tuner_args.txt"
-ADRC_SIM="$sim" ADRC_TUNE="$work/record_tuner.sh" bash "$script" --no-build --all-runs --command-limit 3 \
-  --only play_inverse_st_spring_layer_d18_gapfilter --out "$work/gapfilter" >/dev/null 2>&1
-got=$(grep -A1 -x -e --param "$work/tuner_args.txt" 2>/dev/null | grep -v -x -e --param -e -- | sort | tr '\n' ' ')
-want="play_inverse.crossing_accel=0.9:7.2 play_inverse.gap_scale=0.8:1.3 play_inverse.width_ratio=0.01:0.5 "
-[[ $got == "$want" ]] || fail "d18_gapfilter handed the tuner '$got', want '$want'"
-for f in "$work/gapfilter"/play_inverse_st_spring_layer_d18_gapfilter/fig*.json; do
-  /usr/bin/python3 - "$f" <<'PY' || fail "d18_gapfilter: $f"
-import json, sys
-s = json.load(open(sys.argv[1]))
-p = s["play_inverse"]
-ok = s["gains"]["kp1"] == 337.32 and s["gains"]["kd1"] == 25.78 and s["gains"]["u_limit"] == 3
-ok = ok and p["width_ratio"] == 0.01 and p["crossing_accel"] == 2.5 and p["gap_scale"] == 1
-ok = ok and p["gap_rate"] == 1 and p["gap_bound"] == 0.1 and p["gap_filter"] == 50 and p["gamma_residual"]
-sys.exit(0 if ok else 1)
-PY
-done
-ls "$work/gapfilter"/play_inverse_st_spring_layer_d18_gapfilter/fig*.json >/dev/null 2>&1 || fail "d18_gapfilter wrote no files"
+check_d18_row play_inverse_st_spring_layer_d18_gapfilter gapfilter "" \
+  'p["crossing_accel"] == 2.5 and p["gap_rate"] == 1 and p["gap_bound"] == 0.1 and p["gap_filter"] == 50 and p["gamma_residual"]'
 # The LADRC-with-inverse row: the ladrc row's two keys and boxes, with --third-param the inverse's
 # width in place of omega_o; every run's file of kind ladrc_play_inverse at LADRC's rule (the
 # emulations told the 10 V limit), the emulations without a discretization edit under --ts.
