@@ -323,7 +323,7 @@ class PlayInverseAdrc {
   }
   /// dĥ/dt [m/s] at time t [s] (header comment), 0 when the estimate is off, frozen
   /// (t >= gap_until) or would leave its bounds.
-  Scalar gap_rate(const Scalar& t, const State& z, const Measurement<Scalar>& y) const {
+  Scalar gap_rate(const Scalar& t, const State& z, [[maybe_unused]] const Measurement<Scalar>& y) const {
     if (!(p_.gap_rate > 0.0) || (p_.gap_until > 0.0 && detail::value_of(t) >= p_.gap_until)) return Scalar(0);
     using std::abs;
     const Scalar h = half_gap_hat(z);
@@ -331,7 +331,6 @@ class PlayInverseAdrc {
       if (z(kGapHat) >= Scalar(2) * gap_state_bound()) return Scalar(0);
       return Scalar(p_.gap_rate) * std::max(Scalar(0), Scalar(abs(filtered_offset(z, y)) - h));
     }
-    (void)y;
     const Scalar dev = abs(contact_deflection(z)) - h;
     const Scalar s = dev / (Scalar(0.1) * h);
     const Scalar rate = Scalar(p_.gap_rate) * std::max(Scalar(0), Scalar(Scalar(1) - s * s)) * dev;

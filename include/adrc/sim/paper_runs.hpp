@@ -356,8 +356,7 @@ RunResult run_config(const PaperRun& meta, const ClosedLoopConfig<double>& cfg,
       else if (pi.crossing_accel > 0.0)  // design 18's slew-limited crossing (11 states)
         run_control_loop(PlayInverseAdrc<double, true>(c.nominal, c.gains, c.observer, c.filter, c.phi, c.schedule, pi));
       else
-        run_control_loop(PlayInverseAdrc<double>(c.nominal, c.gains, c.observer, c.filter, c.phi, c.schedule,
-                                                 controller.play_inverse));
+        run_control_loop(PlayInverseAdrc<double>(c.nominal, c.gains, c.observer, c.filter, c.phi, c.schedule, pi));
     } else if (controller.kind == ControllerKind::BacklashInverse) {
       // The paper's loop with the inverse and without Γ̃; the metrics keep the run's phases.
       ClosedLoopConfig<double> c = res.config;
