@@ -378,8 +378,11 @@ BENCHMARK_CAPTURE(BM_LoopRhs, backlash_inverse, backlash_inverse_loop())->Name("
 // SlewLimited: design 18's 11-state form (the slew-limited crossing, adrc/play_inverse_adrc.hpp)
 // at the stored setting with its rule's a = 3.6 m/s² and Tf = 10 ms (improved_slew): its
 // difference from `improved` is the option's cost.
-template <bool SlewLimited = false>
-adrc::PlayInverseAdrc<double, SlewLimited> play_inverse_controller(bool stored_setting) {
+// GapFilter: design 19's 15-state form (the deflection-filter gap estimate) on top of the slew
+// limit, at its rule a = 50 1/s, beta = 0.1 and gamma = 1 1/s (improved_gapfilter): its
+// difference from `improved_slew` is the estimate's cost (gamma only scales one product).
+template <bool SlewLimited = false, bool GapFilter = false>
+adrc::PlayInverseAdrc<double, SlewLimited, GapFilter> play_inverse_controller(bool stored_setting) {
   adrc::ClosedLoopConfig<double> c = sim::paper_config(sim::paper_run(kRun), sim::SolverSettings{});
   sim::ControllerSpec spec;
   if (stored_setting) sim::apply_improved(spec, c.gains, c.observer);
@@ -387,7 +390,12 @@ adrc::PlayInverseAdrc<double, SlewLimited> play_inverse_controller(bool stored_s
     spec.play_inverse.crossing_accel = 3.6;
     spec.play_inverse.crossing_time = 0.01;
   }
-  return adrc::PlayInverseAdrc<double, SlewLimited>(c.nominal, c.gains, c.observer, c.filter, c.phi, c.schedule,
+  if constexpr (GapFilter) {
+    spec.play_inverse.gap_rate = 1.0;
+    spec.play_inverse.gap_bound = 0.1;
+    spec.play_inverse.gap_filter = 50.0;
+  }
+  return adrc::PlayInverseAdrc<double, SlewLimited, GapFilter>(c.nominal, c.gains, c.observer, c.filter, c.phi, c.schedule,
                                                     spec.play_inverse);
 }
 BENCHMARK_CAPTURE(BM_LoopRhs, play_inverse, loop_of(play_inverse_controller(false)))->Name("LoopRhs/play_inverse");
@@ -396,6 +404,8 @@ BENCHMARK_CAPTURE(BM_LoopRhs, improved, loop_of(play_inverse_controller(true)))-
 BENCHMARK_CAPTURE(BM_ControllerStep, improved, play_inverse_controller(true))->Name("ControllerStep/improved");
 BENCHMARK_CAPTURE(BM_LoopRhs, improved_slew, loop_of(play_inverse_controller<true>(true)))->Name("LoopRhs/improved_slew");
 BENCHMARK_CAPTURE(BM_ControllerStep, improved_slew, play_inverse_controller<true>(true))->Name("ControllerStep/improved_slew");
+BENCHMARK_CAPTURE(BM_LoopRhs, improved_gapfilter, loop_of(play_inverse_controller<true, true>(true)))->Name("LoopRhs/improved_gapfilter");
+BENCHMARK_CAPTURE(BM_ControllerStep, improved_gapfilter, play_inverse_controller<true, true>(true))->Name("ControllerStep/improved_gapfilter");
 BENCHMARK(BM_ControllerUpdate<double>)->Name("ControllerUpdate/double");
 BENCHMARK(BM_ControllerUpdate<float>)->Name("ControllerUpdate/float");
 BENCHMARK(BM_Rhs)->Name("Rhs");
