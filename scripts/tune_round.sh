@@ -132,6 +132,12 @@
 #                            boxes and budget, from w/d = 0.01, σ = 1 and a = 2.5 (the hand point
 #                            of docs/improved.md, "A gap estimate from a deflection filter").
 #                            Meant for `--command-limit 3`.
+#   play_inverse_st_spring_layer_d18_gapfast  the d18_gapfilter row with the estimate's rise rate
+#                            play_inverse.gap_rate = 100 1/s (= 2a: the envelope follows q_f's peaks
+#                            in a brief contact instead of averaging them; chosen from hand points
+#                            at γ = 1, 10, 30, 100, 1000, docs/improved.md, "A faster envelope"),
+#                            the same three keys, boxes and budget, from round D18-gapfilter's
+#                            best (w/d, σ, a at full precision). Meant for `--command-limit 3`.
 # and one variant of the LADRC row (docs/improved.md, "LADRC with the play inverse"):
 #   ladrc_play_inverse       LADRC with the improved design's play model and inverse
 #                            (controller.kind = ladrc_play_inverse, adrc/ladrc_play_inverse.hpp)
@@ -292,7 +298,7 @@ fi
 [ ${#boxes[@]} = 0 ] || out=${out}_box
 [ -z "$out_override" ] || out=$out_override
 controllers="paper_adrc ladrc pid backlash_inverse paper_alpha play_inverse play_inverse_st"
-cascade_variants="play_inverse_st_spring play_inverse_st_slowres play_inverse_st_spring_layer play_inverse_st_spring_layer_slowres play_inverse_st_spring_layer_restres play_inverse_st_spring_layer_lambda play_inverse_st_spring_layer_restres_lambda play_inverse_st_spring_layer_order1 play_inverse_st_spring_layer_d18 play_inverse_st_spring_layer_d18_off play_inverse_st_spring_layer_d18_shape play_inverse_st_spring_layer_d18_gapfilter"
+cascade_variants="play_inverse_st_spring play_inverse_st_slowres play_inverse_st_spring_layer play_inverse_st_spring_layer_slowres play_inverse_st_spring_layer_restres play_inverse_st_spring_layer_lambda play_inverse_st_spring_layer_restres_lambda play_inverse_st_spring_layer_order1 play_inverse_st_spring_layer_d18 play_inverse_st_spring_layer_d18_off play_inverse_st_spring_layer_d18_shape play_inverse_st_spring_layer_d18_gapfilter play_inverse_st_spring_layer_d18_gapfast"
 variants="$cascade_variants ladrc_play_inverse"
 if [ -n "$only" ]; then
   for c in ${only//,/ }; do
@@ -328,6 +334,7 @@ fi
 # design 18's crossing shape: its own three keys, with or without --third-param (header)
 params[play_inverse_st_spring_layer_d18_shape]="--param play_inverse.width_ratio=0.01:0.5 --param play_inverse.gap_scale=0.8:1.3 --param play_inverse.crossing_accel=0.9:7.2"
 params[play_inverse_st_spring_layer_d18_gapfilter]=${params[play_inverse_st_spring_layer_d18_shape]}
+params[play_inverse_st_spring_layer_d18_gapfast]=${params[play_inverse_st_spring_layer_d18_shape]}
 for c in play_inverse_st_spring_layer_lambda play_inverse_st_spring_layer_restres_lambda; do
   params[$c]+=" --param observer.lambda_e=0:13.57 --param observer.lambda_x=0:9.594"
 done
@@ -367,6 +374,7 @@ declare -A edits=(
   [play_inverse_st_spring_layer_d18_off]="$d18_edits --set play_inverse.crossing_accel=0"
   [play_inverse_st_spring_layer_d18_shape]="$d18_edits --set gains.kp1=337.32 --set gains.kd1=25.78 --set play_inverse.width_ratio=0.01"
   [play_inverse_st_spring_layer_d18_gapfilter]="$d18_edits --set gains.kp1=337.32 --set gains.kd1=25.78 --set play_inverse.width_ratio=0.01 --set play_inverse.crossing_accel=2.5 --set play_inverse.gap_rate=1 --set play_inverse.gap_bound=0.1 --set play_inverse.gap_filter=50"
+  [play_inverse_st_spring_layer_d18_gapfast]="$d18_edits --set gains.kp1=337.32 --set gains.kd1=25.78 --set play_inverse.width_ratio=0.010448521011552808 --set play_inverse.gap_scale=0.9908411942802916 --set play_inverse.crossing_accel=2.9609910919395386 --set play_inverse.gap_rate=100 --set play_inverse.gap_bound=0.1 --set play_inverse.gap_filter=50"
 )
 # Edits of one run of a row (after the row's): on the emulations, --ts's sample time and
 # discretization, and the layer variants' one-count boundary layer.

@@ -171,7 +171,7 @@ done
 # The rows at round D18's gains: the crossing-shape row's three keys and boxes with or without
 # --third-param, and its files at those gains with the slew limit on, from w/d = 0.01; the
 # gap-filter row the same keys and boxes, its files with the deflection-filter estimate at its
-# rule and the start a = 2.5. check_d18_row ROW TAG THIRD CONDITION (a Python expression in s, p).
+# rule and the start a = 2.5; the fast-envelope row its files at gap_rate = 100. check_d18_row ROW TAG THIRD CONDITION (a Python expression in s, p).
 check_d18_row() {
   local row=$1 tag=$2 third=$3 cond=$4
   rm -f "$work/tuner_args.txt"
@@ -186,17 +186,21 @@ import json, sys
 s = json.load(open(sys.argv[1]))
 p = s["play_inverse"]
 ok = s["gains"]["kp1"] == 337.32 and s["gains"]["kd1"] == 25.78 and s["gains"]["u_limit"] == 3
-ok = ok and p["width_ratio"] == 0.01 and p["gap_scale"] == 1 and eval(sys.argv[2])
+ok = ok and eval(sys.argv[2])
 sys.exit(0 if ok else 1)
 PY
   done
   ls "$work/$tag$third/$row"/fig*.json >/dev/null 2>&1 || fail "$row $third wrote no files"
 }
 for third in "" --third-param; do
-  check_d18_row play_inverse_st_spring_layer_d18_shape shape "$third" 'p["crossing_accel"] == 3.6 and p["gap_rate"] == 0'
+  check_d18_row play_inverse_st_spring_layer_d18_shape shape "$third" \
+    'p["width_ratio"] == 0.01 and p["gap_scale"] == 1 and p["crossing_accel"] == 3.6 and p["gap_rate"] == 0'
 done
 check_d18_row play_inverse_st_spring_layer_d18_gapfilter gapfilter "" \
-  'p["crossing_accel"] == 2.5 and p["gap_rate"] == 1 and p["gap_bound"] == 0.1 and p["gap_filter"] == 50 and p["gamma_residual"]'
+  'p["width_ratio"] == 0.01 and p["gap_scale"] == 1 and p["crossing_accel"] == 2.5 and p["gap_rate"] == 1 and p["gap_bound"] == 0.1 and p["gap_filter"] == 50 and p["gamma_residual"]'
+# The fast-envelope row: the gap-filter row at gap_rate = 100, from round D18-gapfilter's best.
+check_d18_row play_inverse_st_spring_layer_d18_gapfast gapfast "" \
+  'abs(p["width_ratio"] - 0.010448521) < 1e-9 and abs(p["gap_scale"] - 0.99084119) < 1e-8 and abs(p["crossing_accel"] - 2.96099109) < 1e-8 and p["gap_rate"] == 100 and p["gap_bound"] == 0.1 and p["gap_filter"] == 50 and p["gamma_residual"]'
 # The LADRC-with-inverse row: the ladrc row's two keys and boxes, with --third-param the inverse's
 # width in place of omega_o; every run's file of kind ladrc_play_inverse at LADRC's rule (the
 # emulations told the 10 V limit), the emulations without a discretization edit under --ts.
