@@ -743,6 +743,29 @@ TEST(PlayInverseGapFilter, RatesAndTheFilteredOffsetAreTheHandComputedOnes) {
   }
 }
 
+TEST(PlayInverseGapFilter, TheForceGateWeightsTheRiseByTheFilteredForceDeflection) {
+  // gap_gate κg: dĥ/dt = γ·max(0, |q_f| − ĥ)·max(0, 1 − (p_f/(κg·ĥ))²), p_f = ψ − q_f, by hand.
+  const double a = 37.0, gamma = 1.7, h = adrc_test::asymmetric_nominal().d / 2;
+  const adrc::Measurement<double> y{0.0011, 0.0047};
+  const double chi = 0.0046, chi_dot = 0.012, psi = 0.00317, psi_dot = -0.003;
+  const double qf = psi + 0.42 / 69.5 * (a * a * (y.y2 - chi) - 2 * a * chi_dot) + 2.13 / 69.5 * chi_dot;
+  const double hh = 0.9 * h, pf = psi - qf, ungated = gamma * (std::abs(qf) - hh);
+  ASSERT_GT(ungated, 0.0);
+  ASSERT_GT(std::abs(pf) / hh, 3.0);  // so that κg = 9 weights it and κg = 3 shuts it
+  const auto z = gap_filter_state(0.0, chi, chi_dot, psi, psi_dot);
+  for (double gate : {9.0, 20.0, 3.0}) {
+    adrc::PlayInverseParameters p = gap_filter_parameters();
+    p.gap_gate = gate;
+    const double g = pf / (gate * hh);
+    EXPECT_NEAR(make_gap_filter(p).evaluate(5.0, z, y, kRef).zdot(9), ungated * std::max(0.0, 1.0 - g * g), 1e-15) << gate;
+  }
+  adrc::PlayInverseParameters p = gap_filter_parameters();
+  p.gap_gate = 3.0;
+  EXPECT_EQ(make_gap_filter(p).evaluate(5.0, z, y, kRef).zdot(9), 0.0);  // |p_f| > κg·ĥ: no rise
+  p.gap_gate = 0.0;
+  EXPECT_NEAR(make_gap_filter(p).evaluate(5.0, z, y, kRef).zdot(9), ungated, 1e-15);  // 0 = off
+}
+
 TEST(PlayInverseGapFilter, SampledFilterStepIsTheExactSolutionForAHeldInput) {
   // χ̈ = a²·(u − χ) − 2a·χ̇ with u held: χ(t) = u + (χ0 − u + (χ̇0 + a·(χ0 − u))·t)·e^(−a·t).
   const double a = 37.0, ts = 2.5e-3;  // a·ts = 0.09: an Euler step would be 0.4 % off here
@@ -814,6 +837,14 @@ TEST(PlayInverseGapFilter, FormsAndOptionsRefuseEachOtherByName) {
   EXPECT_NO_THROW(make_gap_filter(residual));
   residual.gap_filter = 0.0;
   named([&] { residual.validate(); }, "gap_rate");
+  for (double bad : {-0.1, std::nan("")}) {  // the force gate: >= 0, and only with the filter
+    adrc::PlayInverseParameters b = on;
+    b.gap_gate = bad;
+    named([&] { make_gap_filter(b); }, "gap_gate");
+  }
+  adrc::PlayInverseParameters gate_alone = off;
+  gate_alone.gap_gate = 0.1;
+  named([&] { gate_alone.validate(); }, "gap_gate");
 }
 
 }  // namespace

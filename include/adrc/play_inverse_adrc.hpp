@@ -133,6 +133,17 @@
 // tunes the inverse around it. The states exist only in the GapFilter = true form (4 more
 // states), so the other forms are unchanged; the harness (adrc/sim/paper_runs.hpp) builds it
 // with SlewLimited only.
+// A second rule, γ = 2a = 100 1/s (round D18-gapfast, scripts/tune_round.sh): the envelope then
+// follows q_f's peaks in a brief contact instead of averaging them (hand points at γ = 1 to 1000,
+// docs/improved.md, "A faster envelope").
+// Force gate (optional, gap_gate κg > 0 [–] with gap_filter; off by default). A parameter error
+// ε = 1 − (k2/m2)_true/(k2/m2)_nominal biases q_f by ε·p_f, with p_f = F[Δx] − q_f the filtered
+// deflection the force needs. A fast envelope takes the largest |q_f|, which on a draw with a
+// heavier m2 or a softer k2 (ε < 0) is the one at the largest force. The gate weights the rise,
+//   dĥ/dt = γ·max(0, |q_f| − ĥ)·max(0, 1 − (p_f/(κg·ĥ))²),
+// so that a sample the envelope takes is biased by at most |ε|·κg·ĥ. Rule: κg = 0.1, which keeps
+// that within 2.2 % of ĥ for the ±10 % draws (|ε| ≤ 0.22), the upward error the known-gap reruns
+// tolerate (docs/improved.md). Sampled: the same weight in the Euler step.
 #pragma once
 
 #include <Eigen/Core>
@@ -186,6 +197,10 @@ struct PlayInverseParameters {
   /// a [1/s]: with gap_rate > 0, the gap estimate reads the deflection filter (header comment)
   /// instead of Γ̂, >= 0; 0 = off (rule 50 when on). Needs the GapFilter form.
   double gap_filter = 0.0;
+  /// κg [–]: with gap_filter > 0, the envelope rises with the weight max(0, 1 − (|p_f|/(κg·ĥ))²)
+  /// of the filtered force deflection p_f = F[Δx] − q_f (header comment), >= 0; 0 = off
+  /// (rule 0.1 when on). Needs gap_filter > 0.
+  double gap_gate = 0.0;
 
   void validate() const {
     detail::require_positive("PlayInverseParameters", "width_ratio", width_ratio, "inverse smoothing width w/d [-]");
@@ -216,6 +231,11 @@ struct PlayInverseParameters {
     if (gap_filter > 0.0 && !(gap_rate > 0.0))
       detail::fail("PlayInverseParameters", "gap_filter", gap_filter, "deflection-filter bandwidth of the gap estimate [1/s]",
                    "0 unless gap_rate > 0 (it feeds the gap estimate, which is off)");
+    detail::require_nonnegative("PlayInverseParameters", "gap_gate", gap_gate,
+                                "force gate of the deflection-filter gap estimate [-], 0 = off");
+    if (gap_gate > 0.0 && !(gap_filter > 0.0))
+      detail::fail("PlayInverseParameters", "gap_gate", gap_gate, "force gate of the deflection-filter gap estimate [-]",
+                   "0 unless gap_filter > 0 (it weights that estimate's update)");
     if (gamma_residual && gap_rate > 0.0 && !(gap_filter > 0.0))
       detail::fail("PlayInverseParameters", "gap_rate", gap_rate, "gap-estimate adaptation rate [1/s]",
                    "0 with gamma_residual unless gap_filter > 0: the estimate reads the full Gamma_hat, which the residual replaces");
@@ -329,7 +349,11 @@ class PlayInverseAdrc {
     const Scalar h = half_gap_hat(z);
     if constexpr (GapFilter) {  // the upper envelope of |q_f|, from below (header comment)
       if (z(kGapHat) >= Scalar(2) * gap_state_bound()) return Scalar(0);
-      return Scalar(p_.gap_rate) * std::max(Scalar(0), Scalar(abs(filtered_offset(z, y)) - h));
+      const Scalar q = filtered_offset(z, y);
+      const Scalar rise = Scalar(p_.gap_rate) * std::max(Scalar(0), Scalar(abs(q) - h));
+      if (!(p_.gap_gate > 0.0)) return rise;
+      const Scalar g = (z(kFilter + 2) - q) / (Scalar(p_.gap_gate) * h);  // p_f/(κg·ĥ)
+      return rise * std::max(Scalar(0), Scalar(Scalar(1) - g * g));
     }
     const Scalar dev = abs(contact_deflection(z)) - h;
     const Scalar s = dev / (Scalar(0.1) * h);

@@ -434,6 +434,7 @@ inline void baseline_parameter_fields(JsonWriter& w, const ControllerSpec& c, co
     w.field("crossing_accel", c.play_inverse.crossing_accel).field("crossing_time", c.play_inverse.crossing_time);
     // The deflection-filter gap estimate's bandwidth (0 = the estimate reads Γ̂, when gap_rate > 0).
     w.field("gap_filter", c.play_inverse.gap_filter);
+    w.field("gap_gate", c.play_inverse.gap_gate);
   }
   if (c.kind == ControllerKind::BacklashInverse)
     w.field("inverse_width", c.inverse_width_ratio * nominal.d)

@@ -604,6 +604,8 @@ const std::vector<ScenarioKey>& scenario_keys() {
                       C::Positive, [](Scenario& s) -> double& { return s.controller.play_inverse.gap_bound; }));
       play_key(number("play_inverse.gap_filter", "1/s", "with gap_rate: the gap estimate reads the deflection filter q = F[dx + m2/k2*x3'' + b2/k2*x3'] of this bandwidth instead of Gamma_hat, and learns the upper envelope of |q| from (1 - gap_bound)*gap_scale*d (rule 50); needs crossing_accel > 0; 0 = off",
                       C::NonNegative, [](Scenario& s) -> double& { return s.controller.play_inverse.gap_filter; }));
+      play_key(number("play_inverse.gap_gate", "-", "with gap_filter: the gap estimate's envelope rises with the weight max(0, 1 - (p_f/(gap_gate*h))^2) of the filtered force deflection p_f = F[dx] - q, so that a parameter error times a large force does not bias it (rule 0.1); needs gap_filter > 0; 0 = off",
+                      C::NonNegative, [](Scenario& s) -> double& { return s.controller.play_inverse.gap_gate; }));
       play_key(number("play_inverse.gap_until", "s", "the gap estimate adapts before this time and is held after it; 0 = always adapts",
                       C::NonNegative, [](Scenario& s) -> double& { return s.controller.play_inverse.gap_until; }));
     }
