@@ -139,7 +139,7 @@
 // Force gate (optional, gap_gate κg > 0 [–] with gap_filter; off by default). A parameter error
 // ε = 1 − (k2/m2)_true/(k2/m2)_nominal biases q_f by ε·p_f, with p_f = F[Δx] − q_f the filtered
 // deflection the force needs. A fast envelope takes the largest |q_f|, which on a draw with a
-// heavier m2 or a softer k2 (ε < 0) is the one at the largest force. The gate weights the rise,
+// heavier m2 or a softer k2 (ε > 0) is the one at the largest force. The gate weights the rise,
 //   dĥ/dt = γ·max(0, |q_f| − ĥ)·max(0, 1 − (p_f/(κg·ĥ))²),
 // so that a sample the envelope takes is biased by at most |ε|·κg·ĥ. Rule: κg = 0.1, which keeps
 // that within 2.2 % of ĥ for the ±10 % draws (|ε| ≤ 0.22), the upward error the known-gap reruns
