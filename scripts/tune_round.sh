@@ -360,6 +360,9 @@ spring_edits="--set play_inverse.spring_model=true"
 slowres_edits="--set play_inverse.gamma_residual=true --set play_inverse.residual_filter_ratio=0.1"
 restres_edits="$slowres_edits --set play_inverse.residual_at_rest=true"
 d18_edits="$st_edits $spring_edits --set play_inverse.gamma_residual=true --set play_inverse.residual_filter_ratio=0.3 --set play_inverse.outer_gap_ref=0.001 --set play_inverse.deflection_limit=0.005 --set play_inverse.crossing_accel=3.6 --set play_inverse.crossing_time=0.01 --set gains.kp1=344.78 --set gains.kd1=26 --set play_inverse.width_ratio=0.03"
+# The two gap-filter rows: round D18's gains and the estimate's filter and bound at its rule; each
+# row adds its start and rise rate.
+gapfilter_edits="$d18_edits --set gains.kp1=337.32 --set gains.kd1=25.78 --set play_inverse.gap_bound=0.1 --set play_inverse.gap_filter=50"
 declare -A edits=(
   [play_inverse_st]="$st_edits"
   [play_inverse_st_spring]="$st_edits $spring_edits"
@@ -373,8 +376,8 @@ declare -A edits=(
   [play_inverse_st_spring_layer_d18]="$d18_edits"
   [play_inverse_st_spring_layer_d18_off]="$d18_edits --set play_inverse.crossing_accel=0"
   [play_inverse_st_spring_layer_d18_shape]="$d18_edits --set gains.kp1=337.32 --set gains.kd1=25.78 --set play_inverse.width_ratio=0.01"
-  [play_inverse_st_spring_layer_d18_gapfilter]="$d18_edits --set gains.kp1=337.32 --set gains.kd1=25.78 --set play_inverse.width_ratio=0.01 --set play_inverse.crossing_accel=2.5 --set play_inverse.gap_rate=1 --set play_inverse.gap_bound=0.1 --set play_inverse.gap_filter=50"
-  [play_inverse_st_spring_layer_d18_gapfast]="$d18_edits --set gains.kp1=337.32 --set gains.kd1=25.78 --set play_inverse.width_ratio=0.010448521011552808 --set play_inverse.gap_scale=0.9908411942802916 --set play_inverse.crossing_accel=2.9609910919395386 --set play_inverse.gap_rate=100 --set play_inverse.gap_bound=0.1 --set play_inverse.gap_filter=50"
+  [play_inverse_st_spring_layer_d18_gapfilter]="$gapfilter_edits --set play_inverse.width_ratio=0.01 --set play_inverse.crossing_accel=2.5 --set play_inverse.gap_rate=1"
+  [play_inverse_st_spring_layer_d18_gapfast]="$gapfilter_edits --set play_inverse.width_ratio=0.010448521011552808 --set play_inverse.gap_scale=0.9908411942802916 --set play_inverse.crossing_accel=2.9609910919395386 --set play_inverse.gap_rate=100"
 )
 # Edits of one run of a row (after the row's): on the emulations, --ts's sample time and
 # discretization, and the layer variants' one-count boundary layer.

@@ -171,7 +171,8 @@ done
 # The rows at round D18's gains: the crossing-shape row's three keys and boxes with or without
 # --third-param, and its files at those gains with the slew limit on, from w/d = 0.01; the
 # gap-filter row the same keys and boxes, its files with the deflection-filter estimate at its
-# rule and the start a = 2.5; the fast-envelope row its files at gap_rate = 100. check_d18_row ROW TAG THIRD CONDITION (a Python expression in s, p).
+# rule and the start a = 2.5; the fast-envelope row its files at gap_rate = 100.
+# check_d18_row ROW TAG THIRD CONDITION (a Python expression in s, p).
 check_d18_row() {
   local row=$1 tag=$2 third=$3 cond=$4
   rm -f "$work/tuner_args.txt"
