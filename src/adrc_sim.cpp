@@ -18,6 +18,7 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <unistd.h>
 #include <vector>
@@ -68,7 +69,8 @@ int run(const std::string& file, const std::vector<std::string>& sets, const std
   };
   const std::filesystem::path dir(out);
   // Rows stream into the CSV file (constant memory); it appears only when the run completes.
-  adrc::sim::CsvWriter csv((dir / (sc.name + ".csv")).string(), adrc::sim::row_layout(sc.controller));
+  const adrc::sim::RowLayout layout = adrc::sim::row_layout(sc.controller);
+  adrc::sim::CsvWriter csv((dir / (sc.name + ".csv")).string(), layout);
   adrc::sim::RunOutput output;
   output.keep_rows = false;
   output.on_row = [&csv](const adrc::sim::Row& r) { csv.write(r); };
@@ -76,6 +78,9 @@ int run(const std::string& file, const std::vector<std::string>& sets, const std
   output.max_wall_s = max_wall;
   const adrc::sim::RunResult res = adrc::sim::run_scenario(sc, output);
   if (shown) std::fprintf(stderr, "\n");
+  if (res.layout.signals != layout.signals)  // a CSV whose header misnames the run's columns is never written
+    throw std::logic_error("adrc-sim: the CSV layout of controller '" + std::string(adrc::sim::to_string(sc.controller.kind)) +
+                           "' is not the layout of the form the run built");
   csv.commit();
   adrc::sim::write_file_atomically((dir / (sc.name + ".json")).string(), adrc::sim::summary_json(res));
   const char* kind = sc.solver.kind == adrc::sim::SolverKind::Cvode   ? "CVODE BDF"

@@ -240,8 +240,13 @@ TEST(ImprovedOptions, DeflectionFilterGapEstimateFindsAWiderTrueGapOnTheEmulatio
   const double d = s.plant.d;
   s.truth["d"] = 1.06 * d;
   adrc::sim::RunOutput out;
-  const auto rows = adrc::sim::run_scenario(s, out).rows;
+  const adrc::sim::RunResult res = adrc::sim::run_scenario(s, out);
+  const auto& rows = res.rows;
   ASSERT_GT(rows.size(), 100u);
+  // The CSV's columns are the run's: the form's 10 signals, the estimate's inputs q_f and p_f last.
+  ASSERT_EQ(adrc::sim::row_layout(s.controller).signals, res.layout.signals);
+  ASSERT_EQ(res.layout.signals.size(), 10u);
+  EXPECT_EQ(res.layout.signals[8], "gap_offset_filtered [m]");
   EXPECT_NEAR(rows.front().s[7], 0.9 * d, 1e-12);  // gap_hat [m] starts at (1 − β)·d
   EXPECT_NEAR(rows.back().s[7], 1.06 * d, 0.01 * 1.06 * d);
   s.controller.play_inverse.crossing_accel = 0.0;

@@ -717,7 +717,19 @@ TEST(PlayInverseGapFilter, RatesAndTheFilteredOffsetAreTheHandComputedOnes) {
     EXPECT_NEAR(e.zdot(14), a * a * (y.y2 - y.y1 - psi) - 2 * a * psi_dot, 1e-12);
     const double hh = 0.9 * h + gap_state;
     EXPECT_NEAR(e.zdot(9), gamma * std::max(0.0, std::abs(qf) - hh), 1e-15) << gap_state;
+    // The log records what the envelope reads: q_f and p_f = ψ − q_f, after the 8 common signals,
+    // in the continuous form and in the sampled one (its signals at z_k, y_k).
+    const auto names = GapFilterForm::signal_names();
+    ASSERT_EQ(names.size(), 10u);
+    EXPECT_EQ(names[8], "gap_offset_filtered [m]");
+    EXPECT_EQ(names[9], "gap_force_deflection_filtered [m]");
+    for (const auto& sig : {c.signals(5.0, z, y, kRef), c.discretize(1e-4).signals(5.0, z, y, kRef)}) {
+      EXPECT_NEAR(sig.values[7], 2 * hh, 1e-15);
+      EXPECT_NEAR(sig.values[8], qf, 1e-15);
+      EXPECT_NEAR(sig.values[9], psi - qf, 1e-15);
+    }
   }
+  static_assert(adrc::PlayInverseAdrc<double, true>::kSignals == 8);  // the other forms' logs are unchanged
   ASSERT_GT(std::abs(qf), 0.95 * h);  // the state above asks for a rise ...
   ASSERT_LT(std::abs(qf), 1.1 * h);
   EXPECT_GT(c.evaluate(5.0, gap_filter_state(0.0, chi, chi_dot, psi, psi_dot), y, kRef).zdot(9), 0.0);
@@ -793,8 +805,8 @@ TEST(PlayInverseGapFilter, FindsASyntheticPlayContactsGapFromBelowAndStopsAtItsC
   // x3, which s²·F passes with gain a², so q_f is off by at most m2/k2·a²·max|ẋ3|·ts/2 (3.9e-6 m
   // here, 0.4 % of h_true).
   const double h = adrc_test::asymmetric_nominal().d / 2, ts = 1e-4, A = 0.004, w = 1.3;
-  auto run = [&](double ratio) {
-    const auto c = make_gap_filter(gap_filter_parameters(50.0, 1.0, 0.1));
+  auto run = [&](double ratio, const adrc::PlayInverseParameters& p = gap_filter_parameters(50.0, 1.0, 0.1)) {
+    const auto c = make_gap_filter(p);
     const auto disc = c.discretize(ts);
     auto z = gap_filter_state(0.0, 0, 0, 0, 0);
     double highest = 0.0;
@@ -814,6 +826,16 @@ TEST(PlayInverseGapFilter, FindsASyntheticPlayContactsGapFromBelowAndStopsAtItsC
   EXPECT_GT(wide, 1.05 * h);                       // from 0.9·h: it did rise
   EXPECT_NEAR(run(1.3).first, 1.1 * h, 1e-12);     // the cap (1 + β)·d/2
   EXPECT_NEAR(run(0.8).first, 0.9 * h, staircase);  // rise only: it stays at its start
+  // A model gap σ·d below the nominal one moves start and cap to (1 ∓ β)·σ·d/2, so the 6 % wider
+  // gap is out of reach (0.99·h); gap_bound_nominal puts them back at (1 ∓ β)·d/2.
+  adrc::PlayInverseParameters scaled = gap_filter_parameters(50.0, 1.0, 0.1);
+  scaled.gap_scale = 0.9;
+  EXPECT_NEAR(run(1.06, scaled).first, 1.1 * 0.9 * h, 1e-12);
+  EXPECT_NEAR(run(0.5, scaled).first, 0.9 * 0.9 * h, 1e-12);
+  scaled.gap_bound_nominal = true;
+  EXPECT_NEAR(run(1.06, scaled).first, 1.06 * h, staircase);
+  EXPECT_NEAR(run(0.5, scaled).first, 0.9 * h, 1e-12);
+  EXPECT_NEAR(run(1.3, scaled).first, 1.1 * h, 1e-12);
 }
 
 TEST(PlayInverseGapFilter, FormsAndOptionsRefuseEachOtherByName) {
@@ -845,6 +867,9 @@ TEST(PlayInverseGapFilter, FormsAndOptionsRefuseEachOtherByName) {
   adrc::PlayInverseParameters gate_alone = off;
   gate_alone.gap_gate = 0.1;
   named([&] { gate_alone.validate(); }, "gap_gate");
+  adrc::PlayInverseParameters nominal_alone = off;
+  nominal_alone.gap_bound_nominal = true;
+  named([&] { nominal_alone.validate(); }, "gap_bound_nominal");
 }
 
 }  // namespace

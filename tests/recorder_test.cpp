@@ -282,9 +282,11 @@ TEST(Csv, EveryCellParsesBackToTheExactDouble) {
   for (; std::getline(in, line); ++k) {
     ASSERT_LT(k, rows.size());
     const auto cells = split(line);
-    ASSERT_EQ(cells.size(), static_cast<std::size_t>(Row::kColumns)) << line;
+    const int columns = adrc::sim::paper_layout().columns();  // 11 common + the paper's 9 signals
+    ASSERT_EQ(columns, 20);
+    ASSERT_EQ(cells.size(), static_cast<std::size_t>(columns)) << line;
     const auto v = rows[k].values();
-    for (int i = 0; i < Row::kColumns; ++i) {
+    for (int i = 0; i < columns; ++i) {
       const double back = std::strtod(cells[static_cast<std::size_t>(i)].c_str(), nullptr);
       ASSERT_EQ(std::memcmp(&back, &v[static_cast<std::size_t>(i)], sizeof back), 0)
           << "row " << k << " column " << i << ": '" << cells[static_cast<std::size_t>(i)] << "'";

@@ -88,7 +88,7 @@ TEST_P(Regression, PhaseBandsCsvColumnsAndNoNaN) {
   std::getline(f, line);
   std::size_t columns = 1;
   for (char c : line) columns += c == ',';
-  EXPECT_EQ(columns, static_cast<std::size_t>(adrc::sim::Row::kColumns));
+  EXPECT_EQ(columns, 20u);  // 11 common columns + the paper's 9 signals
   EXPECT_EQ(line.substr(0, 5), "t [s]");
   std::size_t lines = 0;
   while (std::getline(f, line)) {

@@ -144,6 +144,11 @@
 // so that a sample the envelope takes is biased by at most |ε|·κg·ĥ. Rule: κg = 0.1, which keeps
 // that within 2.2 % of ĥ for the ±10 % draws (|ε| ≤ 0.22), the upward error the known-gap reruns
 // tolerate (docs/improved.md). Sampled: the same weight in the Euler step.
+// Bounds about the nominal gap (optional, gap_bound_nominal; off by default). The start and
+// the cap are (1 ∓ β)·σ·d/2, so with σ < 1 (every round's σ, 0.988 in round D18-gapfast) the
+// cap (1 + β)·σ·d/2 lies below the top of the Monte Carlo's ±10 % range of d, against β's own
+// rule: fig13_exp's draw 29 (true d = 1.098·d) is held at 0.990 of its gap (docs/improved.md).
+// With the option they are (1 ∓ β)·d/2, the range the rule states; σ still scales the inverse.
 #pragma once
 
 #include <Eigen/Core>
@@ -201,6 +206,9 @@ struct PlayInverseParameters {
   /// of the filtered force deflection p_f = F[Δx] − q_f (header comment), >= 0; 0 = off
   /// (rule 0.1 when on). Needs gap_filter > 0.
   double gap_gate = 0.0;
+  /// With gap_filter > 0: the estimate's start and cap are (1 ∓ β)·d/2 about the nominal gap d
+  /// instead of about σ·d (header comment); false = about σ·d. Needs gap_filter > 0.
+  bool gap_bound_nominal = false;
 
   void validate() const {
     detail::require_positive("PlayInverseParameters", "width_ratio", width_ratio, "inverse smoothing width w/d [-]");
@@ -236,6 +244,9 @@ struct PlayInverseParameters {
     if (gap_gate > 0.0 && !(gap_filter > 0.0))
       detail::fail("PlayInverseParameters", "gap_gate", gap_gate, "force gate of the deflection-filter gap estimate [-]",
                    "0 unless gap_filter > 0 (it weights that estimate's update)");
+    if (gap_bound_nominal && !(gap_filter > 0.0))
+      detail::fail("PlayInverseParameters", "gap_bound_nominal", 1.0, "gap-estimate bounds about the nominal gap [bool]",
+                   "false unless gap_filter > 0 (it sets that estimate's start and cap)");
     if (gamma_residual && gap_rate > 0.0 && !(gap_filter > 0.0))
       detail::fail("PlayInverseParameters", "gap_rate", gap_rate, "gap-estimate adaptation rate [1/s]",
                    "0 with gamma_residual unless gap_filter > 0: the estimate reads the full Gamma_hat, which the residual replaces");
@@ -272,9 +283,14 @@ class PlayInverseAdrc {
   /// The deflection filter (GapFilter only): χ = F[x3] [m], χ̇ [m/s], ψ = F[Δx] [m], ψ̇ [m/s].
   static constexpr int kFilter = SlewLimited ? 11 : 10;
 
+  /// Recorded signals: 8, and in the GapFilter form also the estimate's inputs q_f and
+  /// p_f = F[Δx] − q_f [m] (header comment), so that a run's log shows what the envelope reads.
+  static constexpr int kSignals = 8 + (GapFilter ? 2 : 0);
   static std::vector<std::string> signal_names() {
-    return {"x3_hat [m]", "x4_hat [m/s]", "e3_hat [m]", "e4_hat [m/s]", "Gamma_hat [m/s^2]", "Psi_hat [m/s^2]",
-            "deflection_hat [m]", "gap_hat [m]"};
+    std::vector<std::string> n{"x3_hat [m]",        "x4_hat [m/s]",    "e3_hat [m]",         "e4_hat [m/s]",
+                               "Gamma_hat [m/s^2]", "Psi_hat [m/s^2]", "deflection_hat [m]", "gap_hat [m]"};
+    if constexpr (GapFilter) n.insert(n.end(), {"gap_offset_filtered [m]", "gap_force_deflection_filtered [m]"});
+    return n;
   }
 
   /// `schedule`: the run's; its gamma_on becomes the inverse's switch-on time.
@@ -289,7 +305,8 @@ class PlayInverseAdrc {
               BacklashInverse{p.width(detail::value_of(nominal.d))}, 1.0,
               p.gamma_residual ? p.residual_filter_ratio : 1.0),
         half_gap_(Scalar(p.gap_scale) * nominal.d / Scalar(2)),
-        gap_start_(GapFilter ? Scalar(Scalar(1) - Scalar(p.gap_bound)) * half_gap_ : half_gap_),
+        bound_half_gap_(p.gap_bound_nominal ? nominal.d / Scalar(2) : half_gap_),
+        gap_start_(GapFilter ? Scalar(Scalar(1) - Scalar(p.gap_bound)) * bound_half_gap_ : half_gap_),
         nominal_half_gap_(nominal.d / Scalar(2)),
         m2_k2_(nominal.m2 / nominal.k2),
         k2_m1_(nominal.k2 / nominal.m1),
@@ -321,10 +338,10 @@ class PlayInverseAdrc {
     return out;
   }
 
-  RecordedSignals<8> signals(const Scalar& t, const State& z, const Measurement<Scalar>& y,
-                             const ReferenceSample<Scalar>& ref) const {
+  RecordedSignals<kSignals> signals(const Scalar& t, const State& z, const Measurement<Scalar>& y,
+                                    const ReferenceSample<Scalar>& ref) const {
     const Scalar h = half_gap_hat(z);
-    return record(adrc_.law(t, z.template head<8>(), y, ref, model_input(z(kDeflection), y, h, ref, z)), z, z(kDeflection), h);
+    return record(adrc_.law(t, z.template head<8>(), y, ref, model_input(z(kDeflection), y, h, ref, z)), z, y, z(kDeflection), h);
   }
 
   /// The half-gap estimate ĥ [m] in state z: σ·d/2 + z9, z9 clamped to ±β·σ·d/2 (header comment);
@@ -428,11 +445,11 @@ class PlayInverseAdrc {
       return s;
     }
     /// The signals step() computes at t_k from z_k and y_k (p̂ after this sample's update).
-    RecordedSignals<8> signals(const Scalar& t, const State& z, const Measurement<Scalar>& y,
-                               const ReferenceSample<Scalar>& ref) const {
+    RecordedSignals<kSignals> signals(const Scalar& t, const State& z, const Measurement<Scalar>& y,
+                                      const ReferenceSample<Scalar>& ref) const {
       const Scalar h = c_.half_gap_hat(z);
       const Scalar p = c_.play_update(z(kDeflection), y, h);
-      return c_.record(c_.adrc_.law(t, z.template head<8>(), y, ref, c_.model_input(p, y, h, ref, z)), z, p, h);
+      return c_.record(c_.adrc_.law(t, z.template head<8>(), y, ref, c_.model_input(p, y, h, ref, z)), z, y, p, h);
     }
     SampledDiscretization discretization() const { return method_; }
 
@@ -534,20 +551,26 @@ class PlayInverseAdrc {
   Scalar gap_ratio(const Scalar& h) const { return h / nominal_half_gap_; }
   /// β·σ·d/2 [m]: the bound on z9 = ĥ − σ·d/2 (on z9 = ĥ − (1 − β)·σ·d/2 ∈ [0, 2β·σ·d/2] in the
   /// GapFilter form).
-  Scalar gap_state_bound() const { return Scalar(p_.gap_bound) * half_gap_; }
+  Scalar gap_state_bound() const { return Scalar(p_.gap_bound) * bound_half_gap_; }
   Scalar clamp_gap_state(const Scalar& v) const {
     const Scalar b = gap_state_bound();
     if constexpr (GapFilter) return std::min(Scalar(Scalar(2) * b), std::max(Scalar(0), v));
     return std::min(b, std::max(Scalar(-b), v));
   }
-  RecordedSignals<8> record(const PaperAdrcLaw<Scalar>& l, const State& z, const Scalar& p, const Scalar& h) const {
-    RecordedSignals<8> r;
+  RecordedSignals<kSignals> record(const PaperAdrcLaw<Scalar>& l, const State& z, [[maybe_unused]] const Measurement<Scalar>& y,
+                                   const Scalar& p, const Scalar& h) const {
+    RecordedSignals<kSignals> r;
     r.x1r = detail::value_of(l.ctrl.x1r);
     using A = PaperAdrc<Scalar>;
     constexpr int order[6] = {A::kX3Hat, A::kX4Hat, A::kE3Hat, A::kE4Hat, A::kGamma, A::kPsi};  // signal_names()
     for (std::size_t i = 0; i < 6; ++i) r.values[i] = detail::value_of(z(order[i]));
     r.values[6] = detail::value_of(p);
     r.values[7] = detail::value_of(Scalar(2) * h);
+    if constexpr (GapFilter) {
+      const Scalar q = filtered_offset(z, y);
+      r.values[8] = detail::value_of(q);
+      r.values[9] = detail::value_of(Scalar(z(kFilter + 2) - q));
+    }
     return r;
   }
 
@@ -556,6 +579,7 @@ class PlayInverseAdrc {
   ControllerGains<Scalar> gains_;  // as given (kp1, kd1 at outer_gap_ref when it is on); adrc_ has the scaled ones
   PaperAdrc<Scalar> adrc_;
   Scalar half_gap_;          // the model's half gap σ·d/2 [m] (the estimate's centre)
+  Scalar bound_half_gap_;    // what β scales [m]: σ·d/2, or d/2 with gap_bound_nominal
   Scalar gap_start_;         // ĥ at z9 = 0 [m]: σ·d/2, or (1 − β)·σ·d/2 in the GapFilter form
   Scalar nominal_half_gap_;  // d/2 [m]
   Scalar m2_k2_, k2_m1_, k2_m2_, b2_k2_;  // nominal m2/k2 [s²] and b2/k2 [s] of q, k2/m1 [1/s²] of ψm

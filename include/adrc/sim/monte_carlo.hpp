@@ -154,6 +154,7 @@ struct MonteCarloSpec {
         std::snprintf(buf, sizeof buf, " gap_rate=%.15g gap_bound=%.15g gap_until=%.15g gap_filter=%.15g gap_gate=%.15g",
                       pi.gap_rate, pi.gap_bound, pi.gap_until, pi.gap_filter, pi.gap_gate);
         line += buf;
+        if (pi.gap_bound_nominal) line += " gap_bound_nominal=1";
       }
     }
     if (controller.kind == ControllerKind::BacklashInverse &&

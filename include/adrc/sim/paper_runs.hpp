@@ -174,10 +174,13 @@ inline ControllerSpec rule_controller(ControllerKind k, const PlantParameters<do
   return c;
 }
 
-/// The CSV columns of a run with controller `c`.
+/// The CSV columns of a run with controller `c`: the layout of the form simulate() builds for it
+/// (the deflection-filter form records two signals more).
 inline RowLayout row_layout(const ControllerSpec& c) {
   if (c.kind == ControllerKind::Ladrc) return control_loop_layout<CascadedLadrc<double>>();
   if (c.kind == ControllerKind::Pid) return control_loop_layout<CascadedPid<double>>();
+  if (c.kind == ControllerKind::PlayInverse && c.play_inverse.gap_filter > 0.0)
+    return control_loop_layout<PlayInverseAdrc<double, true, true>>();
   if (c.kind == ControllerKind::PlayInverse) return control_loop_layout<PlayInverseAdrc<double>>();
   if (c.kind == ControllerKind::LadrcPlayInverse) return control_loop_layout<PlayInverseLadrc<double>>();
   return paper_layout();
@@ -435,6 +438,7 @@ inline void baseline_parameter_fields(JsonWriter& w, const ControllerSpec& c, co
     // The deflection-filter gap estimate's bandwidth (0 = the estimate reads Γ̂, when gap_rate > 0).
     w.field("gap_filter", c.play_inverse.gap_filter);
     w.field("gap_gate", c.play_inverse.gap_gate);
+    w.field("gap_bound_nominal", c.play_inverse.gap_bound_nominal);
   }
   if (c.kind == ControllerKind::BacklashInverse)
     w.field("inverse_width", c.inverse_width_ratio * nominal.d)

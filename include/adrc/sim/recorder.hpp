@@ -52,7 +52,7 @@ namespace adrc::sim {
 /// controller's own named signals (a RowLayout names them; the paper's are PaperSignal).
 struct Row {
   static constexpr int kCommon = 11;
-  static constexpr int kSignals = 9;
+  static constexpr int kSignals = 10;  // the most any controller records (the gap-filter form)
   static constexpr int kColumns = kCommon + kSignals;  ///< at most
   double t, r, rd, x1, x2, x3, x4, x1r, e1, e3, u;
   std::array<double, kSignals> s;  ///< the controller's signals, RowLayout order
@@ -78,7 +78,8 @@ struct Row {
   double e4() const { return s[8]; }
 
   std::array<double, kColumns> values() const {
-    return {t, r, rd, x1, x2, x3, x4, x1r, e1, e3, u, s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7], s[8]};
+    static_assert(kSignals == 10, "values() lists every signal slot: update it with kSignals");
+    return {t, r, rd, x1, x2, x3, x4, x1r, e1, e3, u, s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7], s[8], s[9]};
   }
 };
 
