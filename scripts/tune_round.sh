@@ -138,6 +138,12 @@
 #                            at γ = 1, 10, 30, 100, 1000, docs/improved.md, "A faster envelope"),
 #                            the same three keys, boxes and budget, from round D18-gapfilter's
 #                            best (w/d, σ, a at full precision). Meant for `--command-limit 3`.
+#   play_inverse_st_spring_layer_d18_gapnominal  the d18_gapfast row with the estimate's start and
+#                            cap about the nominal gap (play_inverse.gap_bound_nominal: (1 ∓ β)·d/2,
+#                            the ±10 % range β's rule states, instead of (1 ∓ β)·σ·d/2, which with
+#                            σ < 1 cuts the top of the Monte Carlo's range of d; docs/improved.md),
+#                            the same three keys, boxes and budget, from round D18-gapfast's best
+#                            (w/d, σ, a at full precision). Meant for `--command-limit 3`.
 # and one variant of the LADRC row (docs/improved.md, "LADRC with the play inverse"):
 #   ladrc_play_inverse       LADRC with the improved design's play model and inverse
 #                            (controller.kind = ladrc_play_inverse, adrc/ladrc_play_inverse.hpp)
@@ -298,7 +304,7 @@ fi
 [ ${#boxes[@]} = 0 ] || out=${out}_box
 [ -z "$out_override" ] || out=$out_override
 controllers="paper_adrc ladrc pid backlash_inverse paper_alpha play_inverse play_inverse_st"
-cascade_variants="play_inverse_st_spring play_inverse_st_slowres play_inverse_st_spring_layer play_inverse_st_spring_layer_slowres play_inverse_st_spring_layer_restres play_inverse_st_spring_layer_lambda play_inverse_st_spring_layer_restres_lambda play_inverse_st_spring_layer_order1 play_inverse_st_spring_layer_d18 play_inverse_st_spring_layer_d18_off play_inverse_st_spring_layer_d18_shape play_inverse_st_spring_layer_d18_gapfilter play_inverse_st_spring_layer_d18_gapfast"
+cascade_variants="play_inverse_st_spring play_inverse_st_slowres play_inverse_st_spring_layer play_inverse_st_spring_layer_slowres play_inverse_st_spring_layer_restres play_inverse_st_spring_layer_lambda play_inverse_st_spring_layer_restres_lambda play_inverse_st_spring_layer_order1 play_inverse_st_spring_layer_d18 play_inverse_st_spring_layer_d18_off play_inverse_st_spring_layer_d18_shape play_inverse_st_spring_layer_d18_gapfilter play_inverse_st_spring_layer_d18_gapfast play_inverse_st_spring_layer_d18_gapnominal"
 variants="$cascade_variants ladrc_play_inverse"
 if [ -n "$only" ]; then
   for c in ${only//,/ }; do
@@ -335,6 +341,7 @@ fi
 params[play_inverse_st_spring_layer_d18_shape]="--param play_inverse.width_ratio=0.01:0.5 --param play_inverse.gap_scale=0.8:1.3 --param play_inverse.crossing_accel=0.9:7.2"
 params[play_inverse_st_spring_layer_d18_gapfilter]=${params[play_inverse_st_spring_layer_d18_shape]}
 params[play_inverse_st_spring_layer_d18_gapfast]=${params[play_inverse_st_spring_layer_d18_shape]}
+params[play_inverse_st_spring_layer_d18_gapnominal]=${params[play_inverse_st_spring_layer_d18_shape]}
 for c in play_inverse_st_spring_layer_lambda play_inverse_st_spring_layer_restres_lambda; do
   params[$c]+=" --param observer.lambda_e=0:13.57 --param observer.lambda_x=0:9.594"
 done
@@ -360,7 +367,7 @@ spring_edits="--set play_inverse.spring_model=true"
 slowres_edits="--set play_inverse.gamma_residual=true --set play_inverse.residual_filter_ratio=0.1"
 restres_edits="$slowres_edits --set play_inverse.residual_at_rest=true"
 d18_edits="$st_edits $spring_edits --set play_inverse.gamma_residual=true --set play_inverse.residual_filter_ratio=0.3 --set play_inverse.outer_gap_ref=0.001 --set play_inverse.deflection_limit=0.005 --set play_inverse.crossing_accel=3.6 --set play_inverse.crossing_time=0.01 --set gains.kp1=344.78 --set gains.kd1=26 --set play_inverse.width_ratio=0.03"
-# The two gap-filter rows: round D18's gains and the estimate's filter and bound at its rule; each
+# The gap-filter rows: round D18's gains and the estimate's filter and bound at its rule; each
 # row adds its start and rise rate.
 gapfilter_edits="$d18_edits --set gains.kp1=337.32 --set gains.kd1=25.78 --set play_inverse.gap_bound=0.1 --set play_inverse.gap_filter=50"
 declare -A edits=(
@@ -378,6 +385,7 @@ declare -A edits=(
   [play_inverse_st_spring_layer_d18_shape]="$d18_edits --set gains.kp1=337.32 --set gains.kd1=25.78 --set play_inverse.width_ratio=0.01"
   [play_inverse_st_spring_layer_d18_gapfilter]="$gapfilter_edits --set play_inverse.width_ratio=0.01 --set play_inverse.crossing_accel=2.5 --set play_inverse.gap_rate=1"
   [play_inverse_st_spring_layer_d18_gapfast]="$gapfilter_edits --set play_inverse.width_ratio=0.010448521011552808 --set play_inverse.gap_scale=0.9908411942802916 --set play_inverse.crossing_accel=2.9609910919395386 --set play_inverse.gap_rate=100"
+  [play_inverse_st_spring_layer_d18_gapnominal]="$gapfilter_edits --set play_inverse.width_ratio=0.010448663198695748 --set play_inverse.gap_scale=0.9880114560213276 --set play_inverse.crossing_accel=2.970949441576333 --set play_inverse.gap_rate=100 --set play_inverse.gap_bound_nominal=true"
 )
 # Edits of one run of a row (after the row's): on the emulations, --ts's sample time and
 # discretization, and the layer variants' one-count boundary layer.

@@ -202,6 +202,9 @@ check_d18_row play_inverse_st_spring_layer_d18_gapfilter gapfilter "" \
 # The fast-envelope row: the gap-filter row at gap_rate = 100, from round D18-gapfilter's best.
 check_d18_row play_inverse_st_spring_layer_d18_gapfast gapfast "" \
   'abs(p["width_ratio"] - 0.010448521) < 1e-9 and abs(p["gap_scale"] - 0.99084119) < 1e-8 and abs(p["crossing_accel"] - 2.96099109) < 1e-8 and p["gap_rate"] == 100 and p["gap_bound"] == 0.1 and p["gap_filter"] == 50 and p["gamma_residual"]'
+# The nominal-bound row: the fast-envelope row with gap_bound_nominal, from round D18-gapfast's best.
+check_d18_row play_inverse_st_spring_layer_d18_gapnominal gapnominal "" \
+  'abs(p["width_ratio"] - 0.0104486632) < 1e-9 and abs(p["gap_scale"] - 0.98801146) < 1e-8 and abs(p["crossing_accel"] - 2.97094944) < 1e-8 and p["gap_rate"] == 100 and p["gap_bound"] == 0.1 and p["gap_filter"] == 50 and p["gamma_residual"] and p["gap_bound_nominal"] is True'
 # The LADRC-with-inverse row: the ladrc row's two keys and boxes, with --third-param the inverse's
 # width in place of omega_o; every run's file of kind ladrc_play_inverse at LADRC's rule (the
 # emulations told the 10 V limit), the emulations without a discretization edit under --ts.
