@@ -776,6 +776,21 @@ TEST(PlayInverseGapFilter, TheForceGateWeightsTheRiseByTheFilteredForceDeflectio
   EXPECT_EQ(make_gap_filter(p).evaluate(5.0, z, y, kRef).zdot(9), 0.0);  // |p_f| > κg·ĥ: no rise
   p.gap_gate = 0.0;
   EXPECT_NEAR(make_gap_filter(p).evaluate(5.0, z, y, kRef).zdot(9), ungated, 1e-15);  // 0 = off
+  // gap_gate_split: the inertial and damping parts of p_f, m2/k2·χ̈ and b2/k2·χ̇, in quadrature.
+  const double inertial = 0.42 / 69.5 * (a * a * (y.y2 - chi) - 2 * a * chi_dot), damping = 2.13 / 69.5 * chi_dot;
+  ASSERT_NEAR(pf, -(inertial + damping), 1e-15);
+  for (double gate : {9.0, 20.0, 3.0}) {
+    adrc::PlayInverseParameters sp = gap_filter_parameters();
+    sp.gap_gate = gate;
+    sp.gap_gate_split = true;
+    const double g2 = (inertial * inertial + damping * damping) / (gate * hh * gate * hh);
+    const auto c = make_gap_filter(sp);
+    EXPECT_NEAR(c.evaluate(5.0, z, y, kRef).zdot(9), ungated * std::max(0.0, 1.0 - g2), 1e-15) << gate;
+    const double next = c.discretize(1e-4).step(5.0, z, y, kRef).next(9);  // the same weight, one Euler step
+    EXPECT_NEAR(next, 1e-4 * ungated * std::max(0.0, 1.0 - g2), 1e-18) << gate;
+  }
+  // The parts differ from their sum here, so the two gates weigh the same sample differently.
+  ASSERT_GT(std::abs(std::hypot(inertial, damping) - std::abs(pf)), 0.05 * std::abs(pf));
 }
 
 TEST(PlayInverseGapFilter, SampledFilterStepIsTheExactSolutionForAHeldInput) {
@@ -867,6 +882,9 @@ TEST(PlayInverseGapFilter, FormsAndOptionsRefuseEachOtherByName) {
   adrc::PlayInverseParameters gate_alone = off;
   gate_alone.gap_gate = 0.1;
   named([&] { gate_alone.validate(); }, "gap_gate");
+  adrc::PlayInverseParameters split_alone = on;  // the split needs the gate
+  split_alone.gap_gate_split = true;
+  named([&] { split_alone.validate(); }, "gap_gate_split");
   adrc::PlayInverseParameters nominal_alone = off;
   nominal_alone.gap_bound_nominal = true;
   named([&] { nominal_alone.validate(); }, "gap_bound_nominal");

@@ -144,6 +144,14 @@
 // so that a sample the envelope takes is biased by at most |ε|·κg·ĥ. Rule: κg = 0.1, which keeps
 // that within 2.2 % of ĥ for the ±10 % draws (|ε| ≤ 0.22), the upward error the known-gap reruns
 // tolerate (docs/improved.md). Sampled: the same weight in the Euler step.
+// The gate on the split force (optional, gap_gate_split with gap_gate; off by default). With the
+// deflection filter's own decomposition p_f = −(m2/k2·F[ẍ3] + b2/k2·F[ẋ3]), the bias is
+// Δ(m2/k2)·F[ẍ3] + Δ(b2/k2)·F[ẋ3]: the two parts' errors differ, and the parts cancel in p_f
+// (logged on fig13_exp's draw 21: inside the gate, |p_f| = 3.5e-4 m, the inertial part alone
+// biases q_f by 0.084·ĥ; docs/improved.md). Reading them separately,
+//   dĥ/dt = γ·max(0, |q_f| − ĥ)·max(0, 1 − ((m2/k2·F[ẍ3])² + (b2/k2·F[ẋ3])²)/(κg·ĥ)²),
+// bounds a taken sample's bias by √2·max(|ε_m|, |ε_b|)·κg·ĥ (3.1 % for the draws at κg = 0.1,
+// the gate's rule, kept).
 // Bounds about the nominal gap (optional, gap_bound_nominal; off by default). The start and
 // the cap are (1 ∓ β)·σ·d/2, so with σ < 1 (every round's σ, 0.988 in round D18-gapfast) the
 // cap (1 + β)·σ·d/2 lies below the top of the Monte Carlo's ±10 % range of d, against β's own
@@ -209,6 +217,9 @@ struct PlayInverseParameters {
   /// With gap_filter > 0: the estimate's start and cap are (1 ∓ β)·d/2 about the nominal gap d
   /// instead of about σ·d (header comment); false = about σ·d. Needs gap_filter > 0.
   bool gap_bound_nominal = false;
+  /// With gap_gate > 0: the gate reads the inertial and damping parts of p_f separately,
+  /// weight max(0, 1 − ((m2/k2·F[ẍ3])² + (b2/k2·F[ẋ3])²)/(κg·ĥ)²) (header comment); false = p_f.
+  bool gap_gate_split = false;
 
   void validate() const {
     detail::require_positive("PlayInverseParameters", "width_ratio", width_ratio, "inverse smoothing width w/d [-]");
@@ -244,6 +255,9 @@ struct PlayInverseParameters {
     if (gap_gate > 0.0 && !(gap_filter > 0.0))
       detail::fail("PlayInverseParameters", "gap_gate", gap_gate, "force gate of the deflection-filter gap estimate [-]",
                    "0 unless gap_filter > 0 (it weights that estimate's update)");
+    if (gap_gate_split && !(gap_gate > 0.0))
+      detail::fail("PlayInverseParameters", "gap_gate_split", 1.0, "force gate on the inertial and damping terms [bool]",
+                   "false unless gap_gate > 0 (it sets what that gate reads)");
     if (gap_bound_nominal && !(gap_filter > 0.0))
       detail::fail("PlayInverseParameters", "gap_bound_nominal", 1.0, "gap-estimate bounds about the nominal gap [bool]",
                    "false unless gap_filter > 0 (it sets that estimate's start and cap)");
@@ -369,8 +383,17 @@ class PlayInverseAdrc {
       const Scalar q = filtered_offset(z, y);
       const Scalar rise = Scalar(p_.gap_rate) * std::max(Scalar(0), Scalar(abs(q) - h));
       if (!(p_.gap_gate > 0.0)) return rise;
-      const Scalar g = (z(kFilter + 2) - q) / (Scalar(p_.gap_gate) * h);  // p_f/(κg·ĥ)
-      return rise * std::max(Scalar(0), Scalar(Scalar(1) - g * g));
+      const Scalar kh = Scalar(p_.gap_gate) * h;
+      Scalar g2;
+      if (p_.gap_gate_split) {  // ((m2/k2·F[ẍ3])² + (b2/k2·F[ẋ3])²)/(κg·ĥ)²
+        const Scalar inertial = m2_k2_ * filter_accel(z(kFilter), z(kFilter + 1), Scalar(y.y2)) / kh;
+        const Scalar damping = b2_k2_ * z(kFilter + 1) / kh;
+        g2 = inertial * inertial + damping * damping;
+      } else {
+        const Scalar g = (z(kFilter + 2) - q) / kh;  // p_f/(κg·ĥ)
+        g2 = g * g;
+      }
+      return rise * std::max(Scalar(0), Scalar(Scalar(1) - g2));
     }
     const Scalar dev = abs(contact_deflection(z)) - h;
     const Scalar s = dev / (Scalar(0.1) * h);

@@ -155,6 +155,7 @@ struct MonteCarloSpec {
                       pi.gap_rate, pi.gap_bound, pi.gap_until, pi.gap_filter, pi.gap_gate);
         line += buf;
         if (pi.gap_bound_nominal) line += " gap_bound_nominal=1";
+        if (pi.gap_gate_split) line += " gap_gate_split=1";
       }
     }
     if (controller.kind == ControllerKind::BacklashInverse &&

@@ -439,6 +439,7 @@ inline void baseline_parameter_fields(JsonWriter& w, const ControllerSpec& c, co
     w.field("gap_filter", c.play_inverse.gap_filter);
     w.field("gap_gate", c.play_inverse.gap_gate);
     w.field("gap_bound_nominal", c.play_inverse.gap_bound_nominal);
+    w.field("gap_gate_split", c.play_inverse.gap_gate_split);
   }
   if (c.kind == ControllerKind::BacklashInverse)
     w.field("inverse_width", c.inverse_width_ratio * nominal.d)

@@ -606,6 +606,9 @@ const std::vector<ScenarioKey>& scenario_keys() {
                       C::NonNegative, [](Scenario& s) -> double& { return s.controller.play_inverse.gap_filter; }));
       play_key(number("play_inverse.gap_gate", "-", "with gap_filter: the gap estimate's envelope rises with the weight max(0, 1 - (p_f/(gap_gate*h))^2) of the filtered force deflection p_f = F[dx] - q, so that a parameter error times a large force does not bias it (rule 0.1); needs gap_filter > 0; 0 = off",
                       C::NonNegative, [](Scenario& s) -> double& { return s.controller.play_inverse.gap_gate; }));
+      play_key(boolean("play_inverse.gap_gate_split",
+                       "with gap_gate: the gate reads the inertial and damping parts m2/k2*F[x3''] and b2/k2*F[x3'] separately, weight max(0, 1 - (inertial^2 + damping^2)/(gap_gate*h)^2), instead of their sum p_f; false = p_f",
+                       [](Scenario& s) -> bool& { return s.controller.play_inverse.gap_gate_split; }));
       play_key(boolean("play_inverse.gap_bound_nominal",
                        "with gap_filter: the gap estimate starts at (1 - gap_bound)*d and is capped at (1 + gap_bound)*d about the nominal gap d instead of gap_scale*d; false = about gap_scale*d",
                        [](Scenario& s) -> bool& { return s.controller.play_inverse.gap_bound_nominal; }));
