@@ -359,7 +359,8 @@ class PlayInverseAdrc {
   }
 
   /// The half-gap estimate ĥ [m] in state z: σ·d/2 + z9, z9 clamped to ±β·σ·d/2 (header comment);
-  /// in the GapFilter form (1 − β)·σ·d/2 + z9, z9 clamped to [0, 2β·σ·d/2].
+  /// in the GapFilter form (1 − β)·σ·d/2 + z9, z9 clamped to [0, 2β·σ·d/2] (d/2 in place of
+  /// σ·d/2 with gap_bound_nominal).
   Scalar half_gap_hat(const State& z) const { return gap_start_ + clamp_gap_state(z(kGapHat)); }
   /// q_f = F[Δx] + m2/k2·F[ẍ3] + b2/k2·F[ẋ3] [m] from the deflection filter's states and the
   /// measurement y (GapFilter only; header comment).
@@ -573,7 +574,7 @@ class PlayInverseAdrc {
   /// d̂/d for the cascade's inverse amplitude (ControllerInput::gap_scale), from ĥ [m].
   Scalar gap_ratio(const Scalar& h) const { return h / nominal_half_gap_; }
   /// β·σ·d/2 [m]: the bound on z9 = ĥ − σ·d/2 (on z9 = ĥ − (1 − β)·σ·d/2 ∈ [0, 2β·σ·d/2] in the
-  /// GapFilter form).
+  /// GapFilter form; d/2 in place of σ·d/2 there with gap_bound_nominal).
   Scalar gap_state_bound() const { return Scalar(p_.gap_bound) * bound_half_gap_; }
   Scalar clamp_gap_state(const Scalar& v) const {
     const Scalar b = gap_state_bound();
@@ -603,7 +604,7 @@ class PlayInverseAdrc {
   PaperAdrc<Scalar> adrc_;
   Scalar half_gap_;          // the model's half gap σ·d/2 [m] (the estimate's centre)
   Scalar bound_half_gap_;    // what β scales [m]: σ·d/2, or d/2 with gap_bound_nominal
-  Scalar gap_start_;         // ĥ at z9 = 0 [m]: σ·d/2, or (1 − β)·σ·d/2 in the GapFilter form
+  Scalar gap_start_;         // ĥ at z9 = 0 [m]: σ·d/2, or (1 − β)·bound_half_gap_ in the GapFilter form
   Scalar nominal_half_gap_;  // d/2 [m]
   Scalar m2_k2_, k2_m1_, k2_m2_, b2_k2_;  // nominal m2/k2 [s²] and b2/k2 [s] of q, k2/m1 [1/s²] of ψm
   double crossing_speed_, crossing_lag_;  // v = √(a·σ·d)/2 [m/s] and v·Tf [m] of the slew-limited shift

@@ -600,7 +600,7 @@ const std::vector<ScenarioKey>& scenario_keys() {
                       C::Positive, [](Scenario& s) -> double& { return s.controller.play_inverse.crossing_time; }));
       play_key(number("play_inverse.gap_rate", "1/s", "adaptation rate of the online gap estimate from q = m2/k2*Gamma_hat + b2/k2*x4_hat; 0 = off (rule 1)",
                       C::NonNegative, [](Scenario& s) -> double& { return s.controller.play_inverse.gap_rate; }));
-      play_key(number("play_inverse.gap_bound", "-", "the gap estimate stays within (1 +- bound)*gap_scale*d, in (0, 1) (rule 0.2)",
+      play_key(number("play_inverse.gap_bound", "-", "the gap estimate stays within (1 +- bound)*gap_scale*d (about d with gap_bound_nominal), in (0, 1) (rule 0.2)",
                       C::Positive, [](Scenario& s) -> double& { return s.controller.play_inverse.gap_bound; }));
       play_key(number("play_inverse.gap_filter", "1/s", "with gap_rate: the gap estimate reads the deflection filter q = F[dx + m2/k2*x3'' + b2/k2*x3'] of this bandwidth instead of Gamma_hat, and learns the upper envelope of |q| from (1 - gap_bound)*gap_scale*d (rule 50); needs crossing_accel > 0; 0 = off",
                       C::NonNegative, [](Scenario& s) -> double& { return s.controller.play_inverse.gap_filter; }));
