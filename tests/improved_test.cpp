@@ -259,3 +259,45 @@ TEST(ImprovedOptions, DeflectionFilterGapEstimateFindsAWiderTrueGapOnTheEmulatio
 }
 
 }  // namespace
+
+namespace {
+
+// The CSV layout adrc-sim writes before a run (row_layout, from the controller spec) is the layout
+// of the form the run builds, for every controller kind and play_inverse form: a mismatch would
+// misname or drop columns (it did for the gap-filter form before the twenty-second session).
+TEST(RowLayout, IsTheLayoutOfTheFormTheRunBuilds) {
+  using adrc::sim::ControllerKind;
+  struct Case {
+    const char* name;
+    ControllerKind kind;
+    double crossing_accel, gap_filter;
+    std::size_t signals;
+  };
+  const Case cases[] = {{"paper_adrc", ControllerKind::PaperAdrc, 0, 0, 9},
+                        {"backlash_inverse", ControllerKind::BacklashInverse, 0, 0, 9},
+                        {"ladrc", ControllerKind::Ladrc, 0, 0, 0},
+                        {"pid", ControllerKind::Pid, 0, 0, 0},
+                        {"ladrc_play_inverse", ControllerKind::LadrcPlayInverse, 0, 0, 0},
+                        {"play_inverse", ControllerKind::PlayInverse, 0, 0, 8},
+                        {"play_inverse slew", ControllerKind::PlayInverse, 3.6, 0, 8},
+                        {"play_inverse gap filter", ControllerKind::PlayInverse, 3.6, 50, 10}};
+  for (const Case& c : cases) {
+    adrc::sim::Scenario s = adrc::sim::paper_scenario("fig12_tracking_d0.01_exp");
+    s.controller = adrc::sim::rule_controller(c.kind, s.plant, 10.0);
+    s.controller.play_inverse.crossing_accel = c.crossing_accel;
+    if (c.gap_filter > 0) {
+      s.controller.play_inverse.gap_rate = 100.0;
+      s.controller.play_inverse.gap_filter = c.gap_filter;
+    }
+    s.simulation.t_final = 0.02;
+    adrc::sim::RunOutput out;
+    const adrc::sim::RunResult res = adrc::sim::run_scenario(s, out);
+    EXPECT_EQ(adrc::sim::row_layout(s.controller).signals, res.layout.signals) << c.name;
+    if (c.signals > 0) {
+      EXPECT_EQ(res.layout.signals.size(), c.signals) << c.name;
+    }
+    ASSERT_FALSE(res.rows.empty()) << c.name;
+  }
+}
+
+}  // namespace
