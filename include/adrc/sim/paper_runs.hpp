@@ -174,14 +174,35 @@ inline ControllerSpec rule_controller(ControllerKind k, const PlantParameters<do
   return c;
 }
 
+/// A type carried as a value, to hand a chosen controller form to a generic lambda.
+template <typename T>
+struct FormTag {
+  using type = T;
+};
+
+/// The one choice of the play_inverse form the harness builds for `pi`, handed to f as
+/// FormTag<form>: the deflection-filter form (15 states) when gap_filter > 0, which the harness
+/// builds in design 18's slew-limited form only (throws otherwise, naming the key); the
+/// slew-limited form (11 states) when crossing_accel > 0; else the 10-state form. simulate() and
+/// row_layout() both choose through it, so that a run's CSV columns are its form's.
+template <typename F>
+decltype(auto) with_play_inverse_form(const PlayInverseParameters& pi, F&& f) {
+  if (pi.gap_filter > 0.0 && !(pi.crossing_accel > 0.0))
+    detail::fail("simulate", "play_inverse.gap_filter", pi.gap_filter, "deflection-filter bandwidth of the gap estimate [1/s]",
+                 "0 unless play_inverse.crossing_accel > 0 (the harness runs the deflection-filter estimate "
+                 "in the slew-limited form only)");
+  if (pi.gap_filter > 0.0) return f(FormTag<PlayInverseAdrc<double, true, true>>{});
+  if (pi.crossing_accel > 0.0) return f(FormTag<PlayInverseAdrc<double, true>>{});
+  return f(FormTag<PlayInverseAdrc<double>>{});
+}
+
 /// The CSV columns of a run with controller `c`: the layout of the form simulate() builds for it
 /// (the deflection-filter form records two signals more).
 inline RowLayout row_layout(const ControllerSpec& c) {
   if (c.kind == ControllerKind::Ladrc) return control_loop_layout<CascadedLadrc<double>>();
   if (c.kind == ControllerKind::Pid) return control_loop_layout<CascadedPid<double>>();
-  if (c.kind == ControllerKind::PlayInverse && c.play_inverse.gap_filter > 0.0)
-    return control_loop_layout<PlayInverseAdrc<double, true, true>>();
-  if (c.kind == ControllerKind::PlayInverse) return control_loop_layout<PlayInverseAdrc<double>>();
+  if (c.kind == ControllerKind::PlayInverse)
+    return with_play_inverse_form(c.play_inverse, [](auto form) { return control_loop_layout<typename decltype(form)::type>(); });
   if (c.kind == ControllerKind::LadrcPlayInverse) return control_loop_layout<PlayInverseLadrc<double>>();
   return paper_layout();
 }
@@ -349,17 +370,10 @@ RunResult run_config(const PaperRun& meta, const ClosedLoopConfig<double>& cfg,
     } else if (controller.kind == ControllerKind::PlayInverse) {
       const ClosedLoopConfig<double>& c = res.config;
       const PlayInverseParameters& pi = controller.play_inverse;
-      if (pi.gap_filter > 0.0 && !(pi.crossing_accel > 0.0))  // the harness builds three of the four forms
-        detail::fail("simulate", "play_inverse.gap_filter", pi.gap_filter,
-                     "deflection-filter bandwidth of the gap estimate [1/s]",
-                     "0 unless play_inverse.crossing_accel > 0 (the harness runs the deflection-filter estimate "
-                     "in the slew-limited form only)");
-      if (pi.gap_filter > 0.0)  // the deflection-filter gap estimate in design 18's form (15 states)
-        run_control_loop(PlayInverseAdrc<double, true, true>(c.nominal, c.gains, c.observer, c.filter, c.phi, c.schedule, pi));
-      else if (pi.crossing_accel > 0.0)  // design 18's slew-limited crossing (11 states)
-        run_control_loop(PlayInverseAdrc<double, true>(c.nominal, c.gains, c.observer, c.filter, c.phi, c.schedule, pi));
-      else
-        run_control_loop(PlayInverseAdrc<double>(c.nominal, c.gains, c.observer, c.filter, c.phi, c.schedule, pi));
+      with_play_inverse_form(pi, [&](auto form) {  // the harness builds three of the four forms
+        using Form = typename decltype(form)::type;
+        run_control_loop(Form(c.nominal, c.gains, c.observer, c.filter, c.phi, c.schedule, pi));
+      });
     } else if (controller.kind == ControllerKind::BacklashInverse) {
       // The paper's loop with the inverse and without Γ̃; the metrics keep the run's phases.
       ClosedLoopConfig<double> c = res.config;
