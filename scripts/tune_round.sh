@@ -144,6 +144,12 @@
 #                            σ < 1 cuts the top of the Monte Carlo's range of d; docs/improved.md),
 #                            the same three keys, boxes and budget, from round D18-gapfast's best
 #                            (w/d, σ, a at full precision). Meant for `--command-limit 3`.
+#   play_inverse_st_spring_layer_d18_gapnominal_from_best  the d18_gapnominal row from round
+#                            D18-gapnominal's best (w/d, σ, a at full precision), the same three
+#                            keys and boxes. Meant for `--command-limit 3 --robust 100` with
+#                            BUDGET=20: the Monte Carlo's own 100 draws (seed 1), on which that
+#                            best missed fig13's ratio (docs/improved.md, "Round
+#                            D18-gapnominal on the 100 draws").
 # and one variant of the LADRC row (docs/improved.md, "LADRC with the play inverse"):
 #   ladrc_play_inverse       LADRC with the improved design's play model and inverse
 #                            (controller.kind = ladrc_play_inverse, adrc/ladrc_play_inverse.hpp)
@@ -304,7 +310,7 @@ fi
 [ ${#boxes[@]} = 0 ] || out=${out}_box
 [ -z "$out_override" ] || out=$out_override
 controllers="paper_adrc ladrc pid backlash_inverse paper_alpha play_inverse play_inverse_st"
-cascade_variants="play_inverse_st_spring play_inverse_st_slowres play_inverse_st_spring_layer play_inverse_st_spring_layer_slowres play_inverse_st_spring_layer_restres play_inverse_st_spring_layer_lambda play_inverse_st_spring_layer_restres_lambda play_inverse_st_spring_layer_order1 play_inverse_st_spring_layer_d18 play_inverse_st_spring_layer_d18_off play_inverse_st_spring_layer_d18_shape play_inverse_st_spring_layer_d18_gapfilter play_inverse_st_spring_layer_d18_gapfast play_inverse_st_spring_layer_d18_gapnominal"
+cascade_variants="play_inverse_st_spring play_inverse_st_slowres play_inverse_st_spring_layer play_inverse_st_spring_layer_slowres play_inverse_st_spring_layer_restres play_inverse_st_spring_layer_lambda play_inverse_st_spring_layer_restres_lambda play_inverse_st_spring_layer_order1 play_inverse_st_spring_layer_d18 play_inverse_st_spring_layer_d18_off play_inverse_st_spring_layer_d18_shape play_inverse_st_spring_layer_d18_gapfilter play_inverse_st_spring_layer_d18_gapfast play_inverse_st_spring_layer_d18_gapnominal play_inverse_st_spring_layer_d18_gapnominal_from_best"
 variants="$cascade_variants ladrc_play_inverse"
 if [ -n "$only" ]; then
   for c in ${only//,/ }; do
@@ -342,6 +348,7 @@ params[play_inverse_st_spring_layer_d18_shape]="--param play_inverse.width_ratio
 params[play_inverse_st_spring_layer_d18_gapfilter]=${params[play_inverse_st_spring_layer_d18_shape]}
 params[play_inverse_st_spring_layer_d18_gapfast]=${params[play_inverse_st_spring_layer_d18_shape]}
 params[play_inverse_st_spring_layer_d18_gapnominal]=${params[play_inverse_st_spring_layer_d18_shape]}
+params[play_inverse_st_spring_layer_d18_gapnominal_from_best]=${params[play_inverse_st_spring_layer_d18_shape]}
 for c in play_inverse_st_spring_layer_lambda play_inverse_st_spring_layer_restres_lambda; do
   params[$c]+=" --param observer.lambda_e=0:13.57 --param observer.lambda_x=0:9.594"
 done
@@ -386,6 +393,7 @@ declare -A edits=(
   [play_inverse_st_spring_layer_d18_gapfilter]="$gapfilter_edits --set play_inverse.width_ratio=0.01 --set play_inverse.crossing_accel=2.5 --set play_inverse.gap_rate=1"
   [play_inverse_st_spring_layer_d18_gapfast]="$gapfilter_edits --set play_inverse.width_ratio=0.010448521011552808 --set play_inverse.gap_scale=0.9908411942802916 --set play_inverse.crossing_accel=2.9609910919395386 --set play_inverse.gap_rate=100"
   [play_inverse_st_spring_layer_d18_gapnominal]="$gapfilter_edits --set play_inverse.width_ratio=0.010448663198695748 --set play_inverse.gap_scale=0.9880114560213276 --set play_inverse.crossing_accel=2.970949441576333 --set play_inverse.gap_rate=100 --set play_inverse.gap_bound_nominal=true"
+  [play_inverse_st_spring_layer_d18_gapnominal_from_best]="$gapfilter_edits --set play_inverse.width_ratio=0.01043571573101671 --set play_inverse.gap_scale=0.9781144695461577 --set play_inverse.crossing_accel=3.349157776039073 --set play_inverse.gap_rate=100 --set play_inverse.gap_bound_nominal=true"
 )
 # Edits of one run of a row (after the row's): on the emulations, --ts's sample time and
 # discretization, and the layer variants' one-count boundary layer.
