@@ -40,8 +40,12 @@ TEST(Scenario, ImprovedScenariosAreTheImprovedRuns) {
     EXPECT_EQ(s.controller.kind, ControllerKind::PlayInverse);
     EXPECT_EQ(s.gains.kp1, kImprovedSetting.kp1);
     EXPECT_EQ(s.gains.kd1, kImprovedSetting.kd1);
-    EXPECT_EQ(s.controller.play_inverse.width_ratio, kImprovedSetting.width_ratio);
-    EXPECT_EQ(s.controller.play_inverse.spring_model, kImprovedSetting.spring_model);
+    EXPECT_EQ(s.gains.u_limit, kImprovedSetting.u_limit);
+    {  // every play-inverse option is the setting's: the scenario unchanged by setting them all
+      Scenario t = s;
+      t.controller.play_inverse = kImprovedSetting.play_inverse;
+      EXPECT_EQ(adrc_cli::scenario_json(t), adrc_cli::scenario_json(s)) << name;
+    }
     EXPECT_EQ(s.observer.lambda_e, kImprovedSetting.lambda_e);
     EXPECT_EQ(s.observer.lambda_x, kImprovedSetting.lambda_x);
     // The observers' switching: one encoder count on the emulation, the CVODE run's tanh otherwise.
@@ -74,7 +78,7 @@ TEST(Scenario, SummaryNamesThePlayInverseModelOptions) {
   Scenario s = named_scenario("fig13_regulation_d0.01_improved");
   s.simulation.t_final = 0.05;
   const std::string on = summary_json(run_scenario(s));
-  EXPECT_NE(on.find(std::string("\"spring_model\": ") + (kImprovedSetting.spring_model ? "true" : "false")), std::string::npos) << on;
+  EXPECT_NE(on.find(std::string("\"spring_model\": ") + (kImprovedSetting.play_inverse.spring_model ? "true" : "false")), std::string::npos) << on;
   EXPECT_NE(on.find("\"gamma_residual\": false"), std::string::npos) << on;
   s.controller.play_inverse.spring_model = false;
   s.controller.play_inverse.gamma_residual = true;

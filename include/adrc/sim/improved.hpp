@@ -24,19 +24,38 @@ namespace adrc::sim {
 struct ImprovedSetting {
   double kp1;          ///< outer gain kp1 of (35) [1/s²]
   double kd1;          ///< outer damping kd1 of (35) [1/s] (the paper's 3.76 until 2026-12-18)
-  double width_ratio;  ///< inverse smoothing width w/d [–]
+  /// The commanded-voltage limit gains.u_limit of (36) [V] (adrc/controller.hpp), 0 = none: the
+  /// amplifier's clip alone.
+  double u_limit;
+  /// The inverse and its estimation options (controller.play_inverse, adrc/play_inverse_adrc.hpp):
+  /// the width w/d [–], the play model's spring force ψm in observer (27) and (36)
+  /// (spring_model, since 2026-12-18), and any of the options the designs after it added. Every
+  /// field not set here is the option's default, off.
+  PlayInverseParameters play_inverse;
   double lambda_e;     ///< super-twisting gain of observer (27) [m^0.5/s]: 1.5·sqrt(c3/1.1), c3 = 10
   double lambda_x;     ///< super-twisting gain of observer (28) [m^0.5/s]: 1.5·sqrt(c6/1.1), c6 = 5
-  bool spring_model;   ///< the play model's spring force ψm in observer (27) and (36) (since 2026-12-18)
   /// The observers' switching at one encoder count on a quantized measurement (since 2026-12-18,
   /// fifth session; apply_improved_switching).
   bool encoder_layer;
 };
-// Until 2026-12-22 (fourteenth session): {400.0, 12.35557517, 0.05869718145, 4.523, 3.198, true, true};
+// Earlier settings, as {kp1, kd1, w/d, λe, λx, spring_model, encoder_layer} (no command limit):
+// until 2026-12-22 (fourteenth session): {400.0, 12.35557517, 0.05869718145, 4.523, 3.198, true, true};
 // until 2026-12-18 (fifth session): {397.8725991, 13.30749804, 0.01270592727, 4.523, 3.198, true, false};
 // until 2026-12-18 (third session): {318.9873985, 8.608743401, 0.02201968395, 4.523, 3.198, false, false}.
-//                                               kp1  kd1          w/d            λe     λx     ψm    layer
-inline constexpr ImprovedSetting kImprovedSetting{344.7800216210527, 6.039595228266782, 0.07080670115822896, 4.523, 3.198, true, true};
+/// The stored setting (built field by field: the library is C++17, without designated initializers).
+constexpr ImprovedSetting stored_improved_setting() {
+  ImprovedSetting s{};
+  s.kp1 = 344.7800216210527;
+  s.kd1 = 6.039595228266782;
+  s.u_limit = 0.0;
+  s.play_inverse.width_ratio = 0.07080670115822896;
+  s.play_inverse.spring_model = true;
+  s.lambda_e = 4.523;
+  s.lambda_x = 3.198;
+  s.encoder_layer = true;
+  return s;
+}
+inline constexpr ImprovedSetting kImprovedSetting = stored_improved_setting();
 
 /// The improved design's observer switching on a run with solver settings `s`: the one-count
 /// boundary layer on a quantized measurement (use_encoder_layer), when the setting has it.
@@ -44,15 +63,15 @@ inline void apply_improved_switching(SolverSettings& s) {
   if (kImprovedSetting.encoder_layer) use_encoder_layer(s);
 }
 
-/// The improved controller (its kind, width and spring model), gains (the paper's `gains` with
-/// kp1, kd1 set) and observers (the paper's `observer` with λe, λx set).
+/// The improved controller (its kind and every play-inverse option), gains (the paper's `gains`
+/// with kp1, kd1 and the command limit set) and observers (the paper's `observer` with λe, λx set).
 inline void apply_improved(ControllerSpec& controller, ControllerGains<double>& gains, ObserverGains<double>& observer) {
   controller = ControllerSpec{};
   controller.kind = ControllerKind::PlayInverse;
-  controller.play_inverse.width_ratio = kImprovedSetting.width_ratio;
-  controller.play_inverse.spring_model = kImprovedSetting.spring_model;
+  controller.play_inverse = kImprovedSetting.play_inverse;
   gains.kp1 = kImprovedSetting.kp1;
   gains.kd1 = kImprovedSetting.kd1;
+  gains.u_limit = kImprovedSetting.u_limit;
   observer.lambda_e = kImprovedSetting.lambda_e;
   observer.lambda_x = kImprovedSetting.lambda_x;
 }
