@@ -232,6 +232,49 @@ TEST(PlayInverseModel, GammaResidualEntersObserver28AlwaysAndTheOuterLawFromPsiT
   EXPECT_NE(std::find(ev.begin(), ev.end(), 31.0), ev.end());
 }
 
+// residual_with_inverse: the rest enters (35) from the inverse's time (12 s) instead of the Ψ̃
+// time (31 s), by hand as above; before 12 s the law is the one without the residual, and the
+// observers' rates are those of the residual from the Ψ̃ time at every t (only (35) moves). The
+// sampled form alike.
+TEST(PlayInverseModel, ResidualWithInverseEntersTheOuterLawFromTheInversesTime) {
+  adrc::CompensationSchedule sched;
+  sched.gamma_on = 12.0;
+  sched.psi_on = 31.0;
+  const auto off = make_model(false, false, sched), late = make_model(false, true, sched);
+  const adrc::ClosedLoopConfig<double> cfg = adrc_test::asymmetric_config({adrc::Switching::Tanh, 1e-4});
+  adrc::PlayInverseParameters p{0.1, 700.0};
+  p.gamma_residual = true;
+  p.residual_with_inverse = true;
+  const adrc::PlayInverseAdrc<double> early(cfg.nominal, cfg.gains, cfg.observer, cfg.filter, cfg.phi, sched, p);
+  const double d = 0.002, dp = 0.0004, y1 = 0.0002;
+  const auto z = state(dp);  // Γ̃ = z6 = 0.3 m/s²
+  const auto& casc = early.paper().cascade();
+  for (double v : {-2.5, -0.6, 0.3, 1.4}) {
+    const adrc::Measurement<double> y{y1, y1 + dp + v * d / 2};
+    for (double t : {5.0, 20.0, 35.0}) {
+      const auto a = late.evaluate(t, z, y, kRef), b = early.evaluate(t, z, y, kRef);
+      for (int i : {2, 3, 6, 7, 8, 9}) EXPECT_DOUBLE_EQ(b.zdot(i), a.zdot(i)) << i << " t " << t;
+      const double x1r = early.signals(t, z, y, kRef).x1r;
+      if (t < 12.0) {
+        EXPECT_DOUBLE_EQ(b.u, off.evaluate(t, z, y, kRef).u) << v;
+        EXPECT_DOUBLE_EQ(x1r, off.signals(t, z, y, kRef).x1r) << v;
+      } else {  // (35) with Γ̃, then the inverse (width d/10) on it
+        const double x1r0 = casc.virtual_reference(kRef, y.y2 - kRef.r, z(3) - kRef.rd, z(6));
+        EXPECT_NEAR(x1r, x1r0 + d / 2 * std::tanh((x1r0 - y.y2 + dp) / (d / 10)), 1e-15) << v << " t " << t;
+        if (t < 31.0) EXPECT_NE(x1r, late.signals(t, z, y, kRef).x1r) << v;  // late: not yet
+        if (t > 31.0) EXPECT_DOUBLE_EQ(b.u, a.u) << v;                        // both on
+      }
+      const double ue = early.discretize(1e-4).step(t, z, y, kRef).u, ul = late.discretize(1e-4).step(t, z, y, kRef).u;
+      if (t < 12.0) EXPECT_EQ(ue, off.discretize(1e-4).step(t, z, y, kRef).u) << v;
+      if (t > 12.0 && t < 31.0) EXPECT_NE(ue, ul) << v;
+      if (t > 31.0) EXPECT_EQ(ue, ul) << v;
+    }
+    if (std::abs(v) <= 1.0) {  // p̂ inside the band: the sampled x1r is the continuous one
+      EXPECT_NEAR(early.discretize(1e-4).signals(20.0, z, y, kRef).x1r, early.signals(20.0, z, y, kRef).x1r, 1e-15) << v;
+    }
+  }
+}
+
 // residual_at_rest: while the reference moves (kRef: ṙ = 0.004, r̈ = −0.002; and either alone
 // nonzero) the outer law is (35) without Γ̃, by hand, as before the Ψ̃ time; at rest (ṙ = r̈ = 0) it
 // is the residual's law bit for bit. The observers and filters run on unchanged either way.
@@ -342,6 +385,11 @@ TEST(PlayInverseModel, OptionsThatCannotWorkTogetherAreNamed) {
   EXPECT_NO_THROW(build(p));
   p.gamma_residual = false;  // a schedule of a residual that is not there
   expect_named(p, "residual_at_rest");
+  p.residual_at_rest = false;
+  p.residual_with_inverse = true;  // likewise
+  expect_named(p, "residual_with_inverse");
+  p.gamma_residual = true;
+  EXPECT_NO_THROW(build(p));
 }
 
 // Design 16 (docs/improved.md): the outer gains scaled by the crossing time, kp1·d_ref/d and

@@ -51,6 +51,13 @@
 // that rest enters (35) from the Ψ̃ time; Γm is not fed forward (the inverse realizes the
 // modelled deflection). Its filter (34) runs at residual_filter_ratio·ωc (rule 0.1: a slow
 // residual, below the outer loop's ωn ≈ 22 rad/s). Not with the gap estimate, which reads Γ̃.
+// residual_with_inverse (with gamma_residual; off by default): the rest enters (35) from the
+// inverse's time, the Γ̃ stage of which it is the residual, instead of the Ψ̃ time. Why
+// (docs/improved.md, "The Γ residual with the inverse"): without it the outer loop has no
+// disturbance estimate until the Ψ̃ time, and on the smooth model (4), where the play model's
+// held deflection has no counterpart, design 18's weak outer gains at d = 0.01 m leave m2 at
+// rest 1.1 mm off the set-point through the inverse stage (fig13: the inverse stage raises the
+// band from 2.2e-4 m to 1.12e-3 m), which the residual removes from the Ψ̃ time on.
 // residual_at_rest (with gamma_residual; off by default): the rest enters (35) only while the
 // reference is at rest, ṙ = r̈ = 0 exactly (a set-point); while the reference moves it is left
 // out, and observer (28) and the filter run on unchanged (no state is held, nothing winds up).
@@ -220,6 +227,9 @@ struct PlayInverseParameters {
   /// With gap_gate > 0: the gate reads the inertial and damping parts of p_f separately,
   /// weight max(0, 1 − ((m2/k2·F[ẍ3])² + (b2/k2·F[ẋ3])²)/(κg·ĥ)²) (header comment); false = p_f.
   bool gap_gate_split = false;
+  /// With gamma_residual: the rest enters (35) from the inverse's (the Γ̃ stage's) time instead
+  /// of the Ψ̃ time (header comment); false = from the Ψ̃ time.
+  bool residual_with_inverse = false;
 
   void validate() const {
     detail::require_positive("PlayInverseParameters", "width_ratio", width_ratio, "inverse smoothing width w/d [-]");
@@ -244,6 +254,9 @@ struct PlayInverseParameters {
                    "residual Gamma_hat filter cut-off over omega_c [-]", "1 unless gamma_residual is on (it has no effect)");
     if (residual_at_rest && !gamma_residual)
       detail::fail("PlayInverseParameters", "residual_at_rest", 1.0, "residual only at a reference at rest [bool]",
+                   "false unless gamma_residual is on (it has no effect)");
+    if (residual_with_inverse && !gamma_residual)
+      detail::fail("PlayInverseParameters", "residual_with_inverse", 1.0, "residual from the inverse's time [bool]",
                    "false unless gamma_residual is on (it has no effect)");
     detail::require_nonnegative("PlayInverseParameters", "gap_filter", gap_filter,
                                 "deflection-filter bandwidth of the gap estimate [1/s], 0 = off");
@@ -568,7 +581,9 @@ class PlayInverseAdrc {
     s.validate();
     CompensationSchedule in = s;
     in.inverse_on = s.gamma_on;
-    in.gamma_on = p.gamma_residual ? s.psi_on : std::numeric_limits<double>::infinity();
+    in.gamma_on = !p.gamma_residual          ? std::numeric_limits<double>::infinity()
+                  : p.residual_with_inverse ? s.gamma_on
+                                            : s.psi_on;
     return in;
   }
   /// d̂/d for the cascade's inverse amplitude (ControllerInput::gap_scale), from ĥ [m].

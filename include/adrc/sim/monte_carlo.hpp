@@ -137,6 +137,7 @@ struct MonteCarloSpec {
         std::snprintf(buf, sizeof buf, " gamma_residual=1 residual_filter_ratio=%.15g", pi.residual_filter_ratio);
         line += buf;
         if (pi.residual_at_rest) line += " residual_at_rest=1";
+        if (pi.residual_with_inverse) line += " residual_with_inverse=1";
       }
       if (pi.outer_gap_ref > 0.0) {
         std::snprintf(buf, sizeof buf, " outer_gap_ref=%.15g", pi.outer_gap_ref);

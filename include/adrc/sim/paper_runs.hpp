@@ -442,7 +442,8 @@ inline void baseline_parameter_fields(JsonWriter& w, const ControllerSpec& c, co
     // Γ residual in (28) and (35), and its filter's ratio.
     w.field("spring_model", c.play_inverse.spring_model).field("gamma_residual", c.play_inverse.gamma_residual);
     w.field("residual_filter_ratio", c.play_inverse.residual_filter_ratio)
-        .field("residual_at_rest", c.play_inverse.residual_at_rest);
+        .field("residual_at_rest", c.play_inverse.residual_at_rest)
+        .field("residual_with_inverse", c.play_inverse.residual_with_inverse);
     // Design 16's options: the gap at which kp1, kd1 are given (the crossing-time scaling; the
     // gains it gives at this run's gap are summary_json's outer_kp1, outer_kd1) and the bound on
     // the deflection demand.

@@ -588,6 +588,9 @@ const std::vector<ScenarioKey>& scenario_keys() {
       play_key(boolean("play_inverse.residual_at_rest",
                        "with gamma_residual: the rest enters (35) only while the reference is at rest (r' = r'' = 0); false = from psi_on always",
                        [](Scenario& s) -> bool& { return s.controller.play_inverse.residual_at_rest; }));
+      play_key(boolean("play_inverse.residual_with_inverse",
+                       "with gamma_residual: the rest enters (35) from gamma_on, with the inverse (the Gamma_hat stage), instead of from psi_on; false = from psi_on",
+                       [](Scenario& s) -> bool& { return s.controller.play_inverse.residual_with_inverse; }));
       play_key(number("play_inverse.residual_filter_ratio", "-", "with gamma_residual: the Gamma_hat filter's cut-off over omega_c (rule 0.1); 1 = the Psi_hat filter's",
                       C::Positive, [](Scenario& s) -> double& { return s.controller.play_inverse.residual_filter_ratio; }));
       play_key(number("play_inverse.outer_gap_ref", "m", "gains.kp1 and gains.kd1 are the outer gains at this gap; the controller uses kp1*ref/d and kd1*sqrt(ref/d) at its nominal gap d (crossing-time scaling); 0 = off",
