@@ -150,6 +150,11 @@
 #                            BUDGET=20: the Monte Carlo's own 100 draws (seed 1), on which that
 #                            best missed fig13's ratio (docs/improved.md, "Round
 #                            D18-gapnominal on the 100 draws").
+#   play_inverse_st_spring_layer_d18_residual_inverse  the d18_gapnominal_from_best row with the Γ
+#                            residual entering (35) from the inverse's time
+#                            (play_inverse.residual_with_inverse, design 24; docs/improved.md), the
+#                            same start, keys and boxes. Meant for `--command-limit 3 --robust 100`
+#                            with BUDGET=20, as that row.
 # and one variant of the LADRC row (docs/improved.md, "LADRC with the play inverse"):
 #   ladrc_play_inverse       LADRC with the improved design's play model and inverse
 #                            (controller.kind = ladrc_play_inverse, adrc/ladrc_play_inverse.hpp)
@@ -310,7 +315,7 @@ fi
 [ ${#boxes[@]} = 0 ] || out=${out}_box
 [ -z "$out_override" ] || out=$out_override
 controllers="paper_adrc ladrc pid backlash_inverse paper_alpha play_inverse play_inverse_st"
-cascade_variants="play_inverse_st_spring play_inverse_st_slowres play_inverse_st_spring_layer play_inverse_st_spring_layer_slowres play_inverse_st_spring_layer_restres play_inverse_st_spring_layer_lambda play_inverse_st_spring_layer_restres_lambda play_inverse_st_spring_layer_order1 play_inverse_st_spring_layer_d18 play_inverse_st_spring_layer_d18_off play_inverse_st_spring_layer_d18_shape play_inverse_st_spring_layer_d18_gapfilter play_inverse_st_spring_layer_d18_gapfast play_inverse_st_spring_layer_d18_gapnominal play_inverse_st_spring_layer_d18_gapnominal_from_best"
+cascade_variants="play_inverse_st_spring play_inverse_st_slowres play_inverse_st_spring_layer play_inverse_st_spring_layer_slowres play_inverse_st_spring_layer_restres play_inverse_st_spring_layer_lambda play_inverse_st_spring_layer_restres_lambda play_inverse_st_spring_layer_order1 play_inverse_st_spring_layer_d18 play_inverse_st_spring_layer_d18_off play_inverse_st_spring_layer_d18_shape play_inverse_st_spring_layer_d18_gapfilter play_inverse_st_spring_layer_d18_gapfast play_inverse_st_spring_layer_d18_gapnominal play_inverse_st_spring_layer_d18_gapnominal_from_best play_inverse_st_spring_layer_d18_residual_inverse"
 variants="$cascade_variants ladrc_play_inverse"
 if [ -n "$only" ]; then
   for c in ${only//,/ }; do
@@ -349,6 +354,7 @@ params[play_inverse_st_spring_layer_d18_gapfilter]=${params[play_inverse_st_spri
 params[play_inverse_st_spring_layer_d18_gapfast]=${params[play_inverse_st_spring_layer_d18_shape]}
 params[play_inverse_st_spring_layer_d18_gapnominal]=${params[play_inverse_st_spring_layer_d18_shape]}
 params[play_inverse_st_spring_layer_d18_gapnominal_from_best]=${params[play_inverse_st_spring_layer_d18_shape]}
+params[play_inverse_st_spring_layer_d18_residual_inverse]=${params[play_inverse_st_spring_layer_d18_shape]}
 for c in play_inverse_st_spring_layer_lambda play_inverse_st_spring_layer_restres_lambda; do
   params[$c]+=" --param observer.lambda_e=0:13.57 --param observer.lambda_x=0:9.594"
 done
@@ -394,6 +400,7 @@ declare -A edits=(
   [play_inverse_st_spring_layer_d18_gapfast]="$gapfilter_edits --set play_inverse.width_ratio=0.010448521011552808 --set play_inverse.gap_scale=0.9908411942802916 --set play_inverse.crossing_accel=2.9609910919395386 --set play_inverse.gap_rate=100"
   [play_inverse_st_spring_layer_d18_gapnominal]="$gapfilter_edits --set play_inverse.width_ratio=0.010448663198695748 --set play_inverse.gap_scale=0.9880114560213276 --set play_inverse.crossing_accel=2.970949441576333 --set play_inverse.gap_rate=100 --set play_inverse.gap_bound_nominal=true"
   [play_inverse_st_spring_layer_d18_gapnominal_from_best]="$gapfilter_edits --set play_inverse.width_ratio=0.01043571573101671 --set play_inverse.gap_scale=0.9781144695461577 --set play_inverse.crossing_accel=3.349157776039073 --set play_inverse.gap_rate=100 --set play_inverse.gap_bound_nominal=true"
+  [play_inverse_st_spring_layer_d18_residual_inverse]="$gapfilter_edits --set play_inverse.width_ratio=0.01043571573101671 --set play_inverse.gap_scale=0.9781144695461577 --set play_inverse.crossing_accel=3.349157776039073 --set play_inverse.gap_rate=100 --set play_inverse.gap_bound_nominal=true --set play_inverse.residual_with_inverse=true"
 )
 # Edits of one run of a row (after the row's): on the emulations, --ts's sample time and
 # discretization, and the layer variants' one-count boundary layer.

@@ -208,6 +208,9 @@ check_d18_row play_inverse_st_spring_layer_d18_gapnominal gapnominal "" \
 # The second nominal-bound row: the same, from round D18-gapnominal's best.
 check_d18_row play_inverse_st_spring_layer_d18_gapnominal_from_best gapnominal_from_best "" \
   'abs(p["width_ratio"] - 0.0104357157) < 1e-9 and abs(p["gap_scale"] - 0.97811447) < 1e-8 and abs(p["crossing_accel"] - 3.34915778) < 1e-8 and p["gap_rate"] == 100 and p["gap_bound"] == 0.1 and p["gap_filter"] == 50 and p["gamma_residual"] and p["gap_bound_nominal"] is True'
+# Design 24's row: the same, with the Γ residual from the inverse's time.
+check_d18_row play_inverse_st_spring_layer_d18_residual_inverse residual_inverse "" \
+  'abs(p["width_ratio"] - 0.0104357157) < 1e-9 and abs(p["gap_scale"] - 0.97811447) < 1e-8 and abs(p["crossing_accel"] - 3.34915778) < 1e-8 and p["gap_rate"] == 100 and p["gap_bound"] == 0.1 and p["gap_filter"] == 50 and p["gamma_residual"] and p["gap_bound_nominal"] is True and p["residual_with_inverse"] is True'
 # The LADRC-with-inverse row: the ladrc row's two keys and boxes, with --third-param the inverse's
 # width in place of omega_o; every run's file of kind ladrc_play_inverse at LADRC's rule (the
 # emulations told the 10 V limit), the emulations without a discretization edit under --ts.
