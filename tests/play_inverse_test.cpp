@@ -261,13 +261,23 @@ TEST(PlayInverseModel, ResidualWithInverseEntersTheOuterLawFromTheInversesTime) 
       } else {  // (35) with Γ̃, then the inverse (width d/10) on it
         const double x1r0 = casc.virtual_reference(kRef, y.y2 - kRef.r, z(3) - kRef.rd, z(6));
         EXPECT_NEAR(x1r, x1r0 + d / 2 * std::tanh((x1r0 - y.y2 + dp) / (d / 10)), 1e-15) << v << " t " << t;
-        if (t < 31.0) EXPECT_NE(x1r, late.signals(t, z, y, kRef).x1r) << v;  // late: not yet
-        if (t > 31.0) EXPECT_DOUBLE_EQ(b.u, a.u) << v;                        // both on
+        if (t < 31.0) {  // late: not yet
+          EXPECT_NE(x1r, late.signals(t, z, y, kRef).x1r) << v;
+        }
+        if (t > 31.0) {  // both on
+          EXPECT_DOUBLE_EQ(b.u, a.u) << v;
+        }
       }
       const double ue = early.discretize(1e-4).step(t, z, y, kRef).u, ul = late.discretize(1e-4).step(t, z, y, kRef).u;
-      if (t < 12.0) EXPECT_EQ(ue, off.discretize(1e-4).step(t, z, y, kRef).u) << v;
-      if (t > 12.0 && t < 31.0) EXPECT_NE(ue, ul) << v;
-      if (t > 31.0) EXPECT_EQ(ue, ul) << v;
+      if (t < 12.0) {
+        EXPECT_EQ(ue, off.discretize(1e-4).step(t, z, y, kRef).u) << v;
+      }
+      if (t > 12.0 && t < 31.0) {
+        EXPECT_NE(ue, ul) << v;
+      }
+      if (t > 31.0) {
+        EXPECT_EQ(ue, ul) << v;
+      }
     }
     if (std::abs(v) <= 1.0) {  // p̂ inside the band: the sampled x1r is the continuous one
       EXPECT_NEAR(early.discretize(1e-4).signals(20.0, z, y, kRef).x1r, early.signals(20.0, z, y, kRef).x1r, 1e-15) << v;
