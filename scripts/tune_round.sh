@@ -350,11 +350,9 @@ if [ "$third" = 1 ]; then
 fi
 # design 18's crossing shape: its own three keys, with or without --third-param (header)
 params[play_inverse_st_spring_layer_d18_shape]="--param play_inverse.width_ratio=0.01:0.5 --param play_inverse.gap_scale=0.8:1.3 --param play_inverse.crossing_accel=0.9:7.2"
-params[play_inverse_st_spring_layer_d18_gapfilter]=${params[play_inverse_st_spring_layer_d18_shape]}
-params[play_inverse_st_spring_layer_d18_gapfast]=${params[play_inverse_st_spring_layer_d18_shape]}
-params[play_inverse_st_spring_layer_d18_gapnominal]=${params[play_inverse_st_spring_layer_d18_shape]}
-params[play_inverse_st_spring_layer_d18_gapnominal_from_best]=${params[play_inverse_st_spring_layer_d18_shape]}
-params[play_inverse_st_spring_layer_d18_residual_inverse]=${params[play_inverse_st_spring_layer_d18_shape]}
+for c in gapfilter gapfast gapnominal gapnominal_from_best residual_inverse; do  # the gap-filter rows: the same keys
+  params[play_inverse_st_spring_layer_d18_$c]=${params[play_inverse_st_spring_layer_d18_shape]}
+done
 for c in play_inverse_st_spring_layer_lambda play_inverse_st_spring_layer_restres_lambda; do
   params[$c]+=" --param observer.lambda_e=0:13.57 --param observer.lambda_x=0:9.594"
 done
@@ -400,8 +398,9 @@ declare -A edits=(
   [play_inverse_st_spring_layer_d18_gapfast]="$gapfilter_edits --set play_inverse.width_ratio=0.010448521011552808 --set play_inverse.gap_scale=0.9908411942802916 --set play_inverse.crossing_accel=2.9609910919395386 --set play_inverse.gap_rate=100"
   [play_inverse_st_spring_layer_d18_gapnominal]="$gapfilter_edits --set play_inverse.width_ratio=0.010448663198695748 --set play_inverse.gap_scale=0.9880114560213276 --set play_inverse.crossing_accel=2.970949441576333 --set play_inverse.gap_rate=100 --set play_inverse.gap_bound_nominal=true"
   [play_inverse_st_spring_layer_d18_gapnominal_from_best]="$gapfilter_edits --set play_inverse.width_ratio=0.01043571573101671 --set play_inverse.gap_scale=0.9781144695461577 --set play_inverse.crossing_accel=3.349157776039073 --set play_inverse.gap_rate=100 --set play_inverse.gap_bound_nominal=true"
-  [play_inverse_st_spring_layer_d18_residual_inverse]="$gapfilter_edits --set play_inverse.width_ratio=0.01043571573101671 --set play_inverse.gap_scale=0.9781144695461577 --set play_inverse.crossing_accel=3.349157776039073 --set play_inverse.gap_rate=100 --set play_inverse.gap_bound_nominal=true --set play_inverse.residual_with_inverse=true"
 )
+# Design 24's row: the row before it with the Γ residual from the inverse's time.
+edits[play_inverse_st_spring_layer_d18_residual_inverse]="${edits[play_inverse_st_spring_layer_d18_gapnominal_from_best]} --set play_inverse.residual_with_inverse=true"
 # Edits of one run of a row (after the row's): on the emulations, --ts's sample time and
 # discretization, and the layer variants' one-count boundary layer.
 run_edits() {

@@ -258,10 +258,6 @@ TEST(ImprovedOptions, DeflectionFilterGapEstimateFindsAWiderTrueGapOnTheEmulatio
   }
 }
 
-}  // namespace
-
-namespace {
-
 // The CSV layout adrc-sim writes before a run (row_layout, from the controller spec) is the layout
 // of the form the run builds, for every controller kind and play_inverse form: a mismatch would
 // misname or drop columns (it did for the gap-filter form before the twenty-second session).
