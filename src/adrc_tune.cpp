@@ -3,7 +3,7 @@
 //   adrc-tune SCENARIO.json [SCENARIO.json ...] --param KEY=LO:HI [--param ...] --out DIR
 //             [--u-max V] [--algorithm cobyla|bobyqa|neldermead|sbplx|direct] [--budget N]
 //             [--xtol X] [--robust N [--spread S]] [--seed S] [--threads K] [--set KEY=VALUE ...]
-//             [--goal NAME=BAND ...] [--stages] [--mc-ratio R] [--progress]
+//             [--goal NAME=BAND ...] [--stages] [--mc-ratio R] [--recheck J [--recheck-step D]] [--progress]
 //
 // Objective (stated in every output): the worst, over the given scenarios, of the last phase's
 // band max|e1| [m] (the reproduction's metric and window); with --u-max, subject to the worst
@@ -27,6 +27,11 @@
 // applies to the nominal runs. summary.json adds each scenario's b0, p95 and p95/b0 at the best.
 // Each tuned key must be a number key of the scenario table (adrc-sim --list-keys) that takes
 // effect in every scenario; the search starts from the first scenario's value of each key.
+// --recheck J re-evaluates the best at J copies with every tuned value perturbed in its last
+// digits, p·(1 + s·D), s = +1, −1, +2, −2, … (D = --recheck-step, 1e-9): an objective that jumps
+// at that scale (a sampled loop with an encoder, where a run at rest depends on which count a
+// state falls in) has a best that is partly the luck of its digits, and the copies' spread says
+// how much. summary.json's "recheck" lists each copy (with --mc-ratio, its p95/b0 per scenario).
 // --progress prints one line per evaluation on stderr (number, objective, max|u|, seconds so far),
 // flushed, also when stderr is not a terminal (a terminal otherwise gets one rewritten line).
 // Runs on all cores (--threads). The same scenarios, keys, bounds, budget and seed give the same
@@ -49,6 +54,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -182,6 +188,8 @@ int main(int argc, char** argv) {
   unsigned threads = 0;
   bool stages = false, progress = false;
   double mc_ratio = 0;
+  long recheck_copies = 0;
+  double recheck_step = 1e-9;
   app.add_option("scenario", files, "scenario files (JSON; adrc-sim --print-scenario NAME writes one)")->required();
   app.add_option("--param", params, "a number key to tune and its bounds, KEY=LO:HI (repeatable)")->required()->type_name("KEY=LO:HI");
   app.add_option("--out", out, "output directory (must exist)")->required()->type_name("DIR");
@@ -204,6 +212,11 @@ int main(int argc, char** argv) {
   app.add_option("--mc-ratio", mc_ratio, "R > 0, with --robust and --goal: the objective is the worst over the scenarios of "
                                        "max(nominal band/goal, p95 of the draws' bands/(R * nominal band)) [1], issue 11's goals as one number")
       ->check(CLI::PositiveNumber);
+  app.add_option("--recheck", recheck_copies, "J > 0: after the search, evaluate J copies of the best with every tuned parameter "
+                                             "perturbed in its last digits, p*(1 + s*step), s = +1, -1, +2, -2, ... (the "
+                                             "spread of their objectives is how much of the best is the luck of its digits; "
+                                             "J evaluations beyond the budget) [0]");
+  app.add_option("--recheck-step", recheck_step, "with --recheck: the relative perturbation step, in (0, 1e-3] [1e-9]");
   app.add_flag("--progress", progress, "one line per evaluation on stderr (its number, objective, max|u| and the seconds since the "
                                        "search began), also when stderr is not a terminal, e.g. a long round's log");
   app.footer("Exit codes: 0 success; 2 bad usage or input; 3 no candidate met the constraints; 1 other errors (I/O).");
@@ -237,6 +250,9 @@ int main(int argc, char** argv) {
     if (budget <= 0) throw adrc::invalid_argument("--budget must be > 0, got " + std::to_string(budget));
     if (robust < 0) throw adrc::invalid_argument("--robust must be >= 0, got " + std::to_string(robust));
     if (seed < 0) throw adrc::invalid_argument("--seed must be >= 0, got " + std::to_string(seed));
+    if (recheck_copies < 0) throw adrc::invalid_argument("--recheck must be >= 0, got " + std::to_string(recheck_copies));
+    if (!(recheck_step > 0 && recheck_step <= 1e-3))
+      throw adrc::invalid_argument("--recheck-step must be in (0, 1e-3], got " + adrc::detail::format_value(recheck_step));
     if (mc_ratio > 0 && robust == 0)
       throw adrc::invalid_argument("--mc-ratio needs --robust N (the draws whose p95 it compares with the nominal band)");
     if (mc_ratio > 0 && goals.empty())
@@ -371,6 +387,10 @@ int main(int argc, char** argv) {
     for (const auto& p : ps) boxes.push_back(p.box);
     const adrc::sim::TuneResult res = adrc::sim::tune(boxes, evaluate, opt);
     if (tty) std::fprintf(stderr, "\n");
+    // The recheck's evaluations follow the search's in u_values and ratio_details.
+    const std::optional<adrc::sim::TuneRecheck> recheck =
+        recheck_copies > 0 ? std::optional(adrc::sim::recheck(boxes, evaluate, res, opt, recheck_copies, recheck_step)) : std::nullopt;
+    if (tty && recheck) std::fprintf(stderr, "\n");
 
     // Outputs (DIR/best only now: a search stopped by an error leaves nothing behind).
     std::filesystem::create_directories(std::filesystem::path(out) / "best");
@@ -445,6 +465,28 @@ int main(int argc, char** argv) {
       w.end_array();
     }
     w.end_object();
+    if (recheck) {  // the best in its last digits: each copy's multiplier, objective, constraint
+      w.key("recheck").begin_object().field("relative_step", recheck->relative_step);
+      w.field("copies", static_cast<long>(recheck->copies.size())).field("feasible", recheck->feasible);
+      w.field("min_objective", recheck->min_objective).field("max_objective", recheck->max_objective);
+      w.key("evaluations").begin_array();
+      for (std::size_t k = 0; k < recheck->copies.size(); ++k) {
+        const auto& e = recheck->copies[k];
+        const std::size_t at = res.history.size() + k;  // this copy's entry in u_values, ratio_details
+        w.begin_object().field("multiplier", recheck->multipliers[k]).field("objective", e.value.objective);
+        w.field("constraint", u_values.at(at)).field("feasible", e.feasible);
+        if (!e.failure.empty()) w.field("failure", e.failure);
+        if (ratio_mode && e.failure.empty()) {
+          const RatioDetail& detail = ratio_details.at(at);
+          w.key("p95_over_nominal").begin_object();
+          for (std::size_t i = 0; i < detail.nominal.size(); ++i)
+            if (detail.nominal[i] > 0) w.field(scenarios[i].name, detail.p95[i] / detail.nominal[i]);
+          w.end_object();
+        }
+        w.end_object();
+      }
+      w.end_array().end_object();
+    }
     long failed = 0;
     for (const auto& e : res.history) failed += !e.failure.empty();
     w.field("evaluations", res.evaluations).field("failed_candidates", failed);
@@ -488,6 +530,10 @@ int main(int argc, char** argv) {
                 printed_unit.c_str(), u_of(res.best_index), stage_text.c_str(), res.best_feasible ? "" : " — NOT FEASIBLE");
     for (std::size_t i = 0; i < ps.size(); ++i)
       std::printf("  %s = %.9g %s\n", ps[i].box.name.c_str(), res.best_p[i], ps[i].key->unit.c_str());
+    if (recheck)
+      std::printf("recheck: %zu copies of the best perturbed by ±k·%s relative: objective %.6g to %.6g %s, %ld feasible\n",
+                  recheck->copies.size(), adrc::detail::format_value(recheck->relative_step).c_str(), recheck->min_objective,
+                  recheck->max_objective, printed_unit.c_str(), recheck->feasible);
     std::printf("wrote %s/summary.json, history.csv, best/\n", out.c_str());
     if (!res.best_feasible) {
       std::fprintf(stderr, "adrc-tune: no candidate met the constraints (or every candidate failed); the best shown is not feasible\n");

@@ -262,4 +262,72 @@ TEST(Tune, BadProblemsAreNamed) {
   EXPECT_EQ(adrc::sim::tune_algorithm("sbplx"), TuneAlgorithm::Sbplx);
 }
 
+// recheck(): the copies are the best times 1 + s·δ, s = +1, −1, +2, −2 (hand-computed here), a
+// parameter at 0 moves by s·δ times its box width, one at a bound is clamped to it; a smooth
+// objective keeps its value, one that jumps at the best's last digit shows the jump.
+TEST(Tune, RecheckPerturbsTheBestInItsLastDigits) {
+  const std::vector<TuneParameter> box = {{"a", 0.0, 10.0, 8.0}, {"b", -5.0, 5.0, 4.0}, {"c", -2.0, 2.0, 1.0}, {"d", 0.0, 5.0, 1.0}};
+  adrc::sim::TuneResult best;
+  best.best_p = {3.0, -1.0, 0.0, 5.0};  // (a, b) the quadratic's optimum; c at 0; d at its upper bound
+  TuneOptions o;
+  o.failure_objective = 100;
+  const double d = 1e-9;
+  // A step of 1 at a = 3 exactly (a > 3 only for the copies with s > 0), and a failure below
+  // a = 3 − 5e-9 (only s = −2: 3·(1 − 2e-9) = 3 − 6e-9).
+  auto jumpy = [](const std::vector<double>& p) {
+    if (p[0] < 3.0 - 5e-9) throw adrc::solver_error("test", "DIVERGED", 0.0, "below the cliff");
+    return TuneValue{quadratic(p).objective + (p[0] > 3.0 ? 1.0 : 0.0), {}};
+  };
+  const auto r = adrc::sim::recheck(box, jumpy, best, o, 4, d);
+  ASSERT_EQ(r.copies.size(), 4u);
+  EXPECT_EQ(r.multipliers, (std::vector<double>{1, -1, 2, -2}));
+  const double s[4] = {1, -1, 2, -2};
+  for (int k = 0; k < 4; ++k) {
+    const auto& e = r.copies[static_cast<std::size_t>(k)];
+    EXPECT_EQ(e.index, k + 1);
+    EXPECT_DOUBLE_EQ(e.p[0], 3.0 + 3.0 * s[k] * d);
+    EXPECT_DOUBLE_EQ(e.p[1], -1.0 + s[k] * d);
+    EXPECT_DOUBLE_EQ(e.p[2], 4.0 * s[k] * d);                 // box width 4
+    EXPECT_DOUBLE_EQ(e.p[3], s[k] > 0 ? 5.0 : 5.0 - 5.0 * -s[k] * d);  // clamped at the upper bound
+  }
+  EXPECT_NEAR(r.copies[0].value.objective, 1.0, 1e-12);
+  EXPECT_NEAR(r.copies[1].value.objective, 0.0, 1e-12);
+  EXPECT_NEAR(r.copies[2].value.objective, 1.0, 1e-12);
+  EXPECT_EQ(r.copies[3].value.objective, 100.0);  // the failed copy, at the failure value
+  EXPECT_FALSE(r.copies[3].feasible);
+  EXPECT_NE(r.copies[3].failure.find("below the cliff"), std::string::npos) << r.copies[3].failure;
+  EXPECT_EQ(r.feasible, 3);
+  EXPECT_NEAR(r.min_objective, 0.0, 1e-12);
+  EXPECT_EQ(r.max_objective, 100.0);
+  // The smooth quadratic at the optimum the search found: every copy within 1e-12 of the best.
+  o.budget = 400;
+  o.xtol_rel = 1e-8;
+  const auto t = adrc::sim::tune(kBox, quadratic, o);
+  const auto q = adrc::sim::recheck(kBox, quadratic, t, o, 3);
+  EXPECT_EQ(q.relative_step, 1e-9);
+  EXPECT_EQ(q.feasible, 3);
+  EXPECT_NEAR(q.min_objective, t.best.objective, 1e-12);
+  EXPECT_NEAR(q.max_objective, t.best.objective, 1e-12);
+}
+
+TEST(Tune, BadRechecksAreNamed) {
+  adrc::sim::TuneResult best;
+  best.best_p = {3.0, -1.0};
+  const TuneOptions o;
+  auto expect_error = [&](long copies, double step, const adrc::sim::TuneResult& r, const std::string& text) {
+    try {
+      (void)adrc::sim::recheck(kBox, quadratic, r, o, copies, step);
+      ADD_FAILURE() << text << ": accepted";
+    } catch (const adrc::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
+    }
+  };
+  expect_error(0, 1e-9, best, "recheck.copies = 0");
+  expect_error(2, 0.0, best, "recheck.relative_step = 0");
+  expect_error(2, 0.01, best, "recheck.relative_step = 0.01");
+  expect_error(2, std::nan(""), best, "recheck.relative_step");
+  adrc::sim::TuneResult empty;
+  expect_error(2, 1e-9, empty, "recheck: the result has 0 best parameters, the problem 2");
+}
+
 }  // namespace tuner_test

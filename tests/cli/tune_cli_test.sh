@@ -165,6 +165,31 @@ for d, goals, term in ((r1, {"fig08_tracking_d0.001": 1e-5, "fig13_regulation_d0
         assert math.isclose(per[n]["nominal_band"], b0[n], rel_tol=1e-9), (n, per[n], b0[n])
         assert math.isclose(per[n]["p95_over_nominal"], 1.5 * ratio_t[n], rel_tol=1e-9), (n, per[n])
 PY
+# --recheck: the best re-evaluated at copies perturbed in the last digits. Oracle: adrc-sim's
+# band at each copy's value, best·(1 + s·1e-7) for s = +1, −1 (hand-computed here).
+mkdir -p rc
+check 0 "recheck: 2 copies of the best perturbed by ±k·1e-07 relative" -- ladrc.json "${short[@]}" \
+  --param ladrc.omega_c=10:30 --budget 2 --recheck 2 --recheck-step 1e-7 --out rc
+/usr/bin/python3 - rc "$sim" ladrc.json "${short[@]}" <<'PY' || fails=$((fails + 1))
+import json, subprocess, sys, tempfile
+d, sim, scen, *short = sys.argv[1:]
+s = json.load(open(f"{d}/summary.json"))
+r = s["recheck"]
+assert r["copies"] == 2 and r["relative_step"] == 1e-7 and r["feasible"] == 2, r
+best = s["parameters"][0]["best"]
+for e, m in zip(r["evaluations"], (1, -1)):
+    assert e["multiplier"] == m, e
+    with tempfile.TemporaryDirectory() as t:
+        subprocess.run([sim, scen, *short, "--set", f"ladrc.omega_c={best * (1 + m * 1e-7)!r}", "--out", t],
+                       check=True, capture_output=True)
+        band = json.load(open(f"{t}/fig09_tracking_d0.01.json"))["phases"][-1]["max_abs_e1"]
+    assert abs(e["objective"] - band) <= 1e-9 * band, (e, band)
+assert r["min_objective"] == min(e["objective"] for e in r["evaluations"]), r
+assert r["max_objective"] == max(e["objective"] for e in r["evaluations"]), r
+PY
+check 2 "--recheck must be >= 0, got -1" -- ladrc.json --param ladrc.omega_c=10:30 --recheck -1 --out bad
+check 2 "--recheck-step must be in (0, 1e-3], got 0" -- ladrc.json --param ladrc.omega_c=10:30 --recheck 1 --recheck-step 0 --out bad
+check 2 "--recheck-step must be in (0, 1e-3], got 0.1" -- ladrc.json --param ladrc.omega_c=10:30 --recheck 1 --recheck-step 0.1 --out bad
 # The constraint's nominal part: on fig13 with seed 3 all 3 draws need less u than the nominal
 # plant, so the constraint is the nominal runs' max|u| (a p90-only constraint would be lower).
 "$mc" run --run fig13_regulation_d0.01 --n 3 --seed 3 --t-final 1.5 --out mc13s3.csv >/dev/null || { echo "FAIL: adrc-montecarlo seed 3"; fails=$((fails + 1)); }

@@ -30,6 +30,13 @@
 //
 // Reproducible: the same problem, start, options and seed (nlopt::srand, for algorithms with
 // random choices) give the same sequence of evaluations. Budget = the number of evaluations.
+//
+// recheck(): the best candidate re-evaluated at copies perturbed in its last digits,
+// p_i·(1 + s_k·δ) with s = +1, −1, +2, −2, … and δ = 1e-9 by default. An objective that is not
+// continuous at that scale (a sampled loop with an encoder: which quantization step a state falls
+// in decides a run at rest, and a percentile over draws jumps with it) has a best that is partly
+// the luck of its digits; the copies' spread measures how much. It costs `copies` evaluations
+// and does not count against the budget.
 #pragma once
 
 #include <nlopt.hpp>
@@ -44,6 +51,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "adrc/detail/validation.hpp"
@@ -172,6 +180,33 @@ inline nlopt::algorithm nlopt_algorithm(TuneAlgorithm a) {
 
 // The state NLopt's C callbacks reach: the problem, and the last evaluation (NLopt asks for the
 // objective and the constraints at the same x one after the other; each x is evaluated once).
+// f at p, a bad candidate (solver_error, invalid_argument, a non-finite value) recorded as one
+// (objective and every constraint = failure_objective); e.index is left to the caller.
+inline TuneEvaluation evaluate(const std::function<TuneValue(const std::vector<double>&)>& f, std::vector<double> p,
+                               const TuneOptions& opt) {
+  TuneEvaluation e;
+  e.p = std::move(p);
+  try {
+    e.value = f(e.p);
+    if (e.value.constraints.size() != static_cast<std::size_t>(opt.constraints))
+      throw std::logic_error("tune: the evaluation returned " + std::to_string(e.value.constraints.size()) +
+                             " constraint values, the problem has " + std::to_string(opt.constraints));
+    bool finite = std::isfinite(e.value.objective);
+    for (double g : e.value.constraints) finite = finite && std::isfinite(g);
+    if (!finite) throw adrc::solver_error("tune", "NON_FINITE_OBJECTIVE", 0.0, "the evaluation returned a non-finite value");
+    e.feasible = opt.constraints == 0 || e.value.max_violation() <= 0.0;
+  } catch (const adrc::solver_error& err) {
+    e.failure = std::string("diverged: ") + err.what();
+  } catch (const adrc::invalid_argument& err) {
+    e.failure = std::string("invalid: ") + err.what();
+  }
+  if (!e.failure.empty()) {
+    e.value = {opt.failure_objective, std::vector<double>(static_cast<std::size_t>(opt.constraints), opt.failure_objective)};
+    e.feasible = false;
+  }
+  return e;
+}
+
 struct Context {
   const std::vector<TuneParameter>* params;
   const std::function<TuneValue(const std::vector<double>&)>* f;
@@ -200,28 +235,8 @@ struct Context {
     // The budget is a hard limit on evaluations. NLopt's maxeval is one per optimizer, and the
     // augmented Lagrangian's outer and inner ones together can overrun it by one.
     if (static_cast<long>(res->history.size()) >= opt->budget) throw BudgetSpent{};
-    TuneEvaluation e;
+    TuneEvaluation e = evaluate(*f, physical(x), *opt);
     e.index = static_cast<long>(res->history.size()) + 1;
-    e.p = physical(x);
-    try {
-      e.value = (*f)(e.p);
-      if (e.value.constraints.size() != static_cast<std::size_t>(opt->constraints))
-        throw std::logic_error("tune: the evaluation returned " + std::to_string(e.value.constraints.size()) +
-                               " constraint values, the problem has " + std::to_string(opt->constraints));
-      bool finite = std::isfinite(e.value.objective);
-      for (double g : e.value.constraints) finite = finite && std::isfinite(g);
-      if (!finite) throw adrc::solver_error("tune", "NON_FINITE_OBJECTIVE", 0.0, "the evaluation returned a non-finite value");
-      e.feasible = opt->constraints == 0 || e.value.max_violation() <= 0.0;
-    } catch (const adrc::solver_error& err) {
-      e.failure = std::string("diverged: ") + err.what();
-    } catch (const adrc::invalid_argument& err) {
-      e.failure = std::string("invalid: ") + err.what();
-    }
-    if (!e.failure.empty()) {
-      e.value = {opt->failure_objective,
-                 std::vector<double>(static_cast<std::size_t>(opt->constraints), opt->failure_objective)};
-      e.feasible = false;
-    }
     // Best: feasible before infeasible; then the lower objective (feasible) or the lower
     // constraint violation (infeasible, not failed before failed).
     const bool better = [&] {
@@ -326,6 +341,50 @@ inline TuneResult tune(const std::vector<TuneParameter>& params,
   res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   res.evaluations = static_cast<long>(res.history.size());
   return res;
+}
+
+/// The best candidate re-evaluated in its last digits (see the header comment).
+struct TuneRecheck {
+  double relative_step = 0;             ///< δ [1]
+  std::vector<double> multipliers;      ///< s_k, copy k's p_i = p_i·(1 + s_k·δ) (clamped to the box)
+  std::vector<TuneEvaluation> copies;   ///< index k = 1..copies
+  double min_objective = 0, max_objective = 0;  ///< over the copies, feasible or not
+  long feasible = 0;                    ///< how many copies are feasible
+};
+
+/// Re-evaluates `result.best_p` at `copies` ≥ 1 copies perturbed by s_k·δ relative (s = +1, −1,
+/// +2, −2, …; a parameter at 0 is perturbed by s_k·δ times its box width), each clamped to its
+/// box; f, opt.constraints and opt.failure_objective as in tune(). Throws adrc::invalid_argument
+/// for copies < 1, δ outside (0, 1e-3], or a result without a best candidate.
+inline TuneRecheck recheck(const std::vector<TuneParameter>& params,
+                           const std::function<TuneValue(const std::vector<double>&)>& f, const TuneResult& result,
+                           const TuneOptions& opt, long copies, double relative_step = 1e-9) {
+  if (copies < 1) detail::fail("recheck", "copies", double(copies), "number of perturbed copies of the best", ">= 1");
+  if (!(relative_step > 0 && relative_step <= 1e-3))
+    detail::fail("recheck", "relative_step", relative_step, "relative perturbation of the last digits", "in (0, 1e-3]");
+  if (result.best_p.size() != params.size())
+    throw adrc::invalid_argument("recheck: the result has " + std::to_string(result.best_p.size()) +
+                                 " best parameters, the problem " + std::to_string(params.size()));
+  opt.validate();
+  TuneRecheck r;
+  r.relative_step = relative_step;
+  for (long k = 1; k <= copies; ++k) {
+    const double s = (k % 2 == 1 ? 1.0 : -1.0) * static_cast<double>((k + 1) / 2);
+    std::vector<double> p = result.best_p;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const TuneParameter& q = params[i];
+      const double scale = p[i] != 0 ? std::abs(p[i]) : q.upper - q.lower;
+      p[i] = std::min(q.upper, std::max(q.lower, p[i] + s * relative_step * scale));
+    }
+    TuneEvaluation e = detail_tune::evaluate(f, std::move(p), opt);
+    e.index = k;
+    r.multipliers.push_back(s);
+    r.min_objective = k == 1 ? e.value.objective : std::min(r.min_objective, e.value.objective);
+    r.max_objective = k == 1 ? e.value.objective : std::max(r.max_objective, e.value.objective);
+    r.feasible += e.feasible;
+    r.copies.push_back(std::move(e));
+  }
+  return r;
 }
 
 }  // namespace adrc::sim
