@@ -75,6 +75,9 @@
 #               met on the nominal plant and every Monte Carlo ratio goal (p95 ≤ R× nominal,
 #               R = 2 in the issue) met over the draws; max|u| is the larger of the nominal runs'
 #               and the draws' p90. (N + 1)·8 simulations per evaluation. Writes <out>_mc<R>/.
+#   --recheck J  every row's best evaluated again at J copies perturbed in its last digits
+#               (adrc-tune --recheck J, docs/tuning.md): the table adds each row's best and the
+#               copies' range, which says how much of the best is the luck of its digits.
 #   --box KEY=LO:HI  every row of the round that tunes KEY searches it in [LO, HI] instead of the
 #               box above (LO < HI, finite); a KEY that no row of the round tunes exits 2. For a
 #               rule that reruns a row whose point ended on a bound (docs/improved.md, "The paper's
@@ -196,6 +199,7 @@ goals=0
 stages=0
 inner_rule=0
 mc_ratio=
+recheck=
 boxes=()
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -236,6 +240,12 @@ while [ $# -gt 0 ]; do
       mc_ratio=$(positive_arg "$1" "${2-}" "ratio")
       shift
       ;;
+    --recheck)
+      [ $# -ge 2 ] && [[ $2 =~ ^[1-9][0-9]*$ ]] ||
+        { echo "tune_round.sh: --recheck needs a positive number of copies, not '${2-}'" >&2; exit 2; }
+      recheck=$2
+      shift
+      ;;
     --box)
       [ $# -ge 2 ] && [[ $2 =~ ^[a-z_0-9]+\.[a-z_0-9]+=[^:=]+:[^:=]+$ ]] ||
         { echo "tune_round.sh: --box needs KEY=LO:HI (e.g. gains.kp1=5:400), not '${2-}'" >&2; exit 2; }
@@ -256,7 +266,7 @@ while [ $# -gt 0 ]; do
       out_override=$2
       shift
       ;;
-    *) echo "tune_round.sh: unknown option $1 (use --no-build, --all-runs, --u-max V, --command-limit V, --robust N, --third-param, --model-gap, --algorithm A, --ts TS, --inner-rule, --goals, --stages, --mc-ratio R, --box KEY=LO:HI, --only C,..., --out DIR)" >&2; exit 2 ;;
+    *) echo "tune_round.sh: unknown option $1 (use --no-build, --all-runs, --u-max V, --command-limit V, --robust N, --third-param, --model-gap, --algorithm A, --ts TS, --inner-rule, --goals, --stages, --mc-ratio R, --recheck J, --box KEY=LO:HI, --only C,..., --out DIR)" >&2; exit 2 ;;
   esac
   shift
 done
@@ -315,6 +325,8 @@ if [ -n "$mc_ratio" ]; then
   mc_args=(--mc-ratio "$mc_ratio")
   out=${out}_mc${mc_ratio}
 fi
+recheck_args=()
+[ -z "$recheck" ] || recheck_args=(--recheck "$recheck")
 [ "$algorithm" = cobyla ] || out=${out}_${algorithm}
 [ ${#boxes[@]} = 0 ] || out=${out}_box
 [ -z "$out_override" ] || out=$out_override
@@ -459,7 +471,7 @@ for c in $controllers; do
   echo "tune_round: $c"
   rc=0
   # shellcheck disable=SC2086
-  "$tune" "${files[@]}" ${params[$c]} --u-max "$u_max" --budget "$budget" --algorithm "$algorithm" "${goal_args[@]}" "${stage_args[@]}" "${robust_args[@]}" "${mc_args[@]}" --progress --out "$d" >"$d/log.txt" 2>"$d/progress.txt" || rc=$?
+  "$tune" "${files[@]}" ${params[$c]} --u-max "$u_max" --budget "$budget" --algorithm "$algorithm" "${goal_args[@]}" "${stage_args[@]}" "${robust_args[@]}" "${mc_args[@]}" "${recheck_args[@]}" --progress --out "$d" >"$d/log.txt" 2>"$d/progress.txt" || rc=$?
   # The per-evaluation lines stay in progress.txt (tail -f it during a long round); anything
   # else the tuner said on stderr (an error, "no candidate met the constraints") is passed on.
   grep -v '^adrc-tune: evaluation ' "$d/progress.txt" >&2 || true
@@ -476,6 +488,18 @@ print(f"| {c} | {st['objective']:.3g} | {st['constraint'] + u_max:.3g} | {b['obj
       f"{b['constraint'] + u_max:.3g} |{stage} {s['evaluations']} ({s['failed_candidates']}) | {ps} |")
 PY
 done
+if [ -n "$recheck" ]; then  # each row's best in its last digits (adrc-tune --recheck)
+  echo >>"$out/table.md"
+  for c in $controllers; do
+    /usr/bin/python3 - "$out/$c/summary.json" "$c" >>"$out/table.md" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+r, b = s["recheck"], s["best"]["objective"]
+print(f"- {sys.argv[2]}: best {b:.4g}; {r['copies']} copies perturbed by ±k·{r['relative_step']:g}: "
+      f"{r['min_objective']:.4g} to {r['max_objective']:.4g} ({r['feasible']} feasible)")
+PY
+  done
+fi
 cat "$out/table.md"
 # Every tuned setting on every run of the round, one row per controller: the last phase's band
 # and max|u| in its band window (<out>/per_run.md).

@@ -211,6 +211,17 @@ check_d18_row play_inverse_st_spring_layer_d18_gapnominal_from_best gapnominal_f
 # Design 24's row: the same, with the Γ residual from the inverse's time.
 check_d18_row play_inverse_st_spring_layer_d18_residual_inverse residual_inverse "" \
   'abs(p["width_ratio"] - 0.0104357157) < 1e-9 and abs(p["gap_scale"] - 0.97811447) < 1e-8 and abs(p["crossing_accel"] - 3.34915778) < 1e-8 and p["gap_rate"] == 100 and p["gap_bound"] == 0.1 and p["gap_filter"] == 50 and p["gamma_residual"] and p["gap_bound_nominal"] is True and p["residual_with_inverse"] is True'
+# The row from round D24's best: design 24's row at that point's ten digits.
+check_d18_row play_inverse_st_spring_layer_d24_from_best d24_from_best "" \
+  'p["width_ratio"] == 0.01041882338 and p["gap_scale"] == 0.9757848106 and p["crossing_accel"] == 3.978553181 and p["gap_rate"] == 100 and p["gap_bound"] == 0.1 and p["gap_filter"] == 50 and p["gamma_residual"] and p["gap_bound_nominal"] is True and p["residual_with_inverse"] is True'
+# --recheck J: handed to the tuner; refused unless a positive count.
+rm -f "$work/tuner_args.txt"
+ADRC_SIM="$sim" ADRC_TUNE="$work/record_tuner.sh" bash "$script" --no-build --all-runs --recheck 4 --only ladrc \
+  --out "$work/recheck" >/dev/null 2>&1
+got=$(grep -A1 -x -e --recheck "$work/tuner_args.txt" 2>/dev/null | tr '\n' ' ')
+[[ $got == "--recheck 4 " ]] || fail "--recheck handed the tuner '$got'"
+expect_error "--recheck needs a positive number of copies, not '0'" --all-runs --recheck 0
+expect_error "--recheck needs a positive number of copies, not ''" --all-runs --recheck
 # The LADRC-with-inverse row: the ladrc row's two keys and boxes, with --third-param the inverse's
 # width in place of omega_o; every run's file of kind ladrc_play_inverse at LADRC's rule (the
 # emulations told the 10 V limit), the emulations without a discretization edit under --ts.
