@@ -33,9 +33,10 @@
 //
 // recheck(): the best candidate re-evaluated at copies perturbed in its last digits,
 // p_i·(1 + s_k·δ) with s = +1, −1, +2, −2, … and δ = 1e-9 by default. An objective that is not
-// continuous at that scale (a sampled loop with an encoder: which quantization step a state falls
-// in decides a run at rest, and a percentile over draws jumps with it) has a best that is partly
-// the luck of its digits; the copies' spread measures how much. It costs `copies` evaluations
+// continuous at that scale has a best that is partly the luck of its digits (on the backlash
+// runs a band of micrometres to a tenth of a millimetre, and a percentile over plant draws with
+// it, can move by tens of per cent when a gain changes in its ninth digit: docs/improved.md,
+// "Round D24 continued"); the copies' spread measures how much. It costs `copies` evaluations
 // and does not count against the budget.
 #pragma once
 
