@@ -30,7 +30,8 @@
 // --recheck J re-evaluates the best at J copies with every tuned value perturbed in its last
 // digits, p·(1 + s·D), s = +1, −1, +2, −2, … (D = --recheck-step, 1e-9): an objective that jumps
 // at that scale (issue 11's goals on the backlash runs) has a best that is partly the luck of
-// its digits, and the copies' spread says how much. summary.json's "recheck" lists each copy (with --mc-ratio, its p95/b0 per scenario).
+// its digits, and the copies' spread says how much. summary.json's "recheck" lists each copy
+// (with --mc-ratio, its p95/b0 per scenario).
 // --progress prints one line per evaluation on stderr (number, objective, max|u|, seconds so far),
 // flushed, also when stderr is not a terminal (a terminal otherwise gets one rewritten line).
 // Runs on all cores (--threads). The same scenarios, keys, bounds, budget and seed give the same

@@ -179,8 +179,6 @@ inline nlopt::algorithm nlopt_algorithm(TuneAlgorithm a) {
   return nlopt::LN_COBYLA;
 }
 
-// The state NLopt's C callbacks reach: the problem, and the last evaluation (NLopt asks for the
-// objective and the constraints at the same x one after the other; each x is evaluated once).
 // f at p, a bad candidate (solver_error, invalid_argument, a non-finite value) recorded as one
 // (objective and every constraint = failure_objective); e.index is left to the caller.
 inline TuneEvaluation evaluate(const std::function<TuneValue(const std::vector<double>&)>& f, std::vector<double> p,
@@ -208,6 +206,8 @@ inline TuneEvaluation evaluate(const std::function<TuneValue(const std::vector<d
   return e;
 }
 
+// The state NLopt's C callbacks reach: the problem, and the last evaluation (NLopt asks for the
+// objective and the constraints at the same x one after the other; each x is evaluated once).
 struct Context {
   const std::vector<TuneParameter>* params;
   const std::function<TuneValue(const std::vector<double>&)>* f;
