@@ -78,6 +78,9 @@
 #   --recheck J  every row's best evaluated again at J copies perturbed in its last digits
 #               (adrc-tune --recheck J, docs/tuning.md): the table adds each row's best and the
 #               copies' range, which says how much of the best is the luck of its digits.
+#   --copies J  every candidate of every row scored as the worst of it and J digit copies
+#               (adrc-tune --copies J): J + 1 times the simulations, so that no row's best rests
+#               on the luck of its digits. Writes <out>_copies<J>/.
 #   --box KEY=LO:HI  every row of the round that tunes KEY searches it in [LO, HI] instead of the
 #               box above (LO < HI, finite); a KEY that no row of the round tunes exits 2. For a
 #               rule that reruns a row whose point ended on a bound (docs/improved.md, "The paper's
@@ -200,6 +203,7 @@ stages=0
 inner_rule=0
 mc_ratio=
 recheck=
+copies=
 boxes=()
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -240,10 +244,10 @@ while [ $# -gt 0 ]; do
       mc_ratio=$(positive_arg "$1" "${2-}" "ratio")
       shift
       ;;
-    --recheck)
+    --recheck | --copies)
       [ $# -ge 2 ] && [[ $2 =~ ^[1-9][0-9]*$ ]] ||
-        { echo "tune_round.sh: --recheck needs a positive number of copies, not '${2-}'" >&2; exit 2; }
-      recheck=$2
+        { echo "tune_round.sh: $1 needs a positive number of copies, not '${2-}'" >&2; exit 2; }
+      if [ "$1" = --recheck ]; then recheck=$2; else copies=$2; fi
       shift
       ;;
     --box)
@@ -266,7 +270,7 @@ while [ $# -gt 0 ]; do
       out_override=$2
       shift
       ;;
-    *) echo "tune_round.sh: unknown option $1 (use --no-build, --all-runs, --u-max V, --command-limit V, --robust N, --third-param, --model-gap, --algorithm A, --ts TS, --inner-rule, --goals, --stages, --mc-ratio R, --recheck J, --box KEY=LO:HI, --only C,..., --out DIR)" >&2; exit 2 ;;
+    *) echo "tune_round.sh: unknown option $1 (use --no-build, --all-runs, --u-max V, --command-limit V, --robust N, --third-param, --model-gap, --algorithm A, --ts TS, --inner-rule, --goals, --stages, --mc-ratio R, --recheck J, --copies J, --box KEY=LO:HI, --only C,..., --out DIR)" >&2; exit 2 ;;
   esac
   shift
 done
@@ -327,6 +331,7 @@ if [ -n "$mc_ratio" ]; then
 fi
 recheck_args=()
 [ -z "$recheck" ] || recheck_args=(--recheck "$recheck")
+[ -z "$copies" ] || { recheck_args+=(--copies "$copies"); out=${out}_copies${copies}; }
 [ "$algorithm" = cobyla ] || out=${out}_${algorithm}
 [ ${#boxes[@]} = 0 ] || out=${out}_box
 [ -z "$out_override" ] || out=$out_override

@@ -3,7 +3,8 @@
 //   adrc-tune SCENARIO.json [SCENARIO.json ...] --param KEY=LO:HI [--param ...] --out DIR
 //             [--u-max V] [--algorithm cobyla|bobyqa|neldermead|sbplx|direct] [--budget N]
 //             [--xtol X] [--robust N [--spread S]] [--seed S] [--threads K] [--set KEY=VALUE ...]
-//             [--goal NAME=BAND ...] [--stages] [--mc-ratio R] [--recheck J [--recheck-step D]] [--progress]
+//             [--goal NAME=BAND ...] [--stages] [--mc-ratio R] [--recheck J] [--copies J] [--digit-step D]
+//             [--progress]
 //
 // Objective (stated in every output): the worst, over the given scenarios, of the last phase's
 // band max|e1| [m] (the reproduction's metric and window); with --u-max, subject to the worst
@@ -28,10 +29,13 @@
 // Each tuned key must be a number key of the scenario table (adrc-sim --list-keys) that takes
 // effect in every scenario; the search starts from the first scenario's value of each key.
 // --recheck J re-evaluates the best at J copies with every tuned value perturbed in its last
-// digits, p·(1 + s·D), s = +1, −1, +2, −2, … (D = --recheck-step, 1e-9): an objective that jumps
+// digits, p·(1 + s·D), s = +1, −1, +2, −2, … (D = --digit-step, 1e-9): an objective that jumps
 // at that scale (issue 11's goals on the backlash runs) has a best that is partly the luck of
 // its digits, and the copies' spread says how much. summary.json's "recheck" lists each copy
-// (with --mc-ratio, its p95/b0 per scenario).
+// (with --mc-ratio, its p95/b0 per scenario). --copies J makes every candidate's objective and
+// constraints the worst over it and its J copies (J + 1 times the runs; with --mc-ratio the
+// per-scenario detail is the worst point's), so that a search cannot rest on lucky digits;
+// summary.json records "copies". With both, --recheck rechecks that worst-of-copies objective.
 // --progress prints one line per evaluation on stderr (number, objective, max|u|, seconds so far),
 // flushed, also when stderr is not a terminal (a terminal otherwise gets one rewritten line).
 // Runs on all cores (--threads). The same scenarios, keys, bounds, budget and seed give the same
@@ -188,8 +192,8 @@ int main(int argc, char** argv) {
   unsigned threads = 0;
   bool stages = false, progress = false;
   double mc_ratio = 0;
-  long recheck_copies = 0;
-  double recheck_step = 1e-9;
+  long recheck_copies = 0, copies = 0;
+  double digit_step = 1e-9;
   app.add_option("scenario", files, "scenario files (JSON; adrc-sim --print-scenario NAME writes one)")->required();
   app.add_option("--param", params, "a number key to tune and its bounds, KEY=LO:HI (repeatable)")->required()->type_name("KEY=LO:HI");
   app.add_option("--out", out, "output directory (must exist)")->required()->type_name("DIR");
@@ -216,7 +220,10 @@ int main(int argc, char** argv) {
                                              "perturbed in its last digits, p*(1 + s*step), s = +1, -1, +2, -2, ... (the "
                                              "spread of their objectives is how much of the best is the luck of its digits; "
                                              "J evaluations beyond the budget) [0]");
-  app.add_option("--recheck-step", recheck_step, "with --recheck: the relative perturbation step, in (0, 1e-3] [1e-9]");
+  app.add_option("--copies", copies, "J > 0: every candidate's objective and constraints are the worst over it and J copies "
+                                   "perturbed in their last digits as --recheck's (J + 1 times the runs), so that the "
+                                   "search does not follow the luck of a candidate's digits [0]");
+  app.add_option("--digit-step", digit_step, "the relative step of --recheck's and --copies' copies, in (0, 1e-3] [1e-9]");
   app.add_flag("--progress", progress, "one line per evaluation on stderr (its number, objective, max|u| and the seconds since the "
                                        "search began), also when stderr is not a terminal, e.g. a long round's log");
   app.footer("Exit codes: 0 success; 2 bad usage or input; 3 no candidate met the constraints; 1 other errors (I/O).");
@@ -251,8 +258,9 @@ int main(int argc, char** argv) {
     if (robust < 0) throw adrc::invalid_argument("--robust must be >= 0, got " + std::to_string(robust));
     if (seed < 0) throw adrc::invalid_argument("--seed must be >= 0, got " + std::to_string(seed));
     if (recheck_copies < 0) throw adrc::invalid_argument("--recheck must be >= 0, got " + std::to_string(recheck_copies));
-    if (!(recheck_step > 0 && recheck_step <= 1e-3))
-      throw adrc::invalid_argument("--recheck-step must be in (0, 1e-3], got " + adrc::detail::format_value(recheck_step));
+    if (copies < 0) throw adrc::invalid_argument("--copies must be >= 0, got " + std::to_string(copies));
+    if (!(digit_step > 0 && digit_step <= 1e-3))
+      throw adrc::invalid_argument("--digit-step must be in (0, 1e-3], got " + adrc::detail::format_value(digit_step));
     if (mc_ratio > 0 && robust == 0)
       throw adrc::invalid_argument("--mc-ratio needs --robust N (the draws whose p95 it compares with the nominal band)");
     if (mc_ratio > 0 && goals.empty())
@@ -304,14 +312,67 @@ int main(int argc, char** argv) {
       std::vector<double> nominal, p95;
     };
     std::vector<RatioDetail> ratio_details;
+    std::vector<adrc::sim::TuneParameter> boxes;
+    for (const auto& p : ps) boxes.push_back(p.box);
+    // The candidate and its --copies digit copies, each (N [+ 1]) × scenarios runs.
+    const long n_points = copies + 1;
+    const std::size_t per_point = jobs;
+    // One point's runs summarized: the objective, the worst max|u| [V], the stage value, and
+    // with --mc-ratio each scenario's nominal band and p95.
+    struct PointValue {
+      double objective = 0, u_worst = 0, stage_value = 0;
+      RatioDetail detail;
+    };
+    auto summarize = [&](const std::vector<double>& band, const std::vector<double>& umax, const std::vector<double>& stage,
+                         std::size_t offset) {
+      PointValue pv;
+      const double none = -std::numeric_limits<double>::infinity();
+      std::vector<double> wb(static_cast<std::size_t>(n_draws), 0.0), wu(static_cast<std::size_t>(n_draws), 0.0),
+          ws(static_cast<std::size_t>(n_draws), none);
+      const std::size_t n_drawn = scenarios.size() * static_cast<std::size_t>(n_draws);
+      for (std::size_t j = 0; j < n_drawn; ++j) {
+        const std::size_t d = j / scenarios.size();
+        wb[d] = std::max(wb[d], band[offset + j]);
+        wu[d] = std::max(wu[d], umax[offset + j]);
+        ws[d] = std::max(ws[d], stage[offset + j]);
+      }
+      if (stages && *std::max_element(ws.begin(), ws.end()) == none)
+        throw UsageError("--stages: no scenario has a compensation stage (each run ends in its first phase: see "
+                         "schedule.gamma_on, schedule.psi_on and simulation.t_final)");
+      pv.objective = robust > 0 ? percentile90(wb) : wb[0];
+      pv.u_worst = robust > 0 ? percentile90(wu) : wu[0];  // [V]
+      pv.stage_value = robust > 0 ? percentile90(ws) : ws[0];
+      if (ratio_mode) {
+        pv.objective = 0;
+        pv.stage_value = none;
+        for (std::size_t si = 0; si < scenarios.size(); ++si) {
+          const std::size_t j0 = offset + n_drawn + si;  // the nominal run
+          std::vector<double> drawn;
+          for (long d = 0; d < n_draws; ++d) drawn.push_back(band[offset + static_cast<std::size_t>(d) * scenarios.size() + si]);
+          std::sort(drawn.begin(), drawn.end());
+          const double p95 = adrc::sim::percentile_sorted(drawn, 0.95);
+          const double ratio = band[j0] > 0 ? p95 / (mc_ratio * band[j0]) : (p95 > 0 ? opt.failure_objective : 0.0);
+          pv.objective = std::max({pv.objective, band[j0], std::min(ratio, opt.failure_objective)});
+          pv.u_worst = std::max(pv.u_worst, umax[j0]);  // the nominal runs' max|u| too
+          pv.stage_value = std::max(pv.stage_value, stage[j0]);
+          pv.detail.nominal.push_back(band[j0] * scale[si]);
+          pv.detail.p95.push_back(p95 * scale[si]);
+        }
+      }
+      return pv;
+    };
     auto evaluate = [&](const std::vector<double>& p) {
       u_values.push_back(opt.failure_objective);
       if (ratio_mode) ratio_details.emplace_back();
-      std::vector<double> band(jobs), umax(jobs), stage(jobs);
-      adrc::sim::parallel_for(jobs, threads, [&](std::size_t j) {
-        const std::size_t si = j % scenarios.size();
-        const long d = static_cast<long>(j / scenarios.size());
-        Scenario s = with(scenarios[si], p);
+      std::vector<std::vector<double>> points{p};
+      for (long c = 1; c <= copies; ++c) points.push_back(adrc::sim::digit_copy(boxes, p, c, digit_step));
+      const std::size_t all = per_point * static_cast<std::size_t>(n_points);
+      std::vector<double> band(all), umax(all), stage(all);
+      adrc::sim::parallel_for(all, threads, [&](std::size_t j) {
+        const std::size_t c = j / per_point, jj = j % per_point;
+        const std::size_t si = jj % scenarios.size();
+        const long d = static_cast<long>(jj / scenarios.size());
+        Scenario s = with(scenarios[si], points[c]);
         if (robust > 0 && d < n_draws) {
           const adrc::PlantParameters<double> t = adrc::sim::draw_parameters(draws, s.plant, d);
           const double v[8] = {t.m1, t.m2, t.k1, t.k2, t.b1, t.b2, t.ka, t.d};
@@ -326,70 +387,46 @@ int main(int argc, char** argv) {
           umax[j] = r.phases.back().max_abs_u_band;
           stage[j] = worst_stage_change(r.phases, kFailedBand);
         } catch (const adrc::solver_error&) {
-          if (robust == 0 || d == n_draws) throw;  // the nominal candidate diverged: a bad candidate
+          if (robust == 0 || d == n_draws) throw;  // a nominal run diverged: a bad candidate
           band[j] = kFailedBand / scale[si];
           umax[j] = kFailedBand;
           stage[j] = kFailedBand;
         }
       });
-      const double none = -std::numeric_limits<double>::infinity();
-      std::vector<double> wb(static_cast<std::size_t>(n_draws), 0.0), wu(static_cast<std::size_t>(n_draws), 0.0),
-          ws(static_cast<std::size_t>(n_draws), none);
-      const std::size_t n_drawn = scenarios.size() * static_cast<std::size_t>(n_draws);
-      for (std::size_t j = 0; j < n_drawn; ++j) {
-        const std::size_t d = j / scenarios.size();
-        wb[d] = std::max(wb[d], band[j]);
-        wu[d] = std::max(wu[d], umax[j]);
-        ws[d] = std::max(ws[d], stage[j]);
-      }
-      if (stages && *std::max_element(ws.begin(), ws.end()) == none)
-        throw UsageError("--stages: no scenario has a compensation stage (each run ends in its first phase: see "
-                         "schedule.gamma_on, schedule.psi_on and simulation.t_final)");
-      adrc::sim::TuneValue v;
-      v.objective = robust > 0 ? percentile90(wb) : wb[0];
-      // Recorded (summary, history) with or without --u-max.
-      double u_worst = robust > 0 ? percentile90(wu) : wu[0];  // [V]
-      double stage_value = robust > 0 ? percentile90(ws) : ws[0];
-      if (ratio_mode) {
-        RatioDetail& detail = ratio_details.back();
-        v.objective = 0;
-        stage_value = none;
-        for (std::size_t si = 0; si < scenarios.size(); ++si) {
-          const std::size_t j0 = n_drawn + si;  // the nominal run
-          std::vector<double> drawn;
-          for (long d = 0; d < n_draws; ++d) drawn.push_back(band[static_cast<std::size_t>(d) * scenarios.size() + si]);
-          std::sort(drawn.begin(), drawn.end());
-          const double p95 = adrc::sim::percentile_sorted(drawn, 0.95);
-          const double ratio = band[j0] > 0 ? p95 / (mc_ratio * band[j0]) : (p95 > 0 ? opt.failure_objective : 0.0);
-          v.objective = std::max({v.objective, band[j0], std::min(ratio, opt.failure_objective)});
-          u_worst = std::max(u_worst, umax[j0]);  // the nominal runs' max|u| too
-          stage_value = std::max(stage_value, stage[j0]);
-          detail.nominal.push_back(band[j0] * scale[si]);
-          detail.p95.push_back(p95 * scale[si]);
+      // With --copies: the worst point's objective and detail, the worst max|u| and stage value.
+      PointValue worst = summarize(band, umax, stage, 0);
+      for (long c = 1; c < n_points; ++c) {
+        PointValue pv = summarize(band, umax, stage, static_cast<std::size_t>(c) * per_point);
+        worst.u_worst = std::max(worst.u_worst, pv.u_worst);
+        worst.stage_value = std::max(worst.stage_value, pv.stage_value);
+        if (pv.objective > worst.objective) {
+          worst.objective = pv.objective;
+          worst.detail = std::move(pv.detail);
         }
       }
-      const double u_value = u_worst - u_max;
+      adrc::sim::TuneValue v;
+      v.objective = worst.objective;
+      if (ratio_mode) ratio_details.back() = worst.detail;
+      const double u_value = worst.u_worst - u_max;
       u_values.back() = u_value;
       v.constraints.assign(static_cast<std::size_t>(opt.constraints), 0.0);
       if (u_index >= 0) v.constraints[static_cast<std::size_t>(u_index)] = u_value;
-      if (stage_index >= 0) v.constraints[static_cast<std::size_t>(stage_index)] = stage_value;
+      if (stage_index >= 0) v.constraints[static_cast<std::size_t>(stage_index)] = worst.stage_value;
       ++count;
       if (tty) std::fprintf(stderr, "\r  evaluation %ld: objective %.4g %s   ", count, v.objective, printed_unit.c_str());
       if (progress) {
         const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - search_start).count();
         std::fprintf(stderr, "adrc-tune: evaluation %ld of %ld: objective %.6g %s, max|u| %.4g V, %.1f s\n", count, budget,
-                     v.objective, printed_unit.c_str(), u_worst, elapsed);
+                     v.objective, printed_unit.c_str(), worst.u_worst, elapsed);
         std::fflush(stderr);
       }
       return v;
     };
-    std::vector<adrc::sim::TuneParameter> boxes;
-    for (const auto& p : ps) boxes.push_back(p.box);
     const adrc::sim::TuneResult res = adrc::sim::tune(boxes, evaluate, opt);
     if (tty) std::fprintf(stderr, "\n");
     // The recheck's evaluations follow the search's in u_values and ratio_details.
     const std::optional<adrc::sim::TuneRecheck> recheck =
-        recheck_copies > 0 ? std::optional(adrc::sim::recheck(boxes, evaluate, res, opt, recheck_copies, recheck_step)) : std::nullopt;
+        recheck_copies > 0 ? std::optional(adrc::sim::recheck(boxes, evaluate, res, opt, recheck_copies, digit_step)) : std::nullopt;
     if (tty && recheck) std::fprintf(stderr, "\n");
 
     // Outputs (DIR/best only now: a search stopped by an error leaves nothing behind).
@@ -410,6 +447,10 @@ int main(int argc, char** argv) {
                                   (goals.empty() ? "the worst over the scenarios of the last phase's band max|e1| [m]"
                                                  : "the worst over the scenarios of the last phase's band max|e1| divided by its goal (" +
                                                        goal_text + ") [1]");
+    const std::string objective_text =
+        objective + (copies > 0 ? "; each candidate's objective and constraints the worst over it and " + std::to_string(copies) +
+                                      " copies perturbed by ±k·" + adrc::detail::format_value(digit_step) + " relative (--copies)"
+                                : std::string());
     std::string constraint;
     const std::string p90 = robust > 0 ? "p90 of " : "";
     if (u_max > 0)
@@ -425,7 +466,7 @@ int main(int argc, char** argv) {
     auto stage_of = [&](const adrc::sim::TuneValue& v) { return v.constraints.at(static_cast<std::size_t>(stage_index)); };
     adrc::sim::JsonWriter w;
     w.begin_object();
-    w.field("objective", objective).field("objective_unit", unit).field("constraint", constraint);
+    w.field("objective", objective_text).field("objective_unit", unit).field("constraint", constraint);
     if (!goals.empty()) {
       w.key("goals").begin_object();
       for (std::size_t i = 0; i < goals.size(); ++i) w.field(scenarios[i].name, goals[i]);
@@ -434,6 +475,7 @@ int main(int argc, char** argv) {
     w.field("algorithm", adrc::sim::to_string(opt.algorithm)).field("budget", budget).field("xtol_rel", xtol);
     w.field("seed", seed).field("robust_draws", robust);
     if (ratio_mode) w.field("mc_ratio", mc_ratio);
+    w.field("copies", copies).field("digit_step", digit_step);
     w.field("threads", static_cast<long>(threads));
     w.key("scenarios").begin_array();
     for (const auto& f : files) w.value(f);
@@ -521,7 +563,7 @@ int main(int argc, char** argv) {
       adrc::sim::write_file_atomically((std::filesystem::path(out) / "best" / (name + ".json")).string(),
                                        adrc_cli::scenario_json(b));
     }
-    std::printf("objective: %s\nconstraint: %s\n", objective.c_str(), constraint.c_str());
+    std::printf("objective: %s\nconstraint: %s\n", objective_text.c_str(), constraint.c_str());
     std::printf("%s, %ld evaluations (%ld failed candidates) in %.1f s, stop: %s\n", adrc::sim::to_string(opt.algorithm),
                 res.evaluations, failed, res.wall_s, res.stop_reason.c_str());
     std::printf("start: objective %.6g %s%s\n", first.value.objective, printed_unit.c_str(), first.feasible ? "" : " (infeasible)");

@@ -169,7 +169,7 @@ PY
 # band at each copy's value, best·(1 + s·1e-7) for s = +1, −1 (hand-computed here).
 mkdir -p rc
 check 0 "recheck: 2 copies of the best perturbed by ±k·1e-07 relative" -- ladrc.json "${short[@]}" \
-  --param ladrc.omega_c=10:30 --budget 2 --recheck 2 --recheck-step 1e-7 --out rc
+  --param ladrc.omega_c=10:30 --budget 2 --recheck 2 --digit-step 1e-7 --out rc
 /usr/bin/python3 - rc "$sim" ladrc.json "${short[@]}" <<'PY' || fails=$((fails + 1))
 import json, subprocess, sys, tempfile
 d, sim, scen, *short = sys.argv[1:]
@@ -187,9 +187,35 @@ for e, m in zip(r["evaluations"], (1, -1)):
 assert r["min_objective"] == min(e["objective"] for e in r["evaluations"]), r
 assert r["max_objective"] == max(e["objective"] for e in r["evaluations"]), r
 PY
+# --copies J: each candidate is the worst of it and J digit copies. Oracle: adrc-sim's band and
+# max|u| at the start and at start·(1 ± 1e-3) (a step large enough to change the band), worst of
+# the three, for the search's first evaluation.
+mkdir -p cp
+check 0 "the worst over it and 2 copies perturbed by ±k·0.001 relative (--copies)" -- ladrc.json "${short[@]}" \
+  --param ladrc.omega_c=10:30 --budget 1 --copies 2 --digit-step 1e-3 --out cp
+/usr/bin/python3 - cp "$sim" ladrc.json "${short[@]}" <<'PY' || fails=$((fails + 1))
+import csv, json, subprocess, sys, tempfile
+d, sim, scen, *short = sys.argv[1:]
+s = json.load(open(f"{d}/summary.json"))
+assert s["copies"] == 2 and s["digit_step"] == 1e-3, s
+start = s["parameters"][0]["start"]
+bands, us = [], []
+for m in (0, 1, -1):
+    with tempfile.TemporaryDirectory() as t:
+        subprocess.run([sim, scen, *short, "--set", f"ladrc.omega_c={start * (1 + m * 1e-3)!r}", "--out", t],
+                       check=True, capture_output=True)
+        ph = json.load(open(f"{t}/fig09_tracking_d0.01.json"))["phases"][-1]
+    bands.append(ph["max_abs_e1"]); us.append(ph["max_abs_u_band"])
+assert len(set(bands)) == 3, bands  # the copies differ, so the worst is a choice
+row = next(csv.DictReader(open(f"{d}/history.csv")))
+got = float(row["objective [m]"])
+assert abs(got - max(bands)) <= 1e-9 * max(bands), (got, bands)  # JSON: 10 digits
+assert abs(float(row["constraint [V]"]) - max(us)) <= 1e-9 * max(us), (row, us)
+PY
+check 2 "--copies must be >= 0, got -1" -- ladrc.json --param ladrc.omega_c=10:30 --copies -1 --out bad
 check 2 "--recheck must be >= 0, got -1" -- ladrc.json --param ladrc.omega_c=10:30 --recheck -1 --out bad
-check 2 "--recheck-step must be in (0, 1e-3], got 0" -- ladrc.json --param ladrc.omega_c=10:30 --recheck 1 --recheck-step 0 --out bad
-check 2 "--recheck-step must be in (0, 1e-3], got 0.1" -- ladrc.json --param ladrc.omega_c=10:30 --recheck 1 --recheck-step 0.1 --out bad
+check 2 "--digit-step must be in (0, 1e-3], got 0" -- ladrc.json --param ladrc.omega_c=10:30 --recheck 1 --digit-step 0 --out bad
+check 2 "--digit-step must be in (0, 1e-3], got 0.1" -- ladrc.json --param ladrc.omega_c=10:30 --digit-step 0.1 --out bad
 # The constraint's nominal part: on fig13 with seed 3 all 3 draws need less u than the nominal
 # plant, so the constraint is the nominal runs' max|u| (a p90-only constraint would be lower).
 "$mc" run --run fig13_regulation_d0.01 --n 3 --seed 3 --t-final 1.5 --out mc13s3.csv >/dev/null || { echo "FAIL: adrc-montecarlo seed 3"; fails=$((fails + 1)); }

@@ -220,6 +220,12 @@ ADRC_SIM="$sim" ADRC_TUNE="$work/record_tuner.sh" bash "$script" --no-build --al
   --out "$work/recheck" >/dev/null 2>&1
 got=$(grep -A1 -x -e --recheck "$work/tuner_args.txt" 2>/dev/null | tr '\n' ' ')
 [[ $got == "--recheck 4 " ]] || fail "--recheck handed the tuner '$got'"
+rm -f "$work/tuner_args.txt"
+ADRC_SIM="$sim" ADRC_TUNE="$work/record_tuner.sh" bash "$script" --no-build --all-runs --copies 2 --only ladrc \
+  --out "$work/copies" >/dev/null 2>&1
+got=$(grep -A1 -x -e --copies "$work/tuner_args.txt" 2>/dev/null | tr '\n' ' ')
+[[ $got == "--copies 2 " ]] || fail "--copies handed the tuner '$got'"
+expect_error "--copies needs a positive number of copies, not 'x'" --all-runs --copies x
 expect_error "--recheck needs a positive number of copies, not '0'" --all-runs --recheck 0
 expect_error "--recheck needs a positive number of copies, not ''" --all-runs --recheck
 # The LADRC-with-inverse row: the ladrc row's two keys and boxes, with --third-param the inverse's

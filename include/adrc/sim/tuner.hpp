@@ -37,7 +37,8 @@
 // runs a band of micrometres to a tenth of a millimetre, and a percentile over plant draws with
 // it, can move by tens of per cent when a gain changes in its ninth digit: docs/improved.md,
 // "Round D24 continued"); the copies' spread measures how much. It costs `copies` evaluations
-// and does not count against the budget.
+// and does not count against the budget. digit_copy() makes the copies, for a caller that
+// evaluates each candidate as the worst of it and its copies (adrc-tune --copies).
 #pragma once
 
 #include <nlopt.hpp>
@@ -344,6 +345,22 @@ inline TuneResult tune(const std::vector<TuneParameter>& params,
   return res;
 }
 
+/// The multiplier s_k of digit copy k ≥ 1: +1, −1, +2, −2, …
+inline double digit_multiplier(long k) { return (k % 2 == 1 ? 1.0 : -1.0) * static_cast<double>((k + 1) / 2); }
+
+/// Digit copy k ≥ 1 of p: p_i·(1 + s_k·δ), a p_i at 0 moved by s_k·δ times its box width, each
+/// clamped to its box [its unit].
+inline std::vector<double> digit_copy(const std::vector<TuneParameter>& params, std::vector<double> p, long k,
+                                      double relative_step) {
+  const double s = digit_multiplier(k);
+  for (std::size_t i = 0; i < p.size() && i < params.size(); ++i) {
+    const TuneParameter& q = params[i];
+    const double scale = p[i] != 0 ? std::abs(p[i]) : q.upper - q.lower;
+    p[i] = std::min(q.upper, std::max(q.lower, p[i] + s * relative_step * scale));
+  }
+  return p;
+}
+
 /// The best candidate re-evaluated in its last digits (see the header comment).
 struct TuneRecheck {
   double relative_step = 0;             ///< δ [1]
@@ -370,16 +387,9 @@ inline TuneRecheck recheck(const std::vector<TuneParameter>& params,
   TuneRecheck r;
   r.relative_step = relative_step;
   for (long k = 1; k <= copies; ++k) {
-    const double s = (k % 2 == 1 ? 1.0 : -1.0) * static_cast<double>((k + 1) / 2);
-    std::vector<double> p = result.best_p;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      const TuneParameter& q = params[i];
-      const double scale = p[i] != 0 ? std::abs(p[i]) : q.upper - q.lower;
-      p[i] = std::min(q.upper, std::max(q.lower, p[i] + s * relative_step * scale));
-    }
-    TuneEvaluation e = detail_tune::evaluate(f, std::move(p), opt);
+    TuneEvaluation e = detail_tune::evaluate(f, digit_copy(params, result.best_p, k, relative_step), opt);
     e.index = k;
-    r.multipliers.push_back(s);
+    r.multipliers.push_back(digit_multiplier(k));
     r.min_objective = k == 1 ? e.value.objective : std::min(r.min_objective, e.value.objective);
     r.max_objective = k == 1 ? e.value.objective : std::max(r.max_objective, e.value.objective);
     r.feasible += e.feasible;
