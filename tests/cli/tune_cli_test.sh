@@ -165,51 +165,42 @@ for d, goals, term in ((r1, {"fig08_tracking_d0.001": 1e-5, "fig13_regulation_d0
         assert math.isclose(per[n]["nominal_band"], b0[n], rel_tol=1e-9), (n, per[n], b0[n])
         assert math.isclose(per[n]["p95_over_nominal"], 1.5 * ratio_t[n], rel_tol=1e-9), (n, per[n])
 PY
-# --recheck: the best re-evaluated at copies perturbed in the last digits. Oracle: adrc-sim's
-# band at each copy's value, best·(1 + s·1e-7) for s = +1, −1 (hand-computed here).
-mkdir -p rc
+# --recheck: the best re-evaluated at copies perturbed in the last digits; --copies J: each
+# candidate the worst of it and J digit copies. Oracle: adrc-sim's last phase at each copy's
+# value, hand-computed here: the recheck's best·(1 + s·1e-7) for s = +1, −1, each copy's band;
+# --copies' start and start·(1 ± 1e-3) (a step large enough to change the band), the first
+# evaluation the worst band and the worst max|u| of the three.
+mkdir -p rc cp
 check 0 "recheck: 2 copies of the best perturbed by ±k·1e-07 relative" -- ladrc.json "${short[@]}" \
   --param ladrc.omega_c=10:30 --budget 2 --recheck 2 --digit-step 1e-7 --out rc
-/usr/bin/python3 - rc "$sim" ladrc.json "${short[@]}" <<'PY' || fails=$((fails + 1))
-import json, subprocess, sys, tempfile
-d, sim, scen, *short = sys.argv[1:]
-s = json.load(open(f"{d}/summary.json"))
+check 0 "the worst over it and 2 copies perturbed by ±k·0.001 relative (--copies)" -- ladrc.json "${short[@]}" \
+  --param ladrc.omega_c=10:30 --budget 1 --copies 2 --digit-step 1e-3 --out cp
+/usr/bin/python3 - rc cp "$sim" ladrc.json "${short[@]}" <<'PY' || fails=$((fails + 1))
+import csv, json, subprocess, sys, tempfile
+rc, cp, sim, scen, *short = sys.argv[1:]
+def last_phase(omega_c):  # adrc-sim's last phase at ladrc.omega_c = omega_c
+    with tempfile.TemporaryDirectory() as t:
+        subprocess.run([sim, scen, *short, "--set", f"ladrc.omega_c={omega_c!r}", "--out", t], check=True, capture_output=True)
+        return json.load(open(f"{t}/fig09_tracking_d0.01.json"))["phases"][-1]
+s = json.load(open(f"{rc}/summary.json"))
 r = s["recheck"]
 assert r["copies"] == 2 and r["relative_step"] == 1e-7 and r["feasible"] == 2, r
 best = s["parameters"][0]["best"]
 for e, m in zip(r["evaluations"], (1, -1)):
     assert e["multiplier"] == m, e
-    with tempfile.TemporaryDirectory() as t:
-        subprocess.run([sim, scen, *short, "--set", f"ladrc.omega_c={best * (1 + m * 1e-7)!r}", "--out", t],
-                       check=True, capture_output=True)
-        band = json.load(open(f"{t}/fig09_tracking_d0.01.json"))["phases"][-1]["max_abs_e1"]
-    assert abs(e["objective"] - band) <= 1e-9 * band, (e, band)
+    band = last_phase(best * (1 + m * 1e-7))["max_abs_e1"]
+    assert abs(e["objective"] - band) <= 1e-9 * band, (e, band)  # JSON: 10 digits
 assert r["min_objective"] == min(e["objective"] for e in r["evaluations"]), r
 assert r["max_objective"] == max(e["objective"] for e in r["evaluations"]), r
-PY
-# --copies J: each candidate is the worst of it and J digit copies. Oracle: adrc-sim's band and
-# max|u| at the start and at start·(1 ± 1e-3) (a step large enough to change the band), worst of
-# the three, for the search's first evaluation.
-mkdir -p cp
-check 0 "the worst over it and 2 copies perturbed by ±k·0.001 relative (--copies)" -- ladrc.json "${short[@]}" \
-  --param ladrc.omega_c=10:30 --budget 1 --copies 2 --digit-step 1e-3 --out cp
-/usr/bin/python3 - cp "$sim" ladrc.json "${short[@]}" <<'PY' || fails=$((fails + 1))
-import csv, json, subprocess, sys, tempfile
-d, sim, scen, *short = sys.argv[1:]
-s = json.load(open(f"{d}/summary.json"))
+s = json.load(open(f"{cp}/summary.json"))
 assert s["copies"] == 2 and s["digit_step"] == 1e-3, s
 start = s["parameters"][0]["start"]
-bands, us = [], []
-for m in (0, 1, -1):
-    with tempfile.TemporaryDirectory() as t:
-        subprocess.run([sim, scen, *short, "--set", f"ladrc.omega_c={start * (1 + m * 1e-3)!r}", "--out", t],
-                       check=True, capture_output=True)
-        ph = json.load(open(f"{t}/fig09_tracking_d0.01.json"))["phases"][-1]
-    bands.append(ph["max_abs_e1"]); us.append(ph["max_abs_u_band"])
+phases = [last_phase(start * (1 + m * 1e-3)) for m in (0, 1, -1)]
+bands, us = [p["max_abs_e1"] for p in phases], [p["max_abs_u_band"] for p in phases]
 assert len(set(bands)) == 3, bands  # the copies differ, so the worst is a choice
-row = next(csv.DictReader(open(f"{d}/history.csv")))
+row = next(csv.DictReader(open(f"{cp}/history.csv")))
 got = float(row["objective [m]"])
-assert abs(got - max(bands)) <= 1e-9 * max(bands), (got, bands)  # JSON: 10 digits
+assert abs(got - max(bands)) <= 1e-9 * max(bands), (got, bands)
 assert abs(float(row["constraint [V]"]) - max(us)) <= 1e-9 * max(us), (row, us)
 PY
 check 2 "--copies must be >= 0, got -1" -- ladrc.json --param ladrc.omega_c=10:30 --copies -1 --out bad
