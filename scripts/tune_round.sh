@@ -329,9 +329,9 @@ if [ -n "$mc_ratio" ]; then
   mc_args=(--mc-ratio "$mc_ratio")
   out=${out}_mc${mc_ratio}
 fi
-recheck_args=()
-[ -z "$recheck" ] || recheck_args=(--recheck "$recheck")
-[ -z "$copies" ] || { recheck_args+=(--copies "$copies"); out=${out}_copies${copies}; }
+digit_args=()
+[ -z "$recheck" ] || digit_args=(--recheck "$recheck")
+[ -z "$copies" ] || { digit_args+=(--copies "$copies"); out=${out}_copies${copies}; }
 [ "$algorithm" = cobyla ] || out=${out}_${algorithm}
 [ ${#boxes[@]} = 0 ] || out=${out}_box
 [ -z "$out_override" ] || out=$out_override
@@ -476,7 +476,7 @@ for c in $controllers; do
   echo "tune_round: $c"
   rc=0
   # shellcheck disable=SC2086
-  "$tune" "${files[@]}" ${params[$c]} --u-max "$u_max" --budget "$budget" --algorithm "$algorithm" "${goal_args[@]}" "${stage_args[@]}" "${robust_args[@]}" "${mc_args[@]}" "${recheck_args[@]}" --progress --out "$d" >"$d/log.txt" 2>"$d/progress.txt" || rc=$?
+  "$tune" "${files[@]}" ${params[$c]} --u-max "$u_max" --budget "$budget" --algorithm "$algorithm" "${goal_args[@]}" "${stage_args[@]}" "${robust_args[@]}" "${mc_args[@]}" "${digit_args[@]}" --progress --out "$d" >"$d/log.txt" 2>"$d/progress.txt" || rc=$?
   # The per-evaluation lines stay in progress.txt (tail -f it during a long round); anything
   # else the tuner said on stderr (an error, "no candidate met the constraints") is passed on.
   grep -v '^adrc-tune: evaluation ' "$d/progress.txt" >&2 || true

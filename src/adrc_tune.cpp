@@ -289,7 +289,9 @@ int main(int argc, char** argv) {
     const long n_draws = robust > 0 ? robust : 1;
     const bool ratio_mode = mc_ratio > 0;
     // With --mc-ratio, draw index n_draws is the nominal plant.
-    const std::size_t jobs = scenarios.size() * static_cast<std::size_t>(n_draws + (ratio_mode ? 1 : 0));
+    // The runs of one point (the candidate or one of its --copies): every scenario on each draw
+    // and, with --mc-ratio, on the nominal plant.
+    const std::size_t per_point = scenarios.size() * static_cast<std::size_t>(n_draws + (ratio_mode ? 1 : 0));
     auto with = [&](Scenario s, const std::vector<double>& p) {
       for (std::size_t i = 0; i < ps.size(); ++i) {
         const adrc::sim::ScenarioValue v(p[i]);
@@ -316,7 +318,6 @@ int main(int argc, char** argv) {
     for (const auto& p : ps) boxes.push_back(p.box);
     // The candidate and its --copies digit copies, each (N [+ 1]) × scenarios runs.
     const long n_points = copies + 1;
-    const std::size_t per_point = jobs;
     // One point's runs summarized: the objective, the worst max|u| [V], the stage value, and
     // with --mc-ratio each scenario's nominal band and p95.
     struct PointValue {

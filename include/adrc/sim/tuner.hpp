@@ -352,8 +352,11 @@ inline double digit_multiplier(long k) { return (k % 2 == 1 ? 1.0 : -1.0) * stat
 /// clamped to its box [its unit].
 inline std::vector<double> digit_copy(const std::vector<TuneParameter>& params, std::vector<double> p, long k,
                                       double relative_step) {
+  if (p.size() != params.size())
+    throw adrc::invalid_argument("digit_copy: " + std::to_string(p.size()) + " values for " + std::to_string(params.size()) +
+                                 " parameters");
   const double s = digit_multiplier(k);
-  for (std::size_t i = 0; i < p.size() && i < params.size(); ++i) {
+  for (std::size_t i = 0; i < p.size(); ++i) {
     const TuneParameter& q = params[i];
     const double scale = p[i] != 0 ? std::abs(p[i]) : q.upper - q.lower;
     p[i] = std::min(q.upper, std::max(q.lower, p[i] + s * relative_step * scale));
