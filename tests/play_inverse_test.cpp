@@ -949,3 +949,99 @@ TEST(PlayInverseGapFilter, FormsAndOptionsRefuseEachOtherByName) {
 }
 
 }  // namespace
+
+// Design 25's hold at rest (adrc/play_inverse_adrc.hpp, rest_hold): while ṙ = r̈ = 0 and the
+// inverse is on, the demand beyond p̂ is scaled by g(E), E = y2 + m2/b2·x̂4 − r, g = 0 within h,
+// 1 beyond 2h, 3s² − 2s³ between; written out by hand on the asymmetric nominal plant
+// (m2 = 0.42, b2 = 2.13; x̂4 = z3 = 5e-3 m/s in state()).
+TEST(PlayInverseDesign25, HoldGatesTheDemandByTheHandComputedSmoothstepOfThePredictedRestError) {
+  const adrc::ClosedLoopConfig<double> c = adrc_test::asymmetric_config({adrc::Switching::Tanh, 1e-4});
+  adrc::PlayInverseParameters p{0.1, 700.0};
+  const adrc::PlayInverseAdrc<double> free(c.nominal, c.gains, c.observer, c.filter, c.phi, {}, p);
+  const double h = 3e-5;
+  p.rest_hold = h;
+  const adrc::PlayInverseAdrc<double> hold(c.nominal, c.gains, c.observer, c.filter, c.phi, {}, p);
+  const double d = 0.002, w = d / 10, p_hat = 0.0004, y1 = 0.0011;
+  const auto z = state(p_hat);
+  const adrc::ReferenceSample<double> at_rest{0.006, 0.0, 0.0};
+  const double coast = 0.42 / 2.13 * 5e-3;  // m2/b2·x̂4 [m]
+  // E over h → the gate by hand: 0 inside h, 0.5 at 1.5h (s = 0.5), 0.84375 at 1.75h, 1 beyond 2h.
+  const std::pair<double, double> cases[] = {{0.0, 0.0}, {0.6, 0.0}, {-1.0, 0.0}, {1.5, 0.5}, {-1.5, 0.5},
+                                             {1.75, 0.84375}, {2.0, 1.0}, {-3.0, 1.0}};
+  for (const auto& [e_over_h, g] : cases) {
+    const double y2 = at_rest.r + e_over_h * h - coast;
+    const adrc::Measurement<double> y{y1, y2};
+    const double x1r0 = free.paper().cascade().virtual_reference(at_rest, y2 - at_rest.r, z(3), 0.0);
+    // The continuous form reads p̂ = z8; the sampled one first applies the exact operator to
+    // this sample's Δx (SampledFormAppliesTheExactOperatorThenEuler).
+    const double p_sampled = std::clamp(p_hat, y2 - y1 - d / 2, y2 - y1 + d / 2);
+    const auto expected = [&](double ph) {
+      const double centre = y2 - ph;
+      const double gated = centre + g * (x1r0 - centre);
+      return gated + d / 2 * std::tanh((gated - y2 + ph) / w);
+    };
+    EXPECT_NEAR(hold.signals(30.0, z, y, at_rest).x1r, expected(p_hat), 1e-15) << e_over_h;
+    EXPECT_NEAR(hold.discretize(1e-4).signals(30.0, z, y, at_rest).x1r, expected(p_sampled), 1e-15) << e_over_h;
+    if (g == 0.0) {  // m1 to the middle of the play model's gap
+      EXPECT_NEAR(hold.signals(30.0, z, y, at_rest).x1r, y2 - p_hat, 1e-15);
+      EXPECT_NEAR(hold.discretize(1e-4).signals(30.0, z, y, at_rest).x1r, y2 - p_sampled, 1e-15);
+    }
+    if (g == 1.0) {
+      EXPECT_EQ(hold.evaluate(30.0, z, y, at_rest).u, free.evaluate(30.0, z, y, at_rest).u);
+    } else {
+      EXPECT_NE(hold.evaluate(30.0, z, y, at_rest).u, free.evaluate(30.0, z, y, at_rest).u);
+    }
+    // Off while the reference moves, and before the inverse's time: the controller without it.
+    EXPECT_EQ(hold.evaluate(30.0, z, y, kRef).u, free.evaluate(30.0, z, y, kRef).u);
+    EXPECT_EQ(hold.evaluate(5.0, z, y, at_rest).u, free.evaluate(5.0, z, y, at_rest).u);
+    EXPECT_EQ(hold.discretize(1e-4).step(5.0, z, y, at_rest).u, free.discretize(1e-4).step(5.0, z, y, at_rest).u);
+  }
+  // Continuous in E: at the band edges the gate is continuous (C¹ smoothstep).
+  const auto x1r_at = [&](double e) {
+    return hold.signals(30.0, z, {y1, at_rest.r + e - coast}, at_rest).x1r;
+  };
+  for (double edge : {h, 2 * h}) EXPECT_NEAR(x1r_at(edge - 1e-12), x1r_at(edge + 1e-12), 1e-9) << edge;
+  for (double bad : {-1e-5, std::nan("")}) {
+    adrc::PlayInverseParameters q{0.1, 700.0};
+    q.rest_hold = bad;
+    try {
+      adrc::PlayInverseAdrc<double>(c.nominal, c.gains, c.observer, c.filter, c.phi, {}, q);
+      FAIL() << bad;
+    } catch (const adrc::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("rest_hold"), std::string::npos) << e.what();
+    }
+  }
+}
+
+// Design 26's rest-point law (adrc/play_inverse_adrc.hpp, rest_point): at rest with the inverse
+// on, (35)'s deflection demand is b2/k2·kd1·(e1 + m2/b2·ẽ2), written here without kp1 at all
+// (asymmetric nominal m2 = 0.42, k2 = 69.5, b2 = 2.13; kd1 = 4.3), so kp1 = (b2·kd1 − k2)/m2.
+TEST(PlayInverseDesign26, RestPointDemandIsProportionalToThePredictedRestError) {
+  const adrc::ClosedLoopConfig<double> c = adrc_test::asymmetric_config({adrc::Switching::Tanh, 1e-4});
+  adrc::PlayInverseParameters p{0.1, 700.0};
+  const adrc::PlayInverseAdrc<double> free(c.nominal, c.gains, c.observer, c.filter, c.phi, {}, p);
+  p.rest_point = true;
+  const adrc::PlayInverseAdrc<double> rest(c.nominal, c.gains, c.observer, c.filter, c.phi, {}, p);
+  EXPECT_NEAR(rest.paper().cascade().rest_point_kp1(), (2.13 * 4.3 - 69.5) / 0.42, 1e-12);
+  const double d = 0.002, w = d / 10, p_hat = -0.0003, y1 = 0.0011;
+  const auto z = state(p_hat);
+  const adrc::ReferenceSample<double> at_rest{0.006, 0.0, 0.0};
+  for (double y2 : {0.0052, 0.006, 0.0071}) {
+    const adrc::Measurement<double> y{y1, y2};
+    const double E = (y2 - at_rest.r) + 0.42 / 2.13 * z(3);  // predicted rest error [m]
+    const double x1r0 = y2 - 2.13 / 69.5 * 4.3 * E;           // x3 − δ*, δ* = b2/k2·kd1·E
+    const double p_sampled = std::clamp(p_hat, y2 - y1 - d / 2, y2 - y1 + d / 2);  // as above
+    EXPECT_NEAR(rest.signals(30.0, z, y, at_rest).x1r, x1r0 + d / 2 * std::tanh((x1r0 - y2 + p_hat) / w), 1e-15) << y2;
+    EXPECT_NEAR(rest.discretize(1e-4).signals(30.0, z, y, at_rest).x1r,
+                x1r0 + d / 2 * std::tanh((x1r0 - y2 + p_sampled) / w), 1e-15) << y2;
+    if (y2 != at_rest.r) {  // kp1 multiplies e1, so at e1 = 0 the two laws agree
+      EXPECT_NE(rest.evaluate(30.0, z, y, at_rest).u, free.evaluate(30.0, z, y, at_rest).u);
+    } else {
+      EXPECT_DOUBLE_EQ(rest.evaluate(30.0, z, y, at_rest).u, free.evaluate(30.0, z, y, at_rest).u);
+    }
+    // Off while the reference moves, and before the inverse's time.
+    EXPECT_EQ(rest.evaluate(30.0, z, y, kRef).u, free.evaluate(30.0, z, y, kRef).u);
+    EXPECT_EQ(rest.evaluate(5.0, z, y, at_rest).u, free.evaluate(5.0, z, y, at_rest).u);
+    EXPECT_EQ(rest.discretize(1e-4).step(5.0, z, y, at_rest).u, free.discretize(1e-4).step(5.0, z, y, at_rest).u);
+  }
+}

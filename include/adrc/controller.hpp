@@ -21,6 +21,12 @@
 // Slew-limited crossing (ours, adrc/play_inverse_adrc.hpp's crossing_accel; off by default):
 // with PlayModelInput::shift_limited, x1r = x1r0 + s̄ with s̄ the controller's limited state in
 // place of the inverse's shift; ControllerOutput::shift reports the shift as computed, s̄'s target.
+// Hold at rest (ours, adrc/play_inverse_adrc.hpp's rest_hold; off by default): while the inverse is
+// on, x1r0 ← (x3 − p̂) + g·(x1r0 − (x3 − p̂)) with g = PlayModelInput::demand_gate in [0, 1], after
+// the deflection bound and before the inverse; g = 0 gives the inverse a zero argument.
+// Rest-point outer law (ours, adrc/play_inverse_adrc.hpp's rest_point; off by default): while the
+// inverse is on and PlayModelInput::rest_point is set, (35) uses kp1 = (b2·kd1 − k2)/m2, which
+// may be negative (the outer loop then softens spring 2), in place of gains.kp1.
 // All model coefficients are the nominal plant parameters.
 //
 // With exact Γ, Ψ, x4 and e4 these laws give the error dynamics
@@ -99,6 +105,13 @@ struct PlayModelInput {
   /// shift as computed.
   bool shift_limited = false;
   Scalar shift_state = Scalar(0);
+  /// Gate g in [0, 1] on the outer demand beyond the held deflection while the inverse is on
+  /// (adrc/play_inverse_adrc.hpp, rest_hold): x1r0 ← (x3 − p̂) + g·(x1r0 − (x3 − p̂)), so that
+  /// g = 0 sends m1 to the middle of the play model's gap; 1 = the demand as computed.
+  Scalar demand_gate = Scalar(1);
+  /// The rest-point outer law (adrc/play_inverse_adrc.hpp, rest_point): while the inverse is on,
+  /// (35) uses kp1 = (b2·kd1 − k2)/m2 in place of gains.kp1; false = gains.kp1.
+  bool rest_point = false;
 };
 
 /// What the controller reads in one evaluation.
@@ -147,12 +160,19 @@ class CascadedController {
   const ControllerGains<Scalar>& gains() const { return g_; }
   const PlantParameters<Scalar>& nominal() const { return p_; }
 
-  /// Eq. (35).
+  /// Eq. (35), with the outer gain kp1 [1/s²] (gains.kp1 by default).
   Scalar virtual_reference(const ReferenceSample<Scalar>& ref, const Scalar& e1,
                            const Scalar& e2_hat, const Scalar& gamma_hat) const {
-    return m2_k2_ * (k2_m2_ * ref.r + b2_m2_ * ref.rd + ref.rdd - gamma_hat - g_.kp1 * e1 -
-                     g_.kd1 * e2_hat);
+    return virtual_reference(ref, e1, e2_hat, gamma_hat, g_.kp1);
   }
+  Scalar virtual_reference(const ReferenceSample<Scalar>& ref, const Scalar& e1, const Scalar& e2_hat,
+                           const Scalar& gamma_hat, const Scalar& kp1) const {
+    return m2_k2_ * (k2_m2_ * ref.r + b2_m2_ * ref.rd + ref.rdd - gamma_hat - kp1 * e1 - g_.kd1 * e2_hat);
+  }
+  /// The rest-point law's kp1 = (b2·kd1 − k2)/m2 [1/s²] (nominal b2, k2, m2): with it the
+  /// feedback part of (35)'s deflection demand x3 − x1r0 is b2/k2·kd1·(e1 + m2/b2·ẽ2), and the
+  /// ideal error dynamics (18) are (s + kd1)(s + b2/m2) (adrc/play_inverse_adrc.hpp, rest_point).
+  Scalar rest_point_kp1() const { return b2_m2_ * g_.kd1 - k2_m2_; }
 
   /// Eq. (36).
   Scalar control(const Scalar& y2, const Scalar& x1r, const Scalar& e3, const Scalar& e4_hat,
@@ -165,7 +185,9 @@ class CascadedController {
     ControllerOutput<Scalar> out;
     out.e1 = in.y2 - in.ref.r;
     out.e2_hat = in.x4_hat - in.ref.rd;
-    out.x1r = virtual_reference(in.ref, out.e1, out.e2_hat, comp.gamma && !in.play.omit_gamma ? in.gamma_hat : Scalar(0));
+    const bool rest_point = in.play.rest_point && comp.inverse && inverse_.enabled();
+    out.x1r = virtual_reference(in.ref, out.e1, out.e2_hat, comp.gamma && !in.play.omit_gamma ? in.gamma_hat : Scalar(0),
+                                rest_point ? rest_point_kp1() : g_.kp1);
     if (in.play.deflection_limit > 0.0) {  // a nested saturation of the outer loop's demand
       const Scalar lim = static_cast<Scalar>(in.play.deflection_limit);
       if (out.x1r > in.y2 + lim) out.x1r = in.y2 + lim;
@@ -173,6 +195,10 @@ class CascadedController {
     }
     if (inverse_.enabled() && comp.inverse) {
       using std::tanh;
+      if (in.play.demand_gate != Scalar(1)) {  // a hold at rest (rest_hold): the demand about x3 − p̂
+        const Scalar centre = in.y2 - in.play.deflection_hat;
+        out.x1r = centre + in.play.demand_gate * (out.x1r - centre);
+      }
       out.shift = p_.d * in.play.gap_scale / Scalar(2) *
                   tanh((out.x1r - in.y2 + in.play.deflection_hat) / Scalar(inverse_.width));
     }

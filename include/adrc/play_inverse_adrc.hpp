@@ -164,6 +164,36 @@
 // cap (1 + β)·σ·d/2 lies below the top of the Monte Carlo's ±10 % range of d, against β's own
 // rule: fig13_exp's draw 29 (true d = 1.098·d) is held at 0.990 of its gap (docs/improved.md).
 // With the option they are (1 ∓ β)·d/2, the range the rule states; σ still scales the inverse.
+// Hold at rest (optional, rest_hold h > 0 [m]; off by default; docs/improved.md, design 25). With a
+// sharp inverse (w/d ≈ 0.01) and the slew-limited crossing, a regulation does not come to rest: at
+// a set-point the inverse's argument is about −1.2·e1, an e1 of w sends m1 across the gap, and the
+// crossing's 2·√(d/a) delay sustains a relay-with-delay cycle that kicks m2 at about 5 Hz. Inside
+// its gap m2 is a free mass with damping, m2·ẍ3 = −b2·ẋ3 (8), so released now it stops at
+// x3 + m2/b2·ẋ3. While the reference is at rest (ṙ = r̈ = 0 exactly, as for residual_at_rest) the
+// outer demand beyond the held deflection is scaled by a gate on that predicted rest error,
+//   E = y2 + m2/b2·x̂4 − r [m] (nominal m2, b2),   g = 0 for |E| ≤ h, 1 for |E| ≥ 2h,
+//   g = 3s² − 2s³ with s = |E|/h − 1 in between (C¹, no memory: continuous in the state),
+//   x1r0 ← (x3 − p̂) + g·(x1r0 − (x3 − p̂))   (adrc/controller.hpp, PlayModelInput::demand_gate),
+// so that with g = 0 the inverse's argument and shift are 0 and m1 goes to the middle of the play
+// model's gap, x1r = x3 − p̂: no contact, no force on m2. g = 1 while the reference moves, so a
+// tracking run is unchanged. Rule (stated before any run): h = 2e-5 m, a fifth of the tightest
+// regulation band goal (1e-4 m), 4.5 counts of the emulations' 4.4 µm encoder.
+// Measured: it does not stop the cycle (docs/improved.md, design 25). With the play backlash the
+// held deflection δ acts on m2 inside the gap too, m2·ẍ3 = −k2·δ − b2·ẋ3, so the middle of the
+// play model's gap leaves m2 a constant force, and the predicted rest point moves by every contact.
+// Rest-point outer law (optional, rest_point; off by default; docs/improved.md, design 26). That
+// equation gives the predicted rest point E = e1 + m2/b2·ẋ3 (at ṙ = 0) the dynamics
+//   Ė = −k2/b2·δ   [m/s]   (play and dead-zone backlash alike, inside the gap or in contact),
+// an integrator of the deflection. A demand δ* = b2/k2·λ·E gives Ė = −λ·E: E decays as one
+// exponential, so the demand keeps its sign, and the inverse stays on one side of the gap to the
+// set-point instead of crossing at each sign change of a PD demand (the cycle above). In (35)'s
+// terms δ* − e1 = m2/k2·(kp1·e1 + kd1·ẽ2) with kd1 = λ and kp1 = (b2·λ − k2)/m2, the ideal error
+// dynamics (18) (s + λ)(s + b2/m2): one pole at m2's own damping pole, so that the demand
+// m2·ë1 + b2·ė1 = −k2·δ* carries the other mode alone. With rest_point, while the reference is at
+// rest (ṙ = r̈ = 0) and the inverse is on, (35) uses that kp1 with the form's kd1 as λ
+// (adrc/controller.hpp, CascadedController::rest_point_kp1); the gains as given otherwise, so
+// tracking runs are unchanged. Rule (stated before any run): λ = the form's kd1 (after the
+// crossing-time scaling), so that only kp1 changes.
 #pragma once
 
 #include <Eigen/Core>
@@ -230,6 +260,13 @@ struct PlayInverseParameters {
   /// With gamma_residual: the rest enters (35) from the inverse's (the Γ̃ stage's) time instead
   /// of the Ψ̃ time (header comment); false = from the Ψ̃ time.
   bool residual_with_inverse = false;
+  /// h [m]: while ṙ = r̈ = 0, the outer demand beyond p̂ is gated off when m2's predicted rest
+  /// error |y2 + m2/b2·x̂4 − r| is within h, fully on beyond 2h (header comment), >= 0; 0 = off
+  /// (rule 2e-5 when on).
+  double rest_hold = 0.0;
+  /// While ṙ = r̈ = 0 and the inverse is on, (35) uses kp1 = (b2·kd1 − k2)/m2, the rest-point
+  /// law (header comment); false = gains.kp1 always.
+  bool rest_point = false;
 
   void validate() const {
     detail::require_positive("PlayInverseParameters", "width_ratio", width_ratio, "inverse smoothing width w/d [-]");
@@ -258,6 +295,8 @@ struct PlayInverseParameters {
     if (residual_with_inverse && !gamma_residual)
       detail::fail("PlayInverseParameters", "residual_with_inverse", 1.0, "residual from the inverse's time [bool]",
                    "false unless gamma_residual is on (it has no effect)");
+    detail::require_nonnegative("PlayInverseParameters", "rest_hold", rest_hold,
+                                "hold band on m2's predicted rest error [m], 0 = off");
     detail::require_nonnegative("PlayInverseParameters", "gap_filter", gap_filter,
                                 "deflection-filter bandwidth of the gap estimate [1/s], 0 = off");
     if (gap_filter > 0.0 && !(gap_rate > 0.0))
@@ -339,6 +378,7 @@ class PlayInverseAdrc {
         k2_m1_(nominal.k2 / nominal.m1),
         k2_m2_(nominal.k2 / nominal.m2),
         b2_k2_(nominal.b2 / nominal.k2),
+        m2_b2_(nominal.m2 / nominal.b2),
         crossing_speed_(std::sqrt(p.crossing_accel * 2.0 * detail::value_of(half_gap_)) / 2.0),
         crossing_lag_(crossing_speed_ * p.crossing_time) {}
 
@@ -523,8 +563,8 @@ class PlayInverseAdrc {
   }
   /// What the play model adds to the cascade at p̂ = p [m], measurements y and half gap h [m]:
   /// p̂, d̂/d and, with spring_model, ψm = −k2/m1·q̂, with gamma_residual, Γm = k2/m2·q̂ [m/s²],
-  /// q̂ = clamp(Δx − p̂, −h, h), and with residual_at_rest whether the reference ref moves
-  /// (header comment).
+  /// q̂ = clamp(Δx − p̂, −h, h), with residual_at_rest whether the reference ref moves, and with
+  /// rest_hold the gate on the demand while it does not (header comment).
   PlayModelInput<Scalar> model_input(const Scalar& p, const Measurement<Scalar>& y, const Scalar& h,
                                      const ReferenceSample<Scalar>& ref, const State& z) const {
     PlayModelInput<Scalar> m;
@@ -532,7 +572,10 @@ class PlayInverseAdrc {
       m.shift_limited = true;
       m.shift_state = z(kShift);
     }
-    m.omit_gamma = p_.residual_at_rest && !(detail::value_of(ref.rd) == 0.0 && detail::value_of(ref.rdd) == 0.0);
+    const bool at_rest = detail::value_of(ref.rd) == 0.0 && detail::value_of(ref.rdd) == 0.0;
+    m.omit_gamma = p_.residual_at_rest && !at_rest;
+    m.rest_point = p_.rest_point && at_rest;
+    if (p_.rest_hold > 0.0 && at_rest) m.demand_gate = rest_gate(Scalar(y.y2 + m2_b2_ * z(PaperAdrc<Scalar>::kX4Hat) - ref.r));
     m.deflection_hat = p;
     m.gap_scale = gap_ratio(h);
     m.deflection_limit = p_.deflection_limit;
@@ -542,6 +585,16 @@ class PlayInverseAdrc {
       if (p_.gamma_residual) m.gap_correction = k2_m2_ * q;
     }
     return m;
+  }
+  /// The hold's gate g [–] at m2's predicted rest error E [m] (header comment): 0 for |E| ≤ h,
+  /// 1 for |E| ≥ 2h, 3s² − 2s³ with s = |E|/h − 1 in between; 1 when rest_hold is off.
+  Scalar rest_gate(const Scalar& E) const {
+    if (!(p_.rest_hold > 0.0)) return Scalar(1);
+    using std::abs;
+    const Scalar s = abs(E) / Scalar(p_.rest_hold) - Scalar(1);
+    if (s <= Scalar(0)) return Scalar(0);
+    if (s >= Scalar(1)) return Scalar(1);
+    return s * s * (Scalar(3) - Scalar(2) * s);
   }
   /// v [m/s] of the slew-limited crossing, √(a·σ·d)/2 (header comment; 0 when off).
   double crossing_speed() const { return crossing_speed_; }
@@ -622,6 +675,7 @@ class PlayInverseAdrc {
   Scalar gap_start_;         // ĥ at z9 = 0 [m]: σ·d/2, or (1 − β)·bound_half_gap_ in the GapFilter form
   Scalar nominal_half_gap_;  // d/2 [m]
   Scalar m2_k2_, k2_m1_, k2_m2_, b2_k2_;  // nominal m2/k2 [s²] and b2/k2 [s] of q, k2/m1 [1/s²] of ψm
+  Scalar m2_b2_;                          // nominal m2/b2 [s]: m2's coasting time (rest_hold)
   double crossing_speed_, crossing_lag_;  // v = √(a·σ·d)/2 [m/s] and v·Tf [m] of the slew-limited shift
 };
 

@@ -151,6 +151,11 @@ struct MonteCarloSpec {
         std::snprintf(buf, sizeof buf, " crossing_accel=%.15g crossing_time=%.15g", pi.crossing_accel, pi.crossing_time);
         line += buf;
       }
+      if (pi.rest_hold > 0.0) {
+        std::snprintf(buf, sizeof buf, " rest_hold=%.15g", pi.rest_hold);
+        line += buf;
+      }
+      if (pi.rest_point) line += " rest_point=1";
       if (pi.gap_rate > 0.0) {  // the online gap estimate, and which signal it reads
         std::snprintf(buf, sizeof buf, " gap_rate=%.15g gap_bound=%.15g gap_until=%.15g gap_filter=%.15g gap_gate=%.15g",
                       pi.gap_rate, pi.gap_bound, pi.gap_until, pi.gap_filter, pi.gap_gate);

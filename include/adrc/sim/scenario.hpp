@@ -615,6 +615,11 @@ const std::vector<ScenarioKey>& scenario_keys() {
       play_key(boolean("play_inverse.gap_bound_nominal",
                        "with gap_filter: the gap estimate starts at (1 - gap_bound)*d and is capped at (1 + gap_bound)*d about the nominal gap d instead of gap_scale*d; false = about gap_scale*d",
                        [](Scenario& s) -> bool& { return s.controller.play_inverse.gap_bound_nominal; }));
+      play_key(number("play_inverse.rest_hold", "m", "while the reference is at rest (r' = r'' = 0) and the inverse is on, the outer demand beyond the held deflection is gated off when m2's predicted rest error |x3 + m2/b2*x4_hat - r| is within this band and fully on beyond twice it (design 25; rule 2e-5 when on); 0 = off",
+                      C::NonNegative, [](Scenario& s) -> double& { return s.controller.play_inverse.rest_hold; }));
+      play_key(boolean("play_inverse.rest_point",
+                       "while the reference is at rest (r' = r'' = 0) and the inverse is on, (35) uses kp1 = (b2*kd1 - k2)/m2 (nominal), so that its deflection demand is b2/k2*kd1*(e1 + m2/b2*x4_hat) and keeps its sign (design 26); false = gains.kp1",
+                       [](Scenario& s) -> bool& { return s.controller.play_inverse.rest_point; }));
       play_key(number("play_inverse.gap_until", "s", "the gap estimate adapts before this time and is held after it; 0 = always adapts",
                       C::NonNegative, [](Scenario& s) -> double& { return s.controller.play_inverse.gap_until; }));
     }
