@@ -1045,3 +1045,65 @@ TEST(PlayInverseDesign26, RestPointDemandIsProportionalToThePredictedRestError) 
     EXPECT_EQ(rest.discretize(1e-4).step(5.0, z, y, at_rest).u, free.discretize(1e-4).step(5.0, z, y, at_rest).u);
   }
 }
+
+// Design 27's side hysteresis (adrc/play_inverse_adrc.hpp, side_hysteresis): at rest the shift's
+// target is ĥ·tanh((x1r0 − x3 + p̂ + θ·s̄/ĥ)/w), θ = (θ/w)·w, by hand through the slew-limited
+// shift's rate v·tanh((s − s̄)/(v·Tf)) (ĥ = d/2: no gap estimate, σ = 1).
+TEST(PlayInverseDesign27, SideHysteresisFeedsTheShiftBackIntoTheInversesArgumentAtRest) {
+  const adrc::ClosedLoopConfig<double> c = adrc_test::asymmetric_config({adrc::Switching::Tanh, 1e-4});
+  const double a = 3.6, tf = 0.01, d = 0.002, w = d / 10, ratio = 4.0;
+  adrc::PlayInverseParameters p{0.1, 700.0};
+  p.crossing_accel = a;
+  p.crossing_time = tf;
+  const adrc::PlayInverseAdrc<double, true> plain(c.nominal, c.gains, c.observer, c.filter, c.phi, {}, p);
+  p.side_hysteresis = ratio;
+  const adrc::PlayInverseAdrc<double, true> held(c.nominal, c.gains, c.observer, c.filter, c.phi, {}, p);
+  const double v = std::sqrt(a * d) / 2;
+  const adrc::ReferenceSample<double> at_rest{0.006, 0.0, 0.0};
+  // p̂ chosen so that the inverse's argument without the feedback is 0.3·w, where the feedback
+  // decides the side (x1r0 reads x3 and x̂4, not p̂ or x1), and x1 so that Δx = p̂: the middle of
+  // the band, which the sampled form's play update keeps.
+  const double x3 = 0.0052;
+  const double x1r0 = held.paper().cascade().virtual_reference(at_rest, x3 - at_rest.r, state(0.0)(3), 0.0);
+  const double p_hat = x3 - x1r0 + 0.3 * w;
+  const adrc::Measurement<double> y{x3 - p_hat, x3};
+  for (double sbar : {-d / 2, -3e-4, 0.0, 6e-4, d / 2}) {
+    const auto z = slew_state(p_hat, sbar);
+    const double s = d / 2 * std::tanh((x1r0 - y.y2 + p_hat + ratio * w * sbar / (d / 2)) / w);
+    const double rate = v * std::tanh((s - sbar) / (v * tf));
+    EXPECT_NEAR(held.evaluate(30.0, z, y, at_rest).zdot(10), rate, 1e-12) << sbar;
+    EXPECT_NEAR(held.discretize(1e-3).step(30.0, z, y, at_rest).next(10), sbar + 1e-3 * rate, 1e-15) << sbar;
+    if (sbar == -d / 2) {
+      EXPECT_LT(s, -0.9 * d / 2);  // the held side wins over the argument's +0.3·w
+    }
+    EXPECT_NEAR(held.signals(30.0, z, y, at_rest).x1r, x1r0 + sbar, 1e-15);  // x1r carries s̄, as before
+    // While the reference moves the feedback is off: the slew-limited form without it.
+    EXPECT_EQ(held.evaluate(30.0, z, y, kRef).zdot(10), plain.evaluate(30.0, z, y, kRef).zdot(10));
+    if (sbar == 0.0) {
+      EXPECT_EQ(held.evaluate(30.0, z, y, at_rest).zdot(10), plain.evaluate(30.0, z, y, at_rest).zdot(10));
+    } else {
+      EXPECT_NE(held.evaluate(30.0, z, y, at_rest).zdot(10), plain.evaluate(30.0, z, y, at_rest).zdot(10));
+    }
+  }
+  // The Schmitt trigger: at a zero argument (x1r0 = x3 − p̂) and s̄ = ±d/2 the target stays on
+  // s̄'s side, short of it by d/2·(1 − tanh(θ/w)).
+  for (double side : {-1.0, 1.0}) {
+    const double sbar = side * d / 2;
+    const double target = side * d / 2 * std::tanh(ratio);
+    EXPECT_NEAR(d / 2 * std::tanh(ratio * w * sbar / (d / 2) / w), target, 1e-18);
+    EXPECT_GT(side * target, 0.99 * d / 2);
+  }
+  named([&] {
+    adrc::PlayInverseParameters q{0.1, 700.0};
+    q.side_hysteresis = 4.0;  // the 10-state form has no s̄ to feed back
+    q.validate();
+  }, "side_hysteresis");
+  for (double bad : {-1.0, std::nan("")}) {
+    named([&] {
+      adrc::PlayInverseParameters q{0.1, 700.0};
+      q.crossing_accel = a;
+      q.side_hysteresis = bad;
+      q.validate();
+    }, "side_hysteresis");
+  }
+}

@@ -27,6 +27,8 @@
 // Rest-point outer law (ours, adrc/play_inverse_adrc.hpp's rest_point; off by default): while the
 // inverse is on and PlayModelInput::rest_point is set, (35) uses kp1 = (b2·kd1 − k2)/m2, which
 // may be negative (the outer loop then softens spring 2), in place of gains.kp1.
+// Side hysteresis (ours, adrc/play_inverse_adrc.hpp's side_hysteresis; off by default): the
+// inverse's argument gains PlayModelInput::shift_feedback [m].
 // All model coefficients are the nominal plant parameters.
 //
 // With exact Γ, Ψ, x4 and e4 these laws give the error dynamics
@@ -112,6 +114,9 @@ struct PlayModelInput {
   /// The rest-point outer law (adrc/play_inverse_adrc.hpp, rest_point): while the inverse is on,
   /// (35) uses kp1 = (b2·kd1 − k2)/m2 in place of gains.kp1; false = gains.kp1.
   bool rest_point = false;
+  /// Added to the inverse's argument [m] (adrc/play_inverse_adrc.hpp, side_hysteresis): the
+  /// shift's own positive feedback θ·s̄/ĥ, which holds its side; 0 = none.
+  Scalar shift_feedback = Scalar(0);
 };
 
 /// What the controller reads in one evaluation.
@@ -200,7 +205,7 @@ class CascadedController {
         out.x1r = centre + in.play.demand_gate * (out.x1r - centre);
       }
       out.shift = p_.d * in.play.gap_scale / Scalar(2) *
-                  tanh((out.x1r - in.y2 + in.play.deflection_hat) / Scalar(inverse_.width));
+                  tanh((out.x1r - in.y2 + in.play.deflection_hat + in.play.shift_feedback) / Scalar(inverse_.width));
     }
     out.x1r += in.play.shift_limited ? in.play.shift_state : out.shift;
     out.e3 = in.y1 - out.x1r;

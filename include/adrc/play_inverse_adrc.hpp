@@ -194,6 +194,19 @@
 // (adrc/controller.hpp, CascadedController::rest_point_kp1); the gains as given otherwise, so
 // tracking runs are unchanged. Rule (stated before any run): λ = the form's kd1 (after the
 // crossing-time scaling), so that only kp1 changes.
+// Measured (docs/improved.md, design 26): the demand keeps its sign, but below the inverse's width
+// w it is not realized (the smoothed inverse parks m1 inside the gap, the held deflection drifts
+// m2), and the emulations still cross at every reversal of E.
+// Side hysteresis (optional, side_hysteresis θ/w > 0 [–]; off by default; needs the slew-limited
+// form; docs/improved.md, design 27). The shift's target gains its own positive feedback,
+//   s = ĥ·tanh((x1r0 − x3 + p̂ + θ·s̄/ĥ)/w),   θ = side_hysteresis·w,
+// a Schmitt trigger: with s̄ ≈ ±ĥ the side holds until the inverse's argument passes ∓θ, and at a
+// zero argument m1 stays in contact, short of the far side by ĥ·(1 − tanh(θ/w)) (3.4e-6 m at
+// d = 10 mm and θ/w = 4). So the demand is realized in contact from the side the last crossing
+// chose, and with the rest-point law (whose demand keeps its sign) the side does not change on
+// the way to the set-point. Only while the reference is at rest (ṙ = r̈ = 0): a sine's demand
+// reverses by less than θ at d = 10 mm (its feedforward deflection is 2.45e-4 m). Rule (stated
+// before any run): θ/w = 4.
 #pragma once
 
 #include <Eigen/Core>
@@ -267,6 +280,9 @@ struct PlayInverseParameters {
   /// While ṙ = r̈ = 0 and the inverse is on, (35) uses kp1 = (b2·kd1 − k2)/m2, the rest-point
   /// law (header comment); false = gains.kp1 always.
   bool rest_point = false;
+  /// θ/w [–]: while ṙ = r̈ = 0, the inverse's argument gains θ·s̄/ĥ (a Schmitt trigger on the
+  /// slew-limited shift s̄; header comment), >= 0; 0 = off (rule 4 when on). Needs crossing_accel > 0.
+  double side_hysteresis = 0.0;
 
   void validate() const {
     detail::require_positive("PlayInverseParameters", "width_ratio", width_ratio, "inverse smoothing width w/d [-]");
@@ -297,6 +313,11 @@ struct PlayInverseParameters {
                    "false unless gamma_residual is on (it has no effect)");
     detail::require_nonnegative("PlayInverseParameters", "rest_hold", rest_hold,
                                 "hold band on m2's predicted rest error [m], 0 = off");
+    detail::require_nonnegative("PlayInverseParameters", "side_hysteresis", side_hysteresis,
+                                "side hysteresis of the inverse over its width [-], 0 = off");
+    if (side_hysteresis > 0.0 && !(crossing_accel > 0.0))
+      detail::fail("PlayInverseParameters", "side_hysteresis", side_hysteresis, "side hysteresis of the inverse over its width [-]",
+                   "0 unless crossing_accel > 0 (it feeds back the slew-limited shift's state)");
     detail::require_nonnegative("PlayInverseParameters", "gap_filter", gap_filter,
                                 "deflection-filter bandwidth of the gap estimate [1/s], 0 = off");
     if (gap_filter > 0.0 && !(gap_rate > 0.0))
@@ -571,6 +592,8 @@ class PlayInverseAdrc {
     if constexpr (SlewLimited) {
       m.shift_limited = true;
       m.shift_state = z(kShift);
+      if (p_.side_hysteresis > 0.0 && detail::value_of(ref.rd) == 0.0 && detail::value_of(ref.rdd) == 0.0)
+        m.shift_feedback = Scalar(p_.side_hysteresis * adrc_.cascade().inverse().width) * z(kShift) / h;
     }
     const bool at_rest = detail::value_of(ref.rd) == 0.0 && detail::value_of(ref.rdd) == 0.0;
     m.omit_gamma = p_.residual_at_rest && !at_rest;

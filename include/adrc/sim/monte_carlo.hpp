@@ -156,6 +156,10 @@ struct MonteCarloSpec {
         line += buf;
       }
       if (pi.rest_point) line += " rest_point=1";
+      if (pi.side_hysteresis > 0.0) {
+        std::snprintf(buf, sizeof buf, " side_hysteresis=%.15g", pi.side_hysteresis);
+        line += buf;
+      }
       if (pi.gap_rate > 0.0) {  // the online gap estimate, and which signal it reads
         std::snprintf(buf, sizeof buf, " gap_rate=%.15g gap_bound=%.15g gap_until=%.15g gap_filter=%.15g gap_gate=%.15g",
                       pi.gap_rate, pi.gap_bound, pi.gap_until, pi.gap_filter, pi.gap_gate);

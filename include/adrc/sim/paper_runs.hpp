@@ -456,6 +456,7 @@ inline void baseline_parameter_fields(JsonWriter& w, const ControllerSpec& c, co
     w.field("gap_bound_nominal", c.play_inverse.gap_bound_nominal);
     w.field("gap_gate_split", c.play_inverse.gap_gate_split);
     w.field("rest_hold", c.play_inverse.rest_hold).field("rest_point", c.play_inverse.rest_point);
+    w.field("side_hysteresis", c.play_inverse.side_hysteresis);
   }
   if (c.kind == ControllerKind::BacklashInverse)
     w.field("inverse_width", c.inverse_width_ratio * nominal.d)

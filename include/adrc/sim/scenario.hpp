@@ -620,6 +620,8 @@ const std::vector<ScenarioKey>& scenario_keys() {
       play_key(boolean("play_inverse.rest_point",
                        "while the reference is at rest (r' = r'' = 0) and the inverse is on, (35) uses kp1 = (b2*kd1 - k2)/m2 (nominal), so that its deflection demand is b2/k2*kd1*(e1 + m2/b2*x4_hat) and keeps its sign (design 26); false = gains.kp1",
                        [](Scenario& s) -> bool& { return s.controller.play_inverse.rest_point; }));
+      play_key(number("play_inverse.side_hysteresis", "-", "while the reference is at rest, the inverse's argument gains theta*s/h, theta = side_hysteresis*w, s the slew-limited shift: a Schmitt trigger that holds the side of the gap (design 27; rule 4 when on); needs crossing_accel > 0; 0 = off",
+                      C::NonNegative, [](Scenario& s) -> double& { return s.controller.play_inverse.side_hysteresis; }));
       play_key(number("play_inverse.gap_until", "s", "the gap estimate adapts before this time and is held after it; 0 = always adapts",
                       C::NonNegative, [](Scenario& s) -> double& { return s.controller.play_inverse.gap_until; }));
     }
