@@ -950,6 +950,17 @@ TEST(PlayInverseGapFilter, FormsAndOptionsRefuseEachOtherByName) {
 
 }  // namespace
 
+// An option that acts only at a reference at rest with the inverse on: `with` equals `without`
+// while the reference moves (kRef) and before the inverse's time (t = 5 s), in both forms.
+template <typename Controller>
+void expect_off_while_moving_and_before_the_inverse(const Controller& with, const Controller& without,
+                                                    const typename Controller::State& z, const adrc::Measurement<double>& y,
+                                                    const adrc::ReferenceSample<double>& at_rest) {
+  EXPECT_EQ(with.evaluate(30.0, z, y, kRef).u, without.evaluate(30.0, z, y, kRef).u);
+  EXPECT_EQ(with.evaluate(5.0, z, y, at_rest).u, without.evaluate(5.0, z, y, at_rest).u);
+  EXPECT_EQ(with.discretize(1e-4).step(5.0, z, y, at_rest).u, without.discretize(1e-4).step(5.0, z, y, at_rest).u);
+}
+
 // Design 25's hold at rest (adrc/play_inverse_adrc.hpp, rest_hold): while ṙ = r̈ = 0 and the
 // inverse is on, the demand beyond p̂ is scaled by g(E), E = y2 + m2/b2·x̂4 − r, g = 0 within h,
 // 1 beyond 2h, 3s² − 2s³ between; written out by hand on the asymmetric nominal plant
@@ -991,10 +1002,7 @@ TEST(PlayInverseDesign25, HoldGatesTheDemandByTheHandComputedSmoothstepOfThePred
     } else {
       EXPECT_NE(hold.evaluate(30.0, z, y, at_rest).u, free.evaluate(30.0, z, y, at_rest).u);
     }
-    // Off while the reference moves, and before the inverse's time: the controller without it.
-    EXPECT_EQ(hold.evaluate(30.0, z, y, kRef).u, free.evaluate(30.0, z, y, kRef).u);
-    EXPECT_EQ(hold.evaluate(5.0, z, y, at_rest).u, free.evaluate(5.0, z, y, at_rest).u);
-    EXPECT_EQ(hold.discretize(1e-4).step(5.0, z, y, at_rest).u, free.discretize(1e-4).step(5.0, z, y, at_rest).u);
+    expect_off_while_moving_and_before_the_inverse(hold, free, z, y, at_rest);
   }
   // Continuous in E: at the band edges the gate is continuous (C¹ smoothstep).
   const auto x1r_at = [&](double e) {
@@ -1039,10 +1047,7 @@ TEST(PlayInverseDesign26, RestPointDemandIsProportionalToThePredictedRestError) 
     } else {
       EXPECT_DOUBLE_EQ(rest.evaluate(30.0, z, y, at_rest).u, free.evaluate(30.0, z, y, at_rest).u);
     }
-    // Off while the reference moves, and before the inverse's time.
-    EXPECT_EQ(rest.evaluate(30.0, z, y, kRef).u, free.evaluate(30.0, z, y, kRef).u);
-    EXPECT_EQ(rest.evaluate(5.0, z, y, at_rest).u, free.evaluate(5.0, z, y, at_rest).u);
-    EXPECT_EQ(rest.discretize(1e-4).step(5.0, z, y, at_rest).u, free.discretize(1e-4).step(5.0, z, y, at_rest).u);
+    expect_off_while_moving_and_before_the_inverse(rest, free, z, y, at_rest);
   }
 }
 
@@ -1079,6 +1084,7 @@ TEST(PlayInverseDesign27, SideHysteresisFeedsTheShiftBackIntoTheInversesArgument
     EXPECT_NEAR(held.signals(30.0, z, y, at_rest).x1r, x1r0 + sbar, 1e-15);  // x1r carries s̄, as before
     // While the reference moves the feedback is off: the slew-limited form without it.
     EXPECT_EQ(held.evaluate(30.0, z, y, kRef).zdot(10), plain.evaluate(30.0, z, y, kRef).zdot(10));
+    expect_off_while_moving_and_before_the_inverse(held, plain, z, y, at_rest);
     if (sbar == 0.0) {
       EXPECT_EQ(held.evaluate(30.0, z, y, at_rest).zdot(10), plain.evaluate(30.0, z, y, at_rest).zdot(10));
     } else {

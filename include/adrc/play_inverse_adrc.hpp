@@ -584,18 +584,18 @@ class PlayInverseAdrc {
   }
   /// What the play model adds to the cascade at p̂ = p [m], measurements y and half gap h [m]:
   /// p̂, d̂/d and, with spring_model, ψm = −k2/m1·q̂, with gamma_residual, Γm = k2/m2·q̂ [m/s²],
-  /// q̂ = clamp(Δx − p̂, −h, h), with residual_at_rest whether the reference ref moves, and with
-  /// rest_hold the gate on the demand while it does not (header comment).
+  /// q̂ = clamp(Δx − p̂, −h, h), with residual_at_rest whether the reference ref moves, and while
+  /// it does not, rest_hold's gate, rest_point and side_hysteresis's feedback (header comment).
   PlayModelInput<Scalar> model_input(const Scalar& p, const Measurement<Scalar>& y, const Scalar& h,
                                      const ReferenceSample<Scalar>& ref, const State& z) const {
     PlayModelInput<Scalar> m;
+    const bool at_rest = detail::value_of(ref.rd) == 0.0 && detail::value_of(ref.rdd) == 0.0;
     if constexpr (SlewLimited) {
       m.shift_limited = true;
       m.shift_state = z(kShift);
-      if (p_.side_hysteresis > 0.0 && detail::value_of(ref.rd) == 0.0 && detail::value_of(ref.rdd) == 0.0)
+      if (p_.side_hysteresis > 0.0 && at_rest)  // the Schmitt trigger's feedback θ·s̄/ĥ
         m.shift_feedback = Scalar(p_.side_hysteresis * adrc_.cascade().inverse().width) * z(kShift) / h;
     }
-    const bool at_rest = detail::value_of(ref.rd) == 0.0 && detail::value_of(ref.rdd) == 0.0;
     m.omit_gamma = p_.residual_at_rest && !at_rest;
     m.rest_point = p_.rest_point && at_rest;
     if (p_.rest_hold > 0.0 && at_rest) m.demand_gate = rest_gate(Scalar(y.y2 + m2_b2_ * z(PaperAdrc<Scalar>::kX4Hat) - ref.r));
