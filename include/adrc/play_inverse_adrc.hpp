@@ -401,7 +401,8 @@ class PlayInverseAdrc {
         b2_k2_(nominal.b2 / nominal.k2),
         m2_b2_(nominal.m2 / nominal.b2),
         crossing_speed_(std::sqrt(p.crossing_accel * 2.0 * detail::value_of(half_gap_)) / 2.0),
-        crossing_lag_(crossing_speed_ * p.crossing_time) {}
+        crossing_lag_(crossing_speed_ * p.crossing_time),
+        side_theta_(p.side_hysteresis * p.width(detail::value_of(nominal.d))) {}
 
   const PaperAdrc<Scalar>& paper() const { return adrc_; }
   const PlayInverseParameters& parameters() const { return p_; }
@@ -594,7 +595,7 @@ class PlayInverseAdrc {
       m.shift_limited = true;
       m.shift_state = z(kShift);
       if (p_.side_hysteresis > 0.0 && at_rest)  // the Schmitt trigger's feedback θ·s̄/ĥ
-        m.shift_feedback = Scalar(p_.side_hysteresis * adrc_.cascade().inverse().width) * z(kShift) / h;
+        m.shift_feedback = Scalar(side_theta_) * z(kShift) / h;
     }
     m.omit_gamma = p_.residual_at_rest && !at_rest;
     m.rest_point = p_.rest_point && at_rest;
@@ -700,6 +701,7 @@ class PlayInverseAdrc {
   Scalar m2_k2_, k2_m1_, k2_m2_, b2_k2_;  // nominal m2/k2 [s²] and b2/k2 [s] of q, k2/m1 [1/s²] of ψm
   Scalar m2_b2_;                          // nominal m2/b2 [s]: m2's coasting time (rest_hold)
   double crossing_speed_, crossing_lag_;  // v = √(a·σ·d)/2 [m/s] and v·Tf [m] of the slew-limited shift
+  double side_theta_;                     // θ = (θ/w)·w [m] of the side hysteresis (0 when off)
 };
 
 }  // namespace adrc
