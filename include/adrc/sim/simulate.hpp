@@ -6,7 +6,13 @@
 // Both drivers start from X(0) = X0, integrate to t_final [s] and call
 // on_sample(t, X) at t = 0, output_dt, 2·output_dt, … (1 ms for the paper runs).
 //
-// simulate_cvode: BDF with the AutoDiff Jacobian of the closed loop (loop.cast<AD>()).
+// simulate_cvode: BDF with the AutoDiff Jacobian of the closed loop (loop.cast<JacobianScalar>()).
+//   JacobianScalar carries kJacobianStates derivatives whatever the loop's N (≤ that): one
+//   AutoDiff type for every loop, so the plant, the references and the observers are compiled
+//   once for all controllers' Jacobians instead of once per state count. Entries N.. stay zero,
+//   and entries 0..N-1 are computed by the same operations as with N derivatives. (A vector of
+//   run-time size would cost nothing for small N, but Eigen's AutoDiff does not resize a
+//   constant's empty derivatives inside nested expressions, e.g. wc·wc·(r − z0).)
 //   The right-hand side is smooth between the known discontinuity times returned by
 //   events() — the compensation switches (20 s, 40 s) and the pulse edges — so the
 //   driver stops exactly at each event (CVodeSetStopTime) and restarts there (CVodeReInit).
@@ -43,6 +49,13 @@ struct SimulationOptions {
   }
   long num_outputs() const { return std::lround(t_final / output_dt); }
 };
+
+/// The derivative count of every CVODE Jacobian: the largest closed-loop state count
+/// simulate_cvode differentiates (ControlLoop<PlayInverseAdrc> with the slew limit and the gap
+/// filter has 19), rounded up to a whole number of SSE2 packets.
+inline constexpr int kJacobianStates = 20;
+/// The AutoDiff scalar of every CVODE Jacobian.
+using JacobianScalar = Eigen::AutoDiffScalar<Eigen::Matrix<double, kJacobianStates, 1>>;
 
 using State12 = Eigen::Matrix<double, 12, 1>;
 /// A sample callback of the paper's loop, type-erased. simulate_cvode and simulate_euler of
@@ -88,7 +101,8 @@ SolverStats simulate_cvode(const Loop& loop, const typename Loop::State& x0, con
   opt.validate();
   cvode.validate();
   loop.require_continuous("simulate_cvode");
-  using AD = Eigen::AutoDiffScalar<StateN>;
+  static_assert(N <= kJacobianStates, "raise kJacobianStates to the loop's state count");
+  using AD = JacobianScalar;
   const auto ad_loop = loop.template cast<AD>();
   auto rhs = [&loop](double t, const double* y, double* yd) {
     Eigen::Map<StateN> out(yd);
@@ -96,10 +110,10 @@ SolverStats simulate_cvode(const Loop& loop, const typename Loop::State& x0, con
   };
   auto jac = [&ad_loop](double t, const double* y, double* J) {
     Eigen::Matrix<AD, N, 1> Xa;
-    for (int i = 0; i < N; ++i) Xa(i) = AD(y[i], N, i);
+    for (int i = 0; i < N; ++i) Xa(i) = AD(y[i], kJacobianStates, i);
     const auto f = ad_loop.derivative(AD(t), Xa);
     Eigen::Map<Eigen::Matrix<double, N, N>> Jm(J);
-    for (int i = 0; i < N; ++i) Jm.row(i) = f(i).derivatives().transpose();
+    for (int i = 0; i < N; ++i) Jm.row(i) = f(i).derivatives().template head<N>().transpose();
   };
   CvodeIntegrator integ(rhs, jac, 0.0, x0, loop.absolute_tolerance(), cvode);
   const long n_out = opt.num_outputs();
