@@ -14,36 +14,39 @@
 
 namespace {
 
-using AD1 = Eigen::AutoDiffScalar<Eigen::Matrix<double, 1, 1>>;
+// One AutoDiff type for the whole file (the closed loop's 12 states): the single-direction
+// checks seed derivative 0 only (dir), so each template is compiled once, not for two types.
 using AD12 = Eigen::AutoDiffScalar<Eigen::Matrix<double, 12, 1>>;
+/// v with derivative dv in direction 0 and none in the other 11.
+AD12 dir(double v, double dv = 1.0) { return AD12(v, Eigen::Matrix<double, 12, 1>::Unit(0) * dv); }
 
 // Explicit instantiation: every class template compiles with AutoDiff.
 }  // namespace
-template class adrc::SmoothBacklash<AD1>;
-template class adrc::PlayOperator<AD1>;
-template class adrc::TwoMassPlant<AD1>;
-template class adrc::SlidingModeObserver<AD1>;
-template class adrc::ButterworthLowPass2<AD1>;
-template class adrc::DiscreteButterworthLowPass2<AD1>;
-template class adrc::CascadedController<AD1>;
-template class adrc::IdealController<AD1>;
-template class adrc::SineReference<AD1>;
-template class adrc::PulseReference<AD1>;
-template class adrc::SmoothPulseReference<AD1>;
+template class adrc::SmoothBacklash<AD12>;
+template class adrc::PlayOperator<AD12>;
+template class adrc::TwoMassPlant<AD12>;
+template class adrc::SlidingModeObserver<AD12>;
+template class adrc::ButterworthLowPass2<AD12>;
+template class adrc::DiscreteButterworthLowPass2<AD12>;
+template class adrc::CascadedController<AD12>;
+template class adrc::IdealController<AD12>;
+template class adrc::SineReference<AD12>;
+template class adrc::PulseReference<AD12>;
+template class adrc::SmoothPulseReference<AD12>;
 template class adrc::ClosedLoop<AD12>;
 
 namespace {
 
 TEST(AutoDiff, SmoothSaturationDerivativeAndLog1p) {
-  const adrc::SmoothBacklash<AD1> bl(AD1(0.001));
+  const adrc::SmoothBacklash<AD12> bl(AD12(0.001));
   for (double x : {-0.003, -0.0005, 0.0, 0.0002, 0.0049, 1e3}) {
-    const AD1 dx(x, Eigen::Matrix<double, 1, 1>(1.0));
-    const AD1 s = bl.paper_sat(dx);
+    const AD12 dx = dir(x);
+    const AD12 s = bl.paper_sat(dx);
     EXPECT_NEAR(s.derivatives()(0), adrc::SmoothBacklash<double>(0.001).paper_sat_derivative(x), 1e-12)
         << "x=" << x;
     EXPECT_TRUE(std::isfinite(s.value()));
   }
-  const AD1 y(0.25, Eigen::Matrix<double, 1, 1>(1.0));
+  const AD12 y = dir(0.25);
   EXPECT_NEAR(adrc::detail::log1p(y).derivatives()(0), 1.0 / 1.25, 1e-15);
 }
 
@@ -53,13 +56,13 @@ TEST(AutoDiff, IdealControlDerivativeMatchesFiniteDifferences) {
   const adrc::PlantParameters<double> p;
   const adrc::TwoMassPlant<double> plant(p);
   const adrc::IdealController<double> ideal(plant);
-  const adrc::IdealController<AD1> ideal_ad(plant.cast<AD1>());
+  const adrc::IdealController<AD12> ideal_ad(plant.cast<AD12>());
   const adrc::ReferenceSample<double> r = adrc::SineReference<double>()(0.3);
-  const adrc::ReferenceSample<AD1> ra{AD1(r.r), AD1(r.rd), AD1(r.rdd), AD1(r.rddd), AD1(r.rdddd)};
+  const adrc::ReferenceSample<AD12> ra{AD12(r.r), AD12(r.rd), AD12(r.rdd), AD12(r.rddd), AD12(r.rdddd)};
   for (int i = 0; i < 4; ++i) {
     Eigen::Vector4d x(0.02, 0.01, 0.003, -0.02);
-    Eigen::Matrix<AD1, 4, 1> xa;
-    for (int k = 0; k < 4; ++k) xa(k) = AD1(x(k), Eigen::Matrix<double, 1, 1>(k == i ? 1.0 : 0.0));
+    Eigen::Matrix<AD12, 4, 1> xa;
+    for (int k = 0; k < 4; ++k) xa(k) = dir(x(k), k == i ? 1.0 : 0.0);
     const double dudx = ideal_ad.compute(xa, ra).u.derivatives()(0);
     const double h = 1e-7;
     Eigen::Vector4d xp = x, xm = x;
@@ -113,18 +116,18 @@ TEST(AutoDiff, ClosedLoopJacobianMatchesFiniteDifferences) {
 // is the linear part's, −l1 in dŷ/dt, not the NaN of ∞·0. Away from 0 it matches central
 // differences.
 TEST(AutoDiff, SuperTwistingObserverSlopeIsFiniteAtZeroError) {
-  adrc::SlidingModeObserverParameters<AD1> p;
+  adrc::SlidingModeObserverParameters<AD12> p;
   p.l1 = 37.0;
   p.l2 = 2.0;
   p.c = 5.0;
   p.lambda = 3.2;
-  p.phi = {adrc::Switching::Tanh, AD1(1e-4)};
-  const adrc::SlidingModeObserver<AD1> obs(p);
+  p.phi = {adrc::Switching::Tanh, AD12(1e-4)};
+  const adrc::SlidingModeObserver<AD12> obs(p);
   const adrc::SlidingModeObserver<double> obs_d(p.cast<double>());
   for (const double e : {0.0, 3e-5, -2e-4}) {
     const double y = 1e-3;
-    adrc::SlidingModeObserver<AD1>::State s(AD1(y - e, Eigen::Matrix<double, 1, 1>(1.0)), AD1(0.01));
-    const double slope = obs.derivative(s, AD1(y), AD1(0.3))(0).derivatives()(0);
+    adrc::SlidingModeObserver<AD12>::State s(dir(y - e, 1.0), AD12(0.01));
+    const double slope = obs.derivative(s, AD12(y), AD12(0.3))(0).derivatives()(0);
     ASSERT_TRUE(std::isfinite(slope)) << e;
     if (e == 0.0) {
       EXPECT_DOUBLE_EQ(slope, -37.0);
@@ -141,11 +144,11 @@ TEST(AutoDiff, SuperTwistingObserverSlopeIsFiniteAtZeroError) {
 // and forces; every switching kind, λ > 0, Γ̃ off and on, the backlash inverse off and on, the
 // sine and the smooth pulse reference.
 double x1r_ddot_by_autodiff(const adrc::ClosedLoop<double>& loop, double t, const Eigen::Matrix<double, 12, 1>& X) {
-  const adrc::ClosedLoop<AD1> ad = loop.cast<AD1>();
+  const adrc::ClosedLoop<AD12> ad = loop.cast<AD12>();
   const auto xdot = loop.derivative(t, X);
-  Eigen::Matrix<AD1, 12, 1> Xa;
-  for (int i = 0; i < 12; ++i) Xa(i) = AD1(X(i), Eigen::Matrix<double, 1, 1>(xdot(i)));
-  return ad.evaluate(AD1(t, Eigen::Matrix<double, 1, 1>(1.0)), Xa).x1r_dot.derivatives()(0);
+  Eigen::Matrix<AD12, 12, 1> Xa;
+  for (int i = 0; i < 12; ++i) Xa(i) = dir(X(i), xdot(i));
+  return ad.evaluate(dir(t, 1.0), Xa).x1r_dot.derivatives()(0);
 }
 
 TEST(AutoDiff, AnalyticX1rAccelerationMatchesForwardModeAlongTheFlow) {

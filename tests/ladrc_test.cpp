@@ -123,15 +123,17 @@ TEST(CascadedLadrc, EngagedLoopMatchesTheHandBuiltStateMatrix) {
   const CascadedLadrc<double> c(p, lp);
   const adrc::ControlLoop<CascadedLadrc<double>> loop(adrc::TwoMassPlant<double>(p), c,
                                                        adrc::SineReference<double>(0.0, 1.0));
-  using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, 10, 1>>;
+  // 12 directions, the first 10 seeded: autodiff_test.cpp's type, whose instantiations a unity
+  // batch of both files shares.
+  using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, 12, 1>>;
   const auto ad = loop.cast<AD>();
   Eigen::Matrix<double, 10, 1> X0 = Eigen::Matrix<double, 10, 1>::Zero();
   X0(0) = 0.002;  // x3 − x1 = −2 mm = −20000 d: engaged
   Eigen::Matrix<AD, 10, 1> Xa;
-  for (int i = 0; i < 10; ++i) Xa(i) = AD(X0(i), 10, i);
+  for (int i = 0; i < 10; ++i) Xa(i) = AD(X0(i), 12, i);
   const auto fa = ad.derivative(AD(0.3), Xa);
   Eigen::Matrix<double, 10, 10> J;
-  for (int i = 0; i < 10; ++i) J.row(i) = fa(i).derivatives().transpose();
+  for (int i = 0; i < 10; ++i) J.row(i) = fa(i).derivatives().head<10>().transpose();
 
   // By hand: states (x1 x2 x3 x4 z1 z2 z3 w1 w2 w3), r ≡ 0.
   const double m1 = 0.55, m2 = 0.42, k1 = 131.0, k2 = 69.5, b1 = 1.52, b2 = 2.13, ka = 1.31;
