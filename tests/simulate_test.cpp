@@ -75,6 +75,42 @@ TEST(Simulate, CvodeAgreesWithFineEulerOnTheSameRegularizedOde) {
   EXPECT_GT(travel, 3e-3);  // non-trivial motion
 }
 
+// The Jacobian simulate_cvode gives CVODE (loop_jacobian: JacobianScalar's 20 directions, the
+// first N seeded) against central differences of the loop's right-hand side, on the paper's
+// 12-state loop and the 7-state PID loop (N < 20: the directions N.. are not read), asymmetric
+// plant with a model mismatch, at a state with the spring engaged and nonzero observer errors.
+template <int N, typename Loop>
+void expect_jacobian_matches_central_differences(const Loop& loop, double t, const Eigen::Matrix<double, N, 1>& X) {
+  const Eigen::Matrix<double, N, N> J = adrc::sim::loop_jacobian<N>(loop.template cast<adrc::sim::JacobianScalar>(), t, X);
+  for (int j = 0; j < N; ++j) {
+    const double h = 1e-7 * std::max(1e-3, std::abs(X(j)));
+    Eigen::Matrix<double, N, 1> xp = X, xm = X;
+    xp(j) += h;
+    xm(j) -= h;
+    const Eigen::Matrix<double, N, 1> fd = (loop.derivative(t, xp) - loop.derivative(t, xm)) / (2 * h);
+    for (int i = 0; i < N; ++i)
+      EXPECT_NEAR(J(i, j), fd(i), 1e-5 * std::abs(fd(i)) + 1e-3) << "d f" << i << " / d x" << j;
+  }
+  EXPECT_GT(J.cwiseAbs().maxCoeff(), 1.0);  // not a zero matrix
+}
+
+TEST(Simulate, LoopJacobianMatchesCentralDifferences) {
+  adrc::ClosedLoopConfig<double> c = adrc_test::asymmetric_config({adrc::Switching::Tanh, 1e-4});
+  c.schedule = {0.3, 0.6};
+  const adrc::ClosedLoop<double> paper(c);
+  State12 X;
+  X << 0.004, 0.02, -0.003, -0.015, 0.0035, 0.01, -0.0026, -0.02, 0.3, -0.2, 1.5, -0.7;  // x3 - x1 = -7 mm
+  expect_jacobian_matches_central_differences<12>(paper, 0.7, X);
+
+  const adrc::PlantParameters<double> p = adrc_test::asymmetric_nominal();
+  const adrc::CascadedPid<double> pid(p, adrc::PidParameters<double>::from_rule(p, 140.0));
+  const adrc::ControlLoop<adrc::CascadedPid<double>> loop(adrc::TwoMassPlant<double>(adrc_test::asymmetric_truth()), pid,
+                                                           adrc::SineReference<double>(0.0, 1.0));
+  Eigen::Matrix<double, 7, 1> Y;
+  Y << 0.004, 0.02, -0.003, -0.015, 1e-4, -2e-3, 5e-3;
+  expect_jacobian_matches_central_differences<7>(loop, 0.7, Y);
+}
+
 // The super-twisting term λ·|e|^{1/2}·φ(e) of (27)/(28) (λ > 0) is differentiable at e = 0 for a
 // regularized φ, but as a product its AutoDiff slope there is ∞·0; the loop starts at e = 0, so
 // CVODE failed at t = 0 before the observer skipped the term at e = 0. Oracle: fine Euler.

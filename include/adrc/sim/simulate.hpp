@@ -57,6 +57,20 @@ inline constexpr int kJacobianStates = 20;
 /// The AutoDiff scalar of every CVODE Jacobian.
 using JacobianScalar = Eigen::AutoDiffScalar<Eigen::Matrix<double, kJacobianStates, 1>>;
 
+/// ∂f/∂X [N×N] of a loop's right-hand side f(t, X) at (t, X) by forward-mode AutoDiff: the
+/// Jacobian simulate_cvode gives CVODE. ad_loop is loop.cast<JacobianScalar>(); the first N of
+/// its kJacobianStates directions are seeded and read.
+template <int N, typename AdLoop>
+Eigen::Matrix<double, N, N> loop_jacobian(const AdLoop& ad_loop, double t, const Eigen::Matrix<double, N, 1>& X) {
+  static_assert(N <= kJacobianStates, "raise kJacobianStates to the loop's state count");
+  Eigen::Matrix<JacobianScalar, N, 1> Xa;
+  for (int i = 0; i < N; ++i) Xa(i) = JacobianScalar(X(i), kJacobianStates, i);
+  const auto f = ad_loop.derivative(JacobianScalar(t), Xa);
+  Eigen::Matrix<double, N, N> J;
+  for (int i = 0; i < N; ++i) J.row(i) = f(i).derivatives().template head<N>().transpose();
+  return J;
+}
+
 using State12 = Eigen::Matrix<double, 12, 1>;
 /// A sample callback of the paper's loop, type-erased. simulate_cvode and simulate_euler of
 /// ClosedLoop<double> with a SampleFn12 are compiled once in the project's own build
@@ -101,19 +115,14 @@ SolverStats simulate_cvode(const Loop& loop, const typename Loop::State& x0, con
   opt.validate();
   cvode.validate();
   loop.require_continuous("simulate_cvode");
-  static_assert(N <= kJacobianStates, "raise kJacobianStates to the loop's state count");
-  using AD = JacobianScalar;
-  const auto ad_loop = loop.template cast<AD>();
+  const auto ad_loop = loop.template cast<JacobianScalar>();
   auto rhs = [&loop](double t, const double* y, double* yd) {
     Eigen::Map<StateN> out(yd);
     out = loop.derivative(t, Eigen::Map<const StateN>(y));
   };
   auto jac = [&ad_loop](double t, const double* y, double* J) {
-    Eigen::Matrix<AD, N, 1> Xa;
-    for (int i = 0; i < N; ++i) Xa(i) = AD(y[i], kJacobianStates, i);
-    const auto f = ad_loop.derivative(AD(t), Xa);
     Eigen::Map<Eigen::Matrix<double, N, N>> Jm(J);
-    for (int i = 0; i < N; ++i) Jm.row(i) = f(i).derivatives().template head<N>().transpose();
+    Jm = loop_jacobian<N>(ad_loop, t, StateN(Eigen::Map<const StateN>(y)));
   };
   CvodeIntegrator integ(rhs, jac, 0.0, x0, loop.absolute_tolerance(), cvode);
   const long n_out = opt.num_outputs();
