@@ -121,8 +121,9 @@ SolverStats simulate_cvode(const Loop& loop, const typename Loop::State& x0, con
     out = loop.derivative(t, Eigen::Map<const StateN>(y));
   };
   auto jac = [&ad_loop](double t, const double* y, double* J) {
-    Eigen::Map<Eigen::Matrix<double, N, N>> Jm(J);
-    Jm = loop_jacobian<N>(ad_loop, t, StateN(Eigen::Map<const StateN>(y)));
+    constexpr int n = Loop::kStates;  // not N: clang asks a local constexpr used here to be captured
+    Eigen::Map<Eigen::Matrix<double, n, n>> Jm(J);
+    Jm = loop_jacobian<n>(ad_loop, t, StateN(Eigen::Map<const StateN>(y)));
   };
   CvodeIntegrator integ(rhs, jac, 0.0, x0, loop.absolute_tolerance(), cvode);
   const long n_out = opt.num_outputs();
