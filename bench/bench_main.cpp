@@ -11,7 +11,7 @@
 //                         millions of steps); odeint is a benchmark-only dependency
 //   ControllerUpdate<T>   one sampled-data step of controller + both observers + both filters
 //   Rhs, Jacobian         one closed-loop right-hand side; one AutoDiff 12×12 Jacobian
-//   JacobianSimulateCvode the same Jacobian with simulate_cvode's type (20 derivatives)
+//   JacobianSimulateCvode the same Jacobian by sim::loop_jacobian (simulate_cvode's, 20 derivatives)
 //   Horizon/*             cost against the simulated horizon (CVODE, Euler)
 //   SampledTs/*           10 s of the experiment emulation (adrc/sim/sampled_simulation.hpp)
 //                         against Ts: with the default RK4 substep (≤ 5e-6 s) and with one
@@ -272,21 +272,29 @@ void BM_Rhs(benchmark::State& st) {
   }
 }
 
-/// One 12×12 Jacobian of the paper's loop with AutoDiff type AD of D ≥ 12 derivatives: D = 12
-/// (a type for this loop alone), or sim::JacobianScalar (D = sim::kJacobianStates), the one
-/// simulate_cvode uses for every loop.
-template <typename AD>
 void BM_Jacobian(benchmark::State& st) {
   const adrc::ClosedLoop<double> loop(sim::paper_config(sim::paper_run(kRun), sim::SolverSettings{}));
+  using AD = Eigen::AutoDiffScalar<State12>;
   const adrc::ClosedLoop<AD> ad = loop.cast<AD>();
-  const int d = static_cast<int>(AD::DerType::RowsAtCompileTime);
   State12 X = State12::Constant(1e-3);
   Eigen::Matrix<double, 12, 12> J;
   for (auto _ : st) {
     Eigen::Matrix<AD, 12, 1> Xa;
-    for (int i = 0; i < 12; ++i) Xa(i) = AD(X(i), d, i);
+    for (int i = 0; i < 12; ++i) Xa(i) = AD(X(i), 12, i);
     const auto f = ad.derivative(AD(45.0), Xa);
-    for (int i = 0; i < 12; ++i) J.row(i) = f(i).derivatives().template head<12>().transpose();
+    for (int i = 0; i < 12; ++i) J.row(i) = f(i).derivatives().transpose();
+    benchmark::DoNotOptimize(J);
+  }
+}
+
+/// The same Jacobian by sim::loop_jacobian, the function simulate_cvode calls (JacobianScalar,
+/// sim::kJacobianStates derivatives).
+void BM_JacobianSimulateCvode(benchmark::State& st) {
+  const adrc::ClosedLoop<double> loop(sim::paper_config(sim::paper_run(kRun), sim::SolverSettings{}));
+  const auto ad = loop.cast<sim::JacobianScalar>();
+  const State12 X = State12::Constant(1e-3);
+  for (auto _ : st) {
+    Eigen::Matrix<double, 12, 12> J = sim::loop_jacobian<12>(ad, 45.0, X);
     benchmark::DoNotOptimize(J);
   }
 }
@@ -414,8 +422,8 @@ BENCHMARK_CAPTURE(BM_ControllerStep, improved_gapfilter, play_inverse_controller
 BENCHMARK(BM_ControllerUpdate<double>)->Name("ControllerUpdate/double");
 BENCHMARK(BM_ControllerUpdate<float>)->Name("ControllerUpdate/float");
 BENCHMARK(BM_Rhs)->Name("Rhs");
-BENCHMARK(BM_Jacobian<Eigen::AutoDiffScalar<State12>>)->Name("Jacobian");
-BENCHMARK(BM_Jacobian<sim::JacobianScalar>)->Name("JacobianSimulateCvode");
+BENCHMARK(BM_Jacobian)->Name("Jacobian");
+BENCHMARK(BM_JacobianSimulateCvode)->Name("JacobianSimulateCvode");
 BENCHMARK(BM_HorizonCvode)->Name("Horizon/cvode")->Arg(10)->Arg(30)->Arg(60)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_HorizonEuler)->Name("Horizon/euler_1e-5")->Arg(10)->Arg(30)->Arg(60)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_SampledTs)->Name("SampledTs/default_substep")->Arg(3)->Arg(4)->Arg(5)->Unit(benchmark::kMillisecond)->Iterations(1);
