@@ -164,7 +164,9 @@
 #   play_inverse_st_spring_layer_d24_from_best  the d18_residual_inverse row from round D24's best
 #                            (w/d, σ, a at the ten digits recorded in docs/improved.md), the same
 #                            keys and boxes. Meant for `--command-limit 3 --robust 100` with
-#                            BUDGET=20, as that row (docs/improved.md, "Round D24 continued").
+#                            BUDGET=20, as that row (docs/improved.md, "Round D24 continued");
+#                            with `--robust 40 --copies 2 --box play_inverse.width_ratio=0.0044:0.5`
+#                            and BUDGET=16 it is round D24 on the worst of its digits.
 # and one variant of the LADRC row (docs/improved.md, "LADRC with the play inverse"):
 #   ladrc_play_inverse       LADRC with the improved design's play model and inverse
 #                            (controller.kind = ladrc_play_inverse, adrc/ladrc_play_inverse.hpp)
