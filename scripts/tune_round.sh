@@ -167,6 +167,10 @@
 #                            BUDGET=20, as that row (docs/improved.md, "Round D24 continued");
 #                            with `--robust 40 --copies 2 --box play_inverse.width_ratio=0.0044:0.5`
 #                            and BUDGET=16 it is round D24 on the worst of its digits.
+#   play_inverse_st_spring_layer_d24_copies_from_best  the same row from that round's best
+#                            (w/d, σ, a at full precision, from its history.csv), the same keys;
+#                            with `--robust 40 --copies 2`, BUDGET=16 and boxes of ±10 % about the
+#                            start it is round D24-copies continued (docs/improved.md).
 # and one variant of the LADRC row (docs/improved.md, "LADRC with the play inverse"):
 #   ladrc_play_inverse       LADRC with the improved design's play model and inverse
 #                            (controller.kind = ladrc_play_inverse, adrc/ladrc_play_inverse.hpp)
@@ -338,7 +342,7 @@ digit_args=()
 [ ${#boxes[@]} = 0 ] || out=${out}_box
 [ -z "$out_override" ] || out=$out_override
 controllers="paper_adrc ladrc pid backlash_inverse paper_alpha play_inverse play_inverse_st"
-cascade_variants="play_inverse_st_spring play_inverse_st_slowres play_inverse_st_spring_layer play_inverse_st_spring_layer_slowres play_inverse_st_spring_layer_restres play_inverse_st_spring_layer_lambda play_inverse_st_spring_layer_restres_lambda play_inverse_st_spring_layer_order1 play_inverse_st_spring_layer_d18 play_inverse_st_spring_layer_d18_off play_inverse_st_spring_layer_d18_shape play_inverse_st_spring_layer_d18_gapfilter play_inverse_st_spring_layer_d18_gapfast play_inverse_st_spring_layer_d18_gapnominal play_inverse_st_spring_layer_d18_gapnominal_from_best play_inverse_st_spring_layer_d18_residual_inverse play_inverse_st_spring_layer_d24_from_best"
+cascade_variants="play_inverse_st_spring play_inverse_st_slowres play_inverse_st_spring_layer play_inverse_st_spring_layer_slowres play_inverse_st_spring_layer_restres play_inverse_st_spring_layer_lambda play_inverse_st_spring_layer_restres_lambda play_inverse_st_spring_layer_order1 play_inverse_st_spring_layer_d18 play_inverse_st_spring_layer_d18_off play_inverse_st_spring_layer_d18_shape play_inverse_st_spring_layer_d18_gapfilter play_inverse_st_spring_layer_d18_gapfast play_inverse_st_spring_layer_d18_gapnominal play_inverse_st_spring_layer_d18_gapnominal_from_best play_inverse_st_spring_layer_d18_residual_inverse play_inverse_st_spring_layer_d24_from_best play_inverse_st_spring_layer_d24_copies_from_best"
 variants="$cascade_variants ladrc_play_inverse"
 if [ -n "$only" ]; then
   for c in ${only//,/ }; do
@@ -373,7 +377,7 @@ if [ "$third" = 1 ]; then
 fi
 # design 18's crossing shape: its own three keys, with or without --third-param (header)
 params[play_inverse_st_spring_layer_d18_shape]="--param play_inverse.width_ratio=0.01:0.5 --param play_inverse.gap_scale=0.8:1.3 --param play_inverse.crossing_accel=0.9:7.2"
-for c in d18_gapfilter d18_gapfast d18_gapnominal d18_gapnominal_from_best d18_residual_inverse d24_from_best; do  # the gap-filter rows: the same keys
+for c in d18_gapfilter d18_gapfast d18_gapnominal d18_gapnominal_from_best d18_residual_inverse d24_from_best d24_copies_from_best; do  # the gap-filter rows: the same keys
   params[play_inverse_st_spring_layer_$c]=${params[play_inverse_st_spring_layer_d18_shape]}
 done
 for c in play_inverse_st_spring_layer_lambda play_inverse_st_spring_layer_restres_lambda; do
@@ -426,6 +430,7 @@ declare -A edits=(
 edits[play_inverse_st_spring_layer_d18_residual_inverse]="${edits[play_inverse_st_spring_layer_d18_gapnominal_from_best]} --set play_inverse.residual_with_inverse=true"
 # Round D24's best, from the row it was found by.
 edits[play_inverse_st_spring_layer_d24_from_best]="${edits[play_inverse_st_spring_layer_d18_residual_inverse]} --set play_inverse.width_ratio=0.01041882338 --set play_inverse.gap_scale=0.9757848106 --set play_inverse.crossing_accel=3.978553181"
+edits[play_inverse_st_spring_layer_d24_copies_from_best]="${edits[play_inverse_st_spring_layer_d18_residual_inverse]} --set play_inverse.width_ratio=0.010408724082275672 --set play_inverse.gap_scale=1.1060751694031774 --set play_inverse.crossing_accel=4.0741777228159997"
 # Edits of one run of a row (after the row's): on the emulations, --ts's sample time and
 # discretization, and the layer variants' one-count boundary layer.
 run_edits() {
