@@ -214,6 +214,9 @@ check_d18_row play_inverse_st_spring_layer_d18_residual_inverse residual_inverse
 # The row from round D24's best: design 24's row at that point's ten digits.
 check_d18_row play_inverse_st_spring_layer_d24_from_best d24_from_best "" \
   'p["width_ratio"] == 0.01041882338 and p["gap_scale"] == 0.9757848106 and p["crossing_accel"] == 3.978553181 and p["gap_rate"] == 100 and p["gap_bound"] == 0.1 and p["gap_filter"] == 50 and p["gamma_residual"] and p["gap_bound_nominal"] is True and p["residual_with_inverse"] is True'
+# The row from round D24-copies' best: the same row at that point's full precision.
+check_d18_row play_inverse_st_spring_layer_d24_copies_from_best d24_copies_from_best "" \
+  'p["width_ratio"] == 0.010408724082275672 and p["gap_scale"] == 1.1060751694031774 and p["crossing_accel"] == 4.0741777228159997 and p["gap_rate"] == 100 and p["gap_bound"] == 0.1 and p["gap_filter"] == 50 and p["gamma_residual"] and p["gap_bound_nominal"] is True and p["residual_with_inverse"] is True'
 # --recheck J: handed to the tuner; refused unless a positive count.
 rm -f "$work/tuner_args.txt"
 ADRC_SIM="$sim" ADRC_TUNE="$work/record_tuner.sh" bash "$script" --no-build --all-runs --recheck 4 --only ladrc \
